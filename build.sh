@@ -1,0 +1,87 @@
+#!/usr/bin/env bash
+# Penumbra build entry point. Usage:
+#   ./build.sh demo    build Release, then run the demo on the embedded default assets (writes out/)
+#   ./build.sh test    build Release and run every test through ctest (GL tests on EGL/llvmpipe)
+#   ./build.sh asan    build the Asan type (AddressSanitizer + UBSan) and run every test under it
+#   ./build.sh debug   build Debug and run every test
+#   ./build.sh bench   build Release and run the benchmarks (see docs/PERFORMANCE.md)
+#   ./build.sh deps    only install the Debian packages
+set -euo pipefail
+cd "$(dirname "$0")"
+root=$(pwd)
+
+# Debian 12 packages the build, the tests and the demo need (third_party_notes/ says why each).
+packages=(
+  build-essential cmake ninja-build ccache pkg-config git
+  libglm-dev libtbb-dev libopenexr-dev libstb-dev libtinygltf-dev nlohmann-json3-dev libcli11-dev
+  libembree-dev libdraco-dev libopenmesh-dev libeigen3-dev
+  libepoxy-dev libegl-dev libgl1-mesa-dri libegl-mesa0 libgles-dev libglfw3-dev libimgui-dev
+  glslang-tools xvfb xauth
+  libgtest-dev libgmock-dev libbenchmark-dev clang libclang-rt-14-dev
+  python3 python3-matplotlib
+  blender-data assimp-testmodels
+)
+
+install_deps() {
+  local missing=()
+  for p in "${packages[@]}"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed' || missing+=("$p")
+  done
+  if [ ${#missing[@]} -gt 0 ]; then
+    echo "build.sh: installing ${missing[*]}" >&2
+    local sudo=""
+    [ "$(id -u)" -eq 0 ] || sudo="sudo"
+    $sudo apt-get update -q
+    DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -q --no-install-recommends "${missing[@]}"
+  fi
+}
+
+jobs=$(nproc 2>/dev/null || echo 2)
+
+configure_and_build() {  # $1 = build type, $2 = build dir
+  cmake -S . -B "$2" -G Ninja -DCMAKE_BUILD_TYPE="$1" -DPENUMBRA_DATA_DIR="$root/../shared/data" >/dev/null
+  cmake --build "$2" -j "$jobs"
+}
+
+run_tests() {  # $1 = build dir
+  # Headless GL: EGL on Mesa without a display; windows (editor) run under xvfb-run from ctest.
+  export EGL_PLATFORM=surfaceless
+  ctest --test-dir "$1" --output-on-failure -j "$jobs" --timeout 900
+}
+
+cmd=${1:-}
+case "$cmd" in
+  deps) install_deps ;;
+  demo)
+    install_deps
+    configure_and_build Release build/release
+    EGL_PLATFORM=surfaceless "$root/tools/demo/run_demo.sh" "$root/build/release" "$root/out"
+    ;;
+  test)
+    install_deps
+    configure_and_build Release build/release
+    run_tests build/release
+    ;;
+  debug)
+    install_deps
+    configure_and_build Debug build/debug
+    run_tests build/debug
+    ;;
+  asan)
+    install_deps
+    configure_and_build Asan build/asan
+    ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+      run_tests build/asan
+    ;;
+  bench)
+    install_deps
+    configure_and_build Release build/release
+    for b in build/release/tests/bench/penumbra-benchmark-*; do
+      [ -x "$b" ] && "$b" --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+    done
+    ;;
+  *)
+    sed -n '2,9p' "$0" >&2
+    exit 1
+    ;;
+esac
