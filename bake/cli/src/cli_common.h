@@ -1,0 +1,37 @@
+// Shared plumbing of penumbra-bake's subcommands: error reporting by exit-code class, JSON output.
+#pragma once
+
+#include <penumbra/core/status.h>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace penumbra::cli {
+
+// A subcommand: its CLI11 registration and what runs when it was chosen. run() returns the
+// process exit code (0 ok, 1 usage, 2 I/O, 3 invalid input, 4 internal).
+struct Command {
+  CLI::App* app = nullptr;
+  std::function<int()> run;
+};
+
+Command registerIrradiance(CLI::App& root);
+
+// Prints "penumbra-bake: <message>" on stderr and returns the status's exit code.
+int reportFailure(const core::Status& status);
+
+// Writes `doc` (pretty, 2-space indent, trailing newline) to `path`, or to stdout when empty;
+// files go through a temporary file and a rename.
+core::Status writeJson(const nlohmann::json& doc, const std::string& path);
+
+// JSON array of n² [r, g, b] triples.
+nlohmann::json rgbArray(const std::vector<glm::dvec3>& values);
+
+// Seconds since `start` on the steady clock.
+double secondsSince(const std::chrono::steady_clock::time_point& start);
+
+}  // namespace penumbra::cli
