@@ -17,8 +17,10 @@ struct ShProjectionStats {
   std::size_t texels = 0;
 };
 
-// order² RGB radiance coefficients of `env`; order >= 1.
+// order² RGB radiance coefficients of `env`; order >= 1. `threads` = 0 uses every hardware
+// thread; the result is byte-identical for any value (rows are cut into fixed 8-row blocks, each
+// summed serially, and the block sums are added in row order).
 std::vector<glm::dvec3> projectEnvironment(const EnvironmentMap& env, int order,
-                                           ShProjectionStats* stats = nullptr);
+                                           ShProjectionStats* stats = nullptr, int threads = 0);
 
 }  // namespace penumbra::core
