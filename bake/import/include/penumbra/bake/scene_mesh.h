@@ -17,14 +17,16 @@
 namespace penumbra::bake {
 
 struct MeshObject {
-  std::string name;                  // unique within a scene: glTF node name (or mesh name,
-                                     // "node<i>" when unnamed, "#<p>" suffix per primitive), or
-                                     // the file stem for PLY/OBJ/OFF/STL
-  glm::dmat4 worldFromObject{1.0};   // node world transform
-  std::vector<glm::vec3> positions;  // object space
-  std::vector<glm::vec3> normals;    // object space, unit length, one per position
+  std::string name;                    // unique within a scene: glTF node name (or mesh name,
+                                       // "node<i>" when unnamed, "#<p>" suffix per primitive), or
+                                       // the file stem for PLY/OBJ/OFF/STL
+  glm::dmat4 worldFromObject{1.0};     // node world transform
+  std::vector<glm::vec3> positions;    // object space
+  std::vector<glm::vec3> normals;      // object space, unit length, one per position
   std::vector<std::uint32_t> indices;  // triangle list, 3 per face, every index < positions.size()
-  glm::vec3 albedo{0.8f};            // linear diffuse reflectance ρ in [0, 1] per channel
+  glm::vec3 albedo{0.8f};              // linear diffuse reflectance ρ in [0, 1] per channel
+  int sourceMesh = -1;                 // glTF mesh index it came from (-1 for other formats)
+  int sourcePrimitive = -1;            // primitive index within that mesh (-1 for other formats)
 
   std::size_t vertexCount() const { return positions.size(); }
   std::size_t triangleCount() const { return indices.size() / 3; }
@@ -43,8 +45,13 @@ struct MeshPrepStats {
 
 struct ImportedScene {
   std::vector<MeshObject> objects;
-  std::vector<MeshPrepStats> prep;  // one per object, same order
-  std::string source;               // the file it came from
+  std::vector<MeshPrepStats> prep;    // one per object, same order
+  std::string source;                 // the file it came from
+  std::size_t sourceMeshes = 0;       // meshes the file defines (glTF meshes; 1 for other formats)
+  std::size_t sourcePrimitives = 0;   // primitives over those meshes (1 per file for other formats)
+  std::size_t skippedPrimitives = 0;  // instanced primitives not imported (points, lines)
+  std::vector<std::string>
+      warnings;  // non-fatal notes for the report (e.g. faces a reader dropped)
 };
 
 }  // namespace penumbra::bake

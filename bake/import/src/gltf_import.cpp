@@ -1,0 +1,527 @@
+// glTF 2.0 import (Khronos glTF 2.0 specification, §3.6 accessors, §3.5 node hierarchy, §3.7.2
+// primitive modes) through tinygltf, with KHR_draco_mesh_compression decoded by tinygltf + Draco.
+#include "importers.h"
+#include "tinygltf_config.h"
+
+#include <glm/gtc/matrix_transform.hpp>
+#include <glm/gtc/quaternion.hpp>
+#include <glm/gtc/type_ptr.hpp>
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <map>
+#include <sstream>
+
+namespace penumbra::bake::detail {
+namespace {
+
+using core::Status;
+using Json = nlohmann::json;
+
+std::string primitiveWhere(const std::string& path, const tinygltf::Model& model, int mesh,
+                           int prim) {
+  std::ostringstream s;
+  s << path << ": mesh " << mesh;
+  if (!model.meshes[mesh].name.empty()) s << " ('" << model.meshes[mesh].name << "')";
+  s << " primitive " << prim;
+  return s.str();
+}
+
+// The GLB container (glTF 2.0 §4.4): 12-byte header, then a JSON chunk and an optional BIN chunk.
+// tinygltf checks less than this (and reads past a short file's end in some versions), so the
+// container is validated here first.
+Status extractGlbJson(const std::string& path, const std::vector<unsigned char>& bytes,
+                      std::string& json) {
+  auto u32 = [&](std::size_t at) {
+    std::uint32_t v;
+    std::memcpy(&v, bytes.data() + at, 4);
+    return v;
+  };
+  if (bytes.size() < 20)
+    return Status::invalid(path + ": truncated GLB (" + std::to_string(bytes.size()) + " bytes)");
+  if (std::memcmp(bytes.data(), "glTF", 4) != 0)
+    return Status::invalid(path + ": not a GLB file (magic is not 'glTF')");
+  if (u32(4) != 2)
+    return Status::invalid(path + ": GLB version " + std::to_string(u32(4)) + ", expected 2");
+  const std::uint64_t total = u32(8);
+  if (total > bytes.size())
+    return Status::invalid(path + ": truncated GLB: header says " + std::to_string(total) +
+                           " bytes, file has " + std::to_string(bytes.size()));
+  const std::uint64_t jsonLength = u32(12);
+  if (u32(16) != 0x4E4F534Au) return Status::invalid(path + ": GLB's first chunk is not JSON");
+  if (20 + jsonLength > total)
+    return Status::invalid(path + ": truncated GLB: JSON chunk of " + std::to_string(jsonLength) +
+                           " bytes runs past the end of the file");
+  std::uint64_t at = 20 + ((jsonLength + 3) & ~std::uint64_t{3});
+  if (at < total) {
+    if (at + 8 > total) return Status::invalid(path + ": truncated GLB: BIN chunk header cut off");
+    const std::uint64_t binLength = u32(at);
+    if (at + 8 + binLength > total)
+      return Status::invalid(path + ": truncated GLB: BIN chunk of " + std::to_string(binLength) +
+                             " bytes runs past the end of the file");
+  }
+  json.assign(reinterpret_cast<const char*>(bytes.data()) + 20, jsonLength);
+  return Status::ok();
+}
+
+bool isIndex(const Json& v, std::size_t size) {
+  return v.is_number_integer() && v.get<long long>() >= 0 &&
+         static_cast<std::size_t>(v.get<long long>()) < size;
+}
+
+// tinygltf 2.7.0 indexes bufferViews/buffers/accessors from a Draco extension without bounds
+// checks, and reports a missing external buffer only as text. Check both on the JSON before handing
+// over.
+Status precheckJson(const std::string& path, const std::string& text) {
+  Json doc;
+  try {
+    doc = Json::parse(text);
+  } catch (const Json::exception& e) {
+    return Status::invalid(path + ": malformed JSON: " + e.what());
+  }
+  if (!doc.is_object()) return Status::invalid(path + ": the glTF JSON is not an object");
+  auto array = [&](const char* key) -> const Json& {
+    static const Json kEmpty = Json::array();
+    auto it = doc.find(key);
+    return (it != doc.end() && it->is_array()) ? *it : kEmpty;
+  };
+  const Json& buffers = array("buffers");
+  const Json& views = array("bufferViews");
+  const Json& accessors = array("accessors");
+  const Json& meshes = array("meshes");
+  const std::filesystem::path base = std::filesystem::path(path).parent_path();
+  for (std::size_t b = 0; b < buffers.size(); ++b) {
+    const Json& buffer = buffers[b];
+    if (!buffer.is_object() || !buffer.contains("uri") || !buffer["uri"].is_string()) continue;
+    const std::string uri = buffer["uri"].get<std::string>();
+    if (uri.rfind("data:", 0) == 0) continue;
+    const auto file = base / uri;
+    if (!std::filesystem::exists(file))
+      return Status::io(path + ": buffer " + std::to_string(b) + " refers to '" + uri +
+                        "', which does not exist (looked for " + file.string() + ")");
+  }
+  for (std::size_t m = 0; m < meshes.size(); ++m) {
+    if (!meshes[m].is_object() || !meshes[m].contains("primitives") ||
+        !meshes[m]["primitives"].is_array())
+      continue;
+    const Json& prims = meshes[m]["primitives"];
+    for (std::size_t p = 0; p < prims.size(); ++p) {
+      const Json& prim = prims[p];
+      if (!prim.is_object() || !prim.contains("extensions") || !prim["extensions"].is_object())
+        continue;
+      auto ext = prim["extensions"].find("KHR_draco_mesh_compression");
+      if (ext == prim["extensions"].end()) continue;
+      const std::string where =
+          path + ": mesh " + std::to_string(m) + " primitive " + std::to_string(p) + ": ";
+      if (!ext->is_object() || !ext->contains("bufferView") ||
+          !isIndex((*ext)["bufferView"], views.size()))
+        return Status::invalid(where + "KHR_draco_mesh_compression has no valid bufferView");
+      const Json& view = views[(*ext)["bufferView"].get<std::size_t>()];
+      if (!view.is_object() || !view.contains("buffer") || !isIndex(view["buffer"], buffers.size()))
+        return Status::invalid(where + "Draco bufferView names no valid buffer");
+      const Json& buffer = buffers[view["buffer"].get<std::size_t>()];
+      const double offset = view.value("byteOffset", 0.0);
+      const double length = view.value("byteLength", 0.0);
+      const double bufferLength =
+          buffer.is_object() && buffer.contains("byteLength") && buffer["byteLength"].is_number()
+              ? buffer["byteLength"].get<double>()
+              : 0.0;
+      if (offset < 0 || length <= 0 || offset + length > bufferLength)
+        return Status::invalid(where + "Draco bufferView lies outside its buffer");
+      if (!ext->contains("attributes") || !(*ext)["attributes"].is_object() ||
+          !prim.contains("attributes") || !prim["attributes"].is_object())
+        return Status::invalid(where + "KHR_draco_mesh_compression has no attributes");
+      for (const auto& [name, id] : (*ext)["attributes"].items()) {
+        if (!id.is_number_integer())
+          return Status::invalid(where + "Draco attribute '" + name + "' id is not an integer");
+        auto a = prim["attributes"].find(name);
+        if (a == prim["attributes"].end() || !isIndex(*a, accessors.size()))
+          return Status::invalid(where + "Draco attribute '" + name +
+                                 "' has no matching primitive accessor");
+      }
+      if (prim.contains("indices") && !isIndex(prim["indices"], accessors.size()))
+        return Status::invalid(where + "indices accessor out of range");
+    }
+  }
+  return Status::ok();
+}
+
+// A checked window onto an accessor's elements.
+struct AccessorView {
+  const unsigned char* data = nullptr;
+  std::size_t count = 0;
+  std::size_t stride = 0;
+  int componentType = 0;
+  int components = 0;
+  bool normalized = false;
+};
+
+Status viewAccessor(const tinygltf::Model& model, int index, const std::string& where,
+                    const char* what, AccessorView& out) {
+  const std::string w = where + ": " + what + " accessor " + std::to_string(index);
+  if (index < 0 || static_cast<std::size_t>(index) >= model.accessors.size())
+    return Status::invalid(w + " does not exist");
+  const tinygltf::Accessor& acc = model.accessors[index];
+  if (acc.sparse.isSparse) return Status::invalid(w + " is sparse (not supported)");
+  if (acc.bufferView < 0 || static_cast<std::size_t>(acc.bufferView) >= model.bufferViews.size())
+    return Status::invalid(w + " has no valid bufferView");
+  const tinygltf::BufferView& view = model.bufferViews[acc.bufferView];
+  if (view.buffer < 0 || static_cast<std::size_t>(view.buffer) >= model.buffers.size())
+    return Status::invalid(w + ": its bufferView names no valid buffer");
+  const tinygltf::Buffer& buffer = model.buffers[view.buffer];
+  const int componentSize = tinygltf::GetComponentSizeInBytes(acc.componentType);
+  const int components = tinygltf::GetNumComponentsInType(acc.type);
+  if (componentSize <= 0 || components <= 0)
+    return Status::invalid(w + " has an invalid component type or element type");
+  const std::size_t element = static_cast<std::size_t>(componentSize) * components;
+  const std::size_t stride = view.byteStride ? view.byteStride : element;
+  if (stride < element)
+    return Status::invalid(w + ": byteStride " + std::to_string(stride) +
+                           " is smaller than an element (" + std::to_string(element) + " bytes)");
+  if (view.byteOffset > buffer.data.size() ||
+      view.byteLength > buffer.data.size() - view.byteOffset)
+    return Status::invalid(w + ": bufferView (offset " + std::to_string(view.byteOffset) +
+                           ", length " + std::to_string(view.byteLength) +
+                           ") lies outside its buffer of " + std::to_string(buffer.data.size()) +
+                           " bytes");
+  if (acc.count > 0) {
+    const std::size_t available =
+        acc.byteOffset > view.byteLength ? 0 : view.byteLength - acc.byteOffset;
+    if (available < element || (acc.count - 1) > (available - element) / stride)
+      return Status::invalid(w + ": " + std::to_string(acc.count) + " elements at offset " +
+                             std::to_string(acc.byteOffset) + " run past its bufferView (" +
+                             std::to_string(view.byteLength) + " bytes)");
+  }
+  out.data = buffer.data.data() + view.byteOffset + acc.byteOffset;
+  out.count = acc.count;
+  out.stride = stride;
+  out.componentType = acc.componentType;
+  out.components = components;
+  out.normalized = acc.normalized;
+  return Status::ok();
+}
+
+// One component as double, with glTF's normalisation rules for integer types (§3.11).
+double readComponent(const unsigned char* p, int type, bool normalized) {
+  switch (type) {
+    case TINYGLTF_COMPONENT_TYPE_FLOAT: {
+      float v;
+      std::memcpy(&v, p, 4);
+      return v;
+    }
+    case TINYGLTF_COMPONENT_TYPE_DOUBLE: {
+      double v;
+      std::memcpy(&v, p, 8);
+      return v;
+    }
+    case TINYGLTF_COMPONENT_TYPE_BYTE: {
+      std::int8_t v;
+      std::memcpy(&v, p, 1);
+      return normalized ? std::max(v / 127.0, -1.0) : v;
+    }
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: {
+      std::uint8_t v;
+      std::memcpy(&v, p, 1);
+      return normalized ? v / 255.0 : v;
+    }
+    case TINYGLTF_COMPONENT_TYPE_SHORT: {
+      std::int16_t v;
+      std::memcpy(&v, p, 2);
+      return normalized ? std::max(v / 32767.0, -1.0) : v;
+    }
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
+      std::uint16_t v;
+      std::memcpy(&v, p, 2);
+      return normalized ? v / 65535.0 : v;
+    }
+    case TINYGLTF_COMPONENT_TYPE_INT: {
+      std::int32_t v;
+      std::memcpy(&v, p, 4);
+      return v;
+    }
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: {
+      std::uint32_t v;
+      std::memcpy(&v, p, 4);
+      return v;
+    }
+    default:
+      return 0.0;
+  }
+}
+
+Status readVec3(const tinygltf::Model& model, int index, const std::string& where, const char* what,
+                std::vector<glm::vec3>& out) {
+  AccessorView v;
+  if (Status s = viewAccessor(model, index, where, what, v); !s) return s;
+  if (v.components != 3)
+    return Status::invalid(where + ": " + what + " accessor " + std::to_string(index) +
+                           " is not VEC3");
+  const int size = tinygltf::GetComponentSizeInBytes(v.componentType);
+  out.resize(v.count);
+  for (std::size_t i = 0; i < v.count; ++i) {
+    const unsigned char* e = v.data + i * v.stride;
+    for (int c = 0; c < 3; ++c)
+      out[i][c] = static_cast<float>(readComponent(e + c * size, v.componentType, v.normalized));
+  }
+  return Status::ok();
+}
+
+Status readIndices(const tinygltf::Model& model, int index, const std::string& where,
+                   std::vector<std::uint32_t>& out) {
+  AccessorView v;
+  if (Status s = viewAccessor(model, index, where, "indices", v); !s) return s;
+  if (v.components != 1 || (v.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE &&
+                            v.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT &&
+                            v.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT))
+    return Status::invalid(where + ": indices accessor " + std::to_string(index) +
+                           " must be SCALAR unsigned byte/short/int");
+  out.resize(v.count);
+  for (std::size_t i = 0; i < v.count; ++i)
+    out[i] =
+        static_cast<std::uint32_t>(readComponent(v.data + i * v.stride, v.componentType, false));
+  return Status::ok();
+}
+
+glm::dmat4 localTransform(const tinygltf::Node& node) {
+  if (node.matrix.size() == 16) return glm::make_mat4(node.matrix.data());  // column-major
+  glm::dmat4 m(1.0);
+  if (node.translation.size() == 3)
+    m = glm::translate(m,
+                       glm::dvec3(node.translation[0], node.translation[1], node.translation[2]));
+  if (node.rotation.size() == 4)  // glTF stores (x, y, z, w); glm's constructor takes w first
+    m = m * glm::mat4_cast(
+                glm::dquat(node.rotation[3], node.rotation[0], node.rotation[1], node.rotation[2]));
+  if (node.scale.size() == 3)
+    m = glm::scale(m, glm::dvec3(node.scale[0], node.scale[1], node.scale[2]));
+  return m;
+}
+
+double srgbToLinear(double c) {
+  return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4);
+}
+
+class GltfWalker {
+ public:
+  GltfWalker(const std::string& path, const tinygltf::Model& model, ImportedScene& scene)
+      : path_(path), model_(model), scene_(scene), onPath_(model.nodes.size(), false) {}
+
+  Status walk(int node, const glm::dmat4& parent, int depth) {
+    if (node < 0 || static_cast<std::size_t>(node) >= model_.nodes.size())
+      return Status::invalid(path_ + ": node index " + std::to_string(node) + " does not exist");
+    if (onPath_[node])
+      return Status::invalid(path_ + ": node " + std::to_string(node) +
+                             " is its own ancestor (cycle in the node hierarchy)");
+    if (depth > 1024) return Status::invalid(path_ + ": node hierarchy deeper than 1024 levels");
+    onPath_[node] = true;
+    const tinygltf::Node& n = model_.nodes[node];
+    const glm::dmat4 world = parent * localTransform(n);
+    if (n.mesh >= 0) {
+      if (static_cast<std::size_t>(n.mesh) >= model_.meshes.size())
+        return Status::invalid(path_ + ": node " + std::to_string(node) + " names mesh " +
+                               std::to_string(n.mesh) + ", which does not exist");
+      if (Status s = emitMesh(node, world); !s) return s;
+    }
+    for (int child : n.children)
+      if (Status s = walk(child, world, depth + 1); !s) return s;
+    onPath_[node] = false;
+    return Status::ok();
+  }
+
+ private:
+  Status emitMesh(int nodeIndex, const glm::dmat4& world) {
+    const tinygltf::Node& node = model_.nodes[nodeIndex];
+    const tinygltf::Mesh& mesh = model_.meshes[node.mesh];
+    std::string base = !node.name.empty()   ? node.name
+                       : !mesh.name.empty() ? mesh.name
+                                            : "node" + std::to_string(nodeIndex);
+    for (std::size_t p = 0; p < mesh.primitives.size(); ++p) {
+      const tinygltf::Primitive& prim = mesh.primitives[p];
+      const std::string where = primitiveWhere(path_, model_, node.mesh, static_cast<int>(p));
+      if (prim.mode != TINYGLTF_MODE_TRIANGLES && prim.mode != TINYGLTF_MODE_TRIANGLE_STRIP &&
+          prim.mode != TINYGLTF_MODE_TRIANGLE_FAN) {
+        ++scene_.skippedPrimitives;
+        continue;
+      }
+      MeshObject obj;
+      obj.name = mesh.primitives.size() > 1 ? base + "#" + std::to_string(p) : base;
+      obj.worldFromObject = world;
+      obj.sourceMesh = node.mesh;
+      obj.sourcePrimitive = static_cast<int>(p);
+      const bool draco = prim.extensions.count("KHR_draco_mesh_compression") > 0;
+      auto pos = prim.attributes.find("POSITION");
+      if (pos == prim.attributes.end()) return Status::invalid(where + ": no POSITION attribute");
+      if (draco &&
+          (pos->second < 0 || static_cast<std::size_t>(pos->second) >= model_.accessors.size() ||
+           model_.accessors[pos->second].bufferView < 0))
+        return Status::invalid(where + ": KHR_draco_mesh_compression data failed to decode");
+      if (Status s = readVec3(model_, pos->second, where, "POSITION", obj.positions); !s) return s;
+      auto nrm = prim.attributes.find("NORMAL");
+      if (nrm != prim.attributes.end()) {
+        if (Status s = readVec3(model_, nrm->second, where, "NORMAL", obj.normals); !s) return s;
+        if (obj.normals.size() != obj.positions.size())
+          return Status::invalid(where + ": NORMAL has " + std::to_string(obj.normals.size()) +
+                                 " elements, POSITION " + std::to_string(obj.positions.size()));
+      }
+      std::vector<std::uint32_t> order;
+      if (prim.indices >= 0) {
+        if (Status s = readIndices(model_, prim.indices, where, order); !s) return s;
+        for (std::size_t i = 0; i < order.size(); ++i)
+          if (order[i] >= obj.positions.size())
+            return Status::invalid(where + ": index " + std::to_string(i) + " = " +
+                                   std::to_string(order[i]) + " is out of range (" +
+                                   std::to_string(obj.positions.size()) + " vertices)");
+      } else {
+        order.resize(obj.positions.size());
+        for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<std::uint32_t>(i);
+      }
+      toTriangleList(prim.mode, order, obj.indices);
+      if (Status s = albedoFor(prim.material, where, obj.albedo); !s) return s;
+      scene_.objects.push_back(std::move(obj));
+    }
+    return Status::ok();
+  }
+
+  // Strips and fans per glTF 2.0 §3.7.2.1, so winding stays counter-clockwise.
+  static void toTriangleList(int mode, const std::vector<std::uint32_t>& v,
+                             std::vector<std::uint32_t>& out) {
+    if (mode == TINYGLTF_MODE_TRIANGLES) {
+      out.assign(v.begin(), v.begin() + (v.size() / 3) * 3);
+      return;
+    }
+    for (std::size_t i = 0; i + 2 < v.size(); ++i) {
+      if (mode == TINYGLTF_MODE_TRIANGLE_STRIP)
+        out.insert(out.end(), {v[i], v[i + 1 + i % 2], v[i + 2 - i % 2]});
+      else
+        out.insert(out.end(), {v[i + 1], v[i + 2], v[0]});
+    }
+  }
+
+  Status albedoFor(int material, const std::string& where, glm::vec3& albedo) {
+    if (material < 0) return Status::ok();  // keep MeshObject's default (glTF's white is not a ρ)
+    if (static_cast<std::size_t>(material) >= model_.materials.size())
+      return Status::invalid(where + ": material " + std::to_string(material) + " does not exist");
+    const tinygltf::PbrMetallicRoughness& pbr = model_.materials[material].pbrMetallicRoughness;
+    glm::dvec3 rho(1.0);
+    if (pbr.baseColorFactor.size() >= 3)
+      rho = glm::dvec3(pbr.baseColorFactor[0], pbr.baseColorFactor[1], pbr.baseColorFactor[2]);
+    const int texture = pbr.baseColorTexture.index;
+    if (texture >= 0 && static_cast<std::size_t>(texture) < model_.textures.size()) {
+      const int image = model_.textures[texture].source;
+      if (image >= 0 && static_cast<std::size_t>(image) < model_.images.size()) {
+        glm::dvec3 mean;
+        if (textureMean(image, mean))
+          rho *= mean;
+        else
+          scene_.warnings.push_back(where + ": base-colour image " + std::to_string(image) +
+                                    " has no pixels; albedo uses baseColorFactor only");
+      }
+    }
+    albedo = glm::vec3(glm::clamp(rho, 0.0, 1.0));
+    return Status::ok();
+  }
+
+  // Mean linear colour of an sRGB-encoded image, in double, cached per image.
+  bool textureMean(int index, glm::dvec3& mean) {
+    auto it = meanCache_.find(index);
+    if (it != meanCache_.end()) {
+      mean = it->second;
+      return true;
+    }
+    const tinygltf::Image& img = model_.images[index];
+    const int bytesPerChannel = img.bits == 16 ? 2 : 1;
+    const std::size_t pixels = static_cast<std::size_t>(std::max(img.width, 0)) *
+                               static_cast<std::size_t>(std::max(img.height, 0));
+    if (pixels == 0 || img.component < 1 || (img.bits != 8 && img.bits != 16) ||
+        img.image.size() < pixels * img.component * bytesPerChannel)
+      return false;
+    const double maxValue = img.bits == 16 ? 65535.0 : 255.0;
+    glm::dvec3 sum(0.0);
+    for (std::size_t i = 0; i < pixels; ++i) {
+      const unsigned char* px = img.image.data() + i * img.component * bytesPerChannel;
+      for (int c = 0; c < 3; ++c) {
+        const int channel = img.component >= 3 ? c : 0;  // grey images repeat channel 0
+        double v;
+        if (bytesPerChannel == 2) {
+          std::uint16_t s;
+          std::memcpy(&s, px + channel * 2, 2);
+          v = s;
+        } else {
+          v = px[channel];
+        }
+        sum[c] += srgbToLinear(v / maxValue);
+      }
+    }
+    mean = sum / static_cast<double>(pixels);
+    meanCache_[index] = mean;
+    return true;
+  }
+
+  const std::string& path_;
+  const tinygltf::Model& model_;
+  ImportedScene& scene_;
+  std::vector<bool> onPath_;
+  std::map<int, glm::dvec3> meanCache_;
+};
+
+}  // namespace
+
+Status importGltf(const std::string& path, const std::vector<unsigned char>& bytes, bool binary,
+                  ImportedScene& scene) {
+  std::string json;
+  if (binary) {
+    if (Status s = extractGlbJson(path, bytes, json); !s) return s;
+  } else {
+    json.assign(bytes.begin(), bytes.end());
+  }
+  if (Status s = precheckJson(path, json); !s) return s;
+  if (bytes.size() > 0xFFFFFFFFu) return Status::invalid(path + ": larger than 4 GiB");
+
+  tinygltf::Model model;
+  std::string err;
+  std::string warn;
+  const std::string baseDir = std::filesystem::path(path).parent_path().string();
+  bool ok = false;
+  try {
+    tinygltf::TinyGLTF loader;
+    ok = binary ? loader.LoadBinaryFromMemory(&model, &err, &warn, bytes.data(),
+                                              static_cast<unsigned int>(bytes.size()), baseDir)
+                : loader.LoadASCIIFromString(&model, &err, &warn, json.data(),
+                                             static_cast<unsigned int>(json.size()), baseDir);
+  } catch (const std::exception& e) {
+    return Status::invalid(path + ": glTF parser failed: " + e.what());
+  }
+  if (!ok) {
+    while (!err.empty() && (err.back() == '\n' || err.back() == ' ')) err.pop_back();
+    return Status::invalid(path + ": " + (err.empty() ? std::string("glTF parsing failed") : err));
+  }
+  if (!warn.empty()) scene.warnings.push_back(path + ": " + warn);
+
+  scene.sourceMeshes = model.meshes.size();
+  scene.sourcePrimitives = 0;
+  for (const auto& m : model.meshes) scene.sourcePrimitives += m.primitives.size();
+
+  std::vector<int> roots;
+  if (!model.scenes.empty()) {
+    const int sceneIndex = model.defaultScene >= 0 ? model.defaultScene : 0;
+    if (static_cast<std::size_t>(sceneIndex) >= model.scenes.size())
+      return Status::invalid(path + ": default scene " + std::to_string(sceneIndex) +
+                             " does not exist");
+    roots = model.scenes[sceneIndex].nodes;
+  } else {
+    // No scene: every node that is nobody's child is a root.
+    std::vector<bool> isChild(model.nodes.size(), false);
+    for (const auto& n : model.nodes)
+      for (int c : n.children)
+        if (c >= 0 && static_cast<std::size_t>(c) < isChild.size()) isChild[c] = true;
+    for (std::size_t i = 0; i < model.nodes.size(); ++i)
+      if (!isChild[i]) roots.push_back(static_cast<int>(i));
+  }
+  GltfWalker walker(path, model, scene);
+  for (int root : roots)
+    if (Status s = walker.walk(root, glm::dmat4(1.0), 0); !s) return s;
+  return Status::ok();
+}
+
+}  // namespace penumbra::bake::detail

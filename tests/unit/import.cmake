@@ -1,0 +1,9 @@
+# bake/import: glTF/GLB (+Draco) and OpenMesh importers, malformed-input errors, mesh preparation.
+penumbra_add_gtest(import_gltf_test SOURCES ${PENUMBRA_TEST_DIR}/import_gltf_test.cpp
+                   LIBS penumbra_import nlohmann_json::nlohmann_json penumbra_stb_impl LABELS unit)
+penumbra_add_gtest(import_openmesh_test SOURCES ${PENUMBRA_TEST_DIR}/import_openmesh_test.cpp
+                   LIBS penumbra_import LABELS unit)
+penumbra_add_gtest(import_malformed_test SOURCES ${PENUMBRA_TEST_DIR}/import_malformed_test.cpp
+                   LIBS penumbra_import LABELS unit)
+penumbra_add_gtest(mesh_prep_test SOURCES ${PENUMBRA_TEST_DIR}/mesh_prep_test.cpp
+                   LIBS penumbra_import LABELS unit)

@@ -1,0 +1,2 @@
+// placeholder while the test is written
+#include <gtest/gtest.h>
