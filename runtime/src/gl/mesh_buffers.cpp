@@ -1,0 +1,90 @@
+// Vertex array + buffer objects for indexed triangle meshes (OpenGL 3.3 core).
+#include <penumbra/gl/mesh_buffers.h>
+
+#include <epoxy/gl.h>
+
+#include <string>
+#include <utility>
+
+namespace penumbra::gl {
+
+core::Expected<MeshBuffers> MeshBuffers::create(const std::vector<glm::vec3>& positions,
+                                                const std::vector<glm::vec3>& normals,
+                                                const std::vector<std::uint32_t>& indices) {
+  if (positions.empty() || indices.empty()) {
+    return core::Status::invalid("mesh has no vertices or no triangles");
+  }
+  if (normals.size() != positions.size()) {
+    return core::Status::invalid("mesh has " + std::to_string(positions.size()) +
+                                 " positions but " + std::to_string(normals.size()) + " normals");
+  }
+  if (indices.size() % 3 != 0) {
+    return core::Status::invalid("mesh index count " + std::to_string(indices.size()) +
+                                 " is not a multiple of 3");
+  }
+  for (std::size_t i = 0; i < indices.size(); ++i) {
+    if (indices[i] >= positions.size()) {
+      return core::Status::invalid("mesh index " + std::to_string(indices[i]) + " at " +
+                                   std::to_string(i) + " is out of range (" +
+                                   std::to_string(positions.size()) + " vertices)");
+    }
+  }
+  MeshBuffers m;
+  glGenVertexArrays(1, &m.vao_);
+  glGenBuffers(2, m.vbo_);
+  glGenBuffers(1, &m.ibo_);
+  glBindVertexArray(m.vao_);
+  const std::vector<glm::vec3>* streams[2] = {&positions, &normals};
+  const unsigned locations[2] = {kPositionAttribute, kNormalAttribute};
+  for (int s = 0; s < 2; ++s) {
+    glBindBuffer(GL_ARRAY_BUFFER, m.vbo_[s]);
+    glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(streams[s]->size() * sizeof(glm::vec3)),
+                 streams[s]->data(), GL_STATIC_DRAW);
+    glEnableVertexAttribArray(locations[s]);
+    glVertexAttribPointer(locations[s], 3, GL_FLOAT, GL_FALSE, sizeof(glm::vec3), nullptr);
+  }
+  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, m.ibo_);  // recorded in the VAO
+  glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(indices.size() * sizeof(std::uint32_t)),
+               indices.data(), GL_STATIC_DRAW);
+  glBindVertexArray(0);
+  glBindBuffer(GL_ARRAY_BUFFER, 0);
+  m.vertexCount_ = positions.size();
+  m.indexCount_ = indices.size();
+  if (glGetError() == GL_OUT_OF_MEMORY) {
+    return core::Status::internal("out of GPU memory uploading a mesh of " +
+                                  std::to_string(positions.size()) + " vertices");
+  }
+  return m;
+}
+
+MeshBuffers::MeshBuffers(MeshBuffers&& other) noexcept { *this = std::move(other); }
+
+MeshBuffers& MeshBuffers::operator=(MeshBuffers&& other) noexcept {
+  if (this != &other) {
+    release();
+    vao_ = std::exchange(other.vao_, 0u);
+    vbo_[0] = std::exchange(other.vbo_[0], 0u);
+    vbo_[1] = std::exchange(other.vbo_[1], 0u);
+    ibo_ = std::exchange(other.ibo_, 0u);
+    vertexCount_ = other.vertexCount_;
+    indexCount_ = other.indexCount_;
+  }
+  return *this;
+}
+
+MeshBuffers::~MeshBuffers() { release(); }
+
+void MeshBuffers::release() {
+  if (vao_) glDeleteVertexArrays(1, &vao_);
+  if (vbo_[0] || vbo_[1]) glDeleteBuffers(2, vbo_);
+  if (ibo_) glDeleteBuffers(1, &ibo_);
+  vao_ = ibo_ = vbo_[0] = vbo_[1] = 0;
+}
+
+void MeshBuffers::draw() const {
+  glBindVertexArray(vao_);
+  glDrawElements(GL_TRIANGLES, GLsizei(indexCount_), GL_UNSIGNED_INT, nullptr);
+  glBindVertexArray(0);
+}
+
+}  // namespace penumbra::gl

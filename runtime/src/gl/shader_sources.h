@@ -1,0 +1,14 @@
+// The GLSL files under shaders/, embedded at build time by cmake/PenumbraEmbed.cmake.
+#pragma once
+
+namespace penumbra::gl::shaders {
+
+extern const char* const k_sh_irradiance_eval_frag;  // function library, no main()
+extern const char* const k_irradiance_per_vertex_vert;
+extern const char* const k_irradiance_per_vertex_frag;
+extern const char* const k_irradiance_per_fragment_vert;
+extern const char* const k_irradiance_per_fragment_frag;
+extern const char* const k_environment_background_vert;
+extern const char* const k_environment_background_frag;
+
+}  // namespace penumbra::gl::shaders

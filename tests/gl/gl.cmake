@@ -1,0 +1,16 @@
+# GL tests: a headless EGL context (Mesa llvmpipe on CI), the same shaders a game runs, compared
+# pixel by pixel with the CPU path. Registered only with PENUMBRA_GL_TESTS.
+if(PENUMBRA_GL_TESTS AND TARGET penumbra_gl AND TARGET penumbra_gl_headless)
+  penumbra_add_gtest(gl_irradiance_shading_test
+    SOURCES ${PENUMBRA_TEST_DIR}/irradiance_shading_test.cpp
+    LIBS penumbra_gl penumbra_gl_headless penumbra_core LABELS gl)
+  penumbra_add_gtest(gl_program_test
+    SOURCES ${PENUMBRA_TEST_DIR}/program_test.cpp
+    LIBS penumbra_gl penumbra_gl_headless LABELS gl)
+  penumbra_add_gtest(gl_environment_background_test
+    SOURCES ${PENUMBRA_TEST_DIR}/environment_background_test.cpp
+    LIBS penumbra_gl penumbra_gl_headless penumbra_core LABELS gl)
+  penumbra_add_gtest(gl_tone_map_test
+    SOURCES ${PENUMBRA_TEST_DIR}/tone_map_test.cpp
+    LIBS penumbra_gl LABELS gl)
+endif()
