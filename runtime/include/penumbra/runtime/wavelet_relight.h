@@ -1,0 +1,70 @@
+// Per-frame all-frequency relighting (Ng, Ramamoorthi & Hanrahan 2003): Haar-transform the lighting
+// cube once per lighting change, pick the top-k wavelet terms, and take the sparse product with the
+// light-major transport (core/wavelet_sparse.h) into per-vertex RGB exit radiance.
+//
+//   B_c(v) = albedo_c(v) · Σ_{j selected} L̃_{j,c} · T̃_j(v)
+// with L̃ the Haar transform of RAW texel radiance (no solid angle: ΔΩ is in T) — linear radiance
+// in the lighting's units, out as diffuse exit radiance in the same units.
+//
+// Threads: a small std::thread pool owned by the relighter; rows are cut into tiles of 16 blocks
+// (4,096 vertices), each thread owns a contiguous range of tiles, so nothing is shared or atomic.
+// Each vertex adds its terms in increasing light order whatever the partition, so the output is
+// byte-identical at any thread count. A relighter is used from one thread at a time.
+#pragma once
+
+#include <penumbra/core/environment.h>
+#include <penumbra/core/status.h>
+#include <penumbra/core/wavelet_cube.h>
+#include <penumbra/core/wavelet_select.h>
+#include <penumbra/core/wavelet_sparse.h>
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+namespace penumbra::runtime {
+
+struct WaveletRelightOptions {
+  core::WaveletPriority priority = core::WaveletPriority::kArea;
+  std::size_t terms = 200;
+  float hysteresis = 0.0f;  // margin, see core::selectWaveletTerms; 0 = off
+};
+
+struct WaveletFrameStats {
+  std::size_t terms = 0;                // used this frame
+  std::uint64_t nonZerosTouched = 0;    // transport non-zeros read
+  std::uint64_t bytesRead = 0;          // indices + values + run headers read by the product
+  double selectMilliseconds = 0.0;      // priorities + nth_element
+  double productMilliseconds = 0.0;     // sparse product incl. albedo and output write
+  double milliseconds = 0.0;            // both
+};
+
+class WaveletRelighter {
+ public:
+  // `transport` must outlive the relighter. threads: 0 = std::thread::hardware_concurrency().
+  explicit WaveletRelighter(const core::WaveletTransport& transport, int threads = 0);
+  ~WaveletRelighter();
+  WaveletRelighter(const WaveletRelighter&) = delete;
+  WaveletRelighter& operator=(const WaveletRelighter&) = delete;
+
+  // New lighting: a kCube map whose face size equals the transport's N (invalid input otherwise).
+  core::Status setLighting(const core::EnvironmentMap& cube);
+  // Or coefficients already transformed (n must equal the transport's N).
+  core::Status setLightingWavelets(core::CubeWaveletsRgb wavelets);
+  const core::CubeWaveletsRgb& lightingWavelets() const;
+
+  // Select terms (options) and write B into rgbOut (transport.rows · 3 floats, RGB per vertex).
+  WaveletFrameStats relight(const WaveletRelightOptions& options, float* rgbOut);
+  // The product for a given term set (light indices, increasing, unique); no selection.
+  WaveletFrameStats relightTerms(const std::vector<std::uint32_t>& terms, float* rgbOut);
+
+  // The terms used by the last relight() (increasing light index).
+  const std::vector<std::uint32_t>& selection() const;
+  int threads() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace penumbra::runtime
