@@ -1,0 +1,185 @@
+// Atomic file replacement: write a same-directory temporary, fsync it, rename(2) it over the
+// target, fsync the directory (the POSIX recipe; see rename(2) and fsync(2) on durability).
+#include <penumbra/bake/atomic_file.h>
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cerrno>
+#include <cstring>
+#include <exception>
+#include <vector>
+
+namespace penumbra::bake {
+namespace {
+
+std::string errnoText(int err) { return std::strerror(err); }
+
+core::Status ioError(const std::string& path, const std::string& what, int err) {
+  return core::Status::io("cannot write '" + path + "': " + what + ": " + errnoText(err));
+}
+
+// Directory part of `path` ("." when there is none) and the file name part.
+void splitPath(const std::string& path, std::string& dir, std::string& name) {
+  const std::size_t slash = path.find_last_of('/');
+  if (slash == std::string::npos) {
+    dir = ".";
+    name = path;
+  } else {
+    dir = slash == 0 ? "/" : path.substr(0, slash);
+    name = path.substr(slash + 1);
+  }
+}
+
+class FdSink final : public AtomicFileSink {
+ public:
+  FdSink(int fd, const std::string& path) : fd_(fd), path_(path) { buffer_.reserve(kBufferSize); }
+
+  core::Status write(const void* data, std::size_t size) override {
+    if (!status_.isOk()) return status_;
+    const char* bytes = static_cast<const char*>(data);
+    if (buffer_.size() + size <= kBufferSize) {
+      buffer_.insert(buffer_.end(), bytes, bytes + size);
+    } else {
+      status_ = flush();
+      if (status_.isOk()) {
+        if (size >= kBufferSize) {
+          status_ = writeAll(bytes, size);
+        } else {
+          buffer_.insert(buffer_.end(), bytes, bytes + size);
+        }
+      }
+    }
+    if (status_.isOk()) written_ += size;
+    return status_;
+  }
+  std::size_t size() const override { return written_; }
+
+  core::Status flush() {
+    if (!status_.isOk()) return status_;
+    core::Status s = writeAll(buffer_.data(), buffer_.size());
+    buffer_.clear();
+    if (!s.isOk()) status_ = s;
+    return s;
+  }
+  const core::Status& status() const { return status_; }
+
+ private:
+  static constexpr std::size_t kBufferSize = std::size_t{1} << 20;
+
+  core::Status writeAll(const char* p, std::size_t n) {
+    while (n > 0) {
+      const ssize_t w = ::write(fd_, p, n);
+      if (w < 0) {
+        if (errno == EINTR) continue;
+        return ioError(path_, "write failed", errno);
+      }
+      p += w;
+      n -= static_cast<std::size_t>(w);
+    }
+    return core::Status::ok();
+  }
+
+  int fd_;
+  const std::string& path_;
+  std::vector<char> buffer_;
+  std::size_t written_ = 0;
+  core::Status status_;
+};
+
+// Opens a fresh temporary next to the target; O_EXCL makes the name ours alone.
+int createTemp(const std::string& dir, const std::string& name, std::string& tempPath, int& err) {
+  static std::atomic<unsigned> counter{0};
+  for (int attempt = 0; attempt < 100; ++attempt) {
+    tempPath = (dir == "/" ? std::string("/") : dir + "/") + "." + name + ".tmp." +
+               std::to_string(static_cast<long>(::getpid())) + "." +
+               std::to_string(counter.fetch_add(1));
+    const int fd = ::open(tempPath.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+    if (fd >= 0) return fd;
+    err = errno;
+    if (err != EEXIST) return -1;
+  }
+  return -1;
+}
+
+core::Status syncDirectory(const std::string& path, const std::string& dir) {
+  const int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (dfd < 0) return ioError(path, "cannot open directory '" + dir + "' to sync it", errno);
+  int rc;
+  do {
+    rc = ::fsync(dfd);
+  } while (rc != 0 && errno == EINTR);
+  const int err = errno;
+  ::close(dfd);
+  // Some file systems cannot sync directories (EINVAL); the rename is then as durable as it gets.
+  if (rc != 0 && err != EINVAL)
+    return ioError(path, "fsync of directory '" + dir + "' failed", err);
+  return core::Status::ok();
+}
+
+}  // namespace
+
+core::Status writeFileAtomic(const std::string& path,
+                             const std::function<core::Status(AtomicFileSink&)>& produce) {
+  if (path.empty()) return core::Status::io("cannot write a file with an empty path");
+  std::string dir, name;
+  splitPath(path, dir, name);
+  if (name.empty() || name == "." || name == "..") {
+    return core::Status::io("cannot write '" + path + "': the path names a directory");
+  }
+
+  std::string tempPath;
+  int err = 0;
+  const int fd = createTemp(dir, name, tempPath, err);
+  if (fd < 0) return ioError(path, "cannot create a temporary file in '" + dir + "'", err);
+
+  auto abandon = [&](core::Status why) {
+    ::close(fd);
+    ::unlink(tempPath.c_str());
+    return why;
+  };
+
+  // Keep the target's permission bits when replacing it.
+  struct stat old {};
+  if (::stat(path.c_str(), &old) == 0 && S_ISREG(old.st_mode)) {
+    ::fchmod(fd, old.st_mode & 07777);
+  }
+
+  FdSink sink(fd, path);
+  core::Status produced;
+  try {
+    produced = produce(sink);
+  } catch (const std::exception& e) {
+    produced = core::Status::internal("writing '" + path + "' failed: " + e.what());
+  } catch (...) {
+    produced = core::Status::internal("writing '" + path + "' failed: unknown exception");
+  }
+  if (!produced.isOk()) return abandon(produced);
+  if (!sink.status().isOk()) return abandon(sink.status());
+  if (core::Status s = sink.flush(); !s.isOk()) return abandon(s);
+
+  int rc;
+  do {
+    rc = ::fsync(fd);
+  } while (rc != 0 && errno == EINTR);
+  if (rc != 0) return abandon(ioError(path, "fsync failed", errno));
+  if (::close(fd) != 0) {
+    err = errno;
+    ::unlink(tempPath.c_str());
+    return ioError(path, "close failed", err);
+  }
+  if (::rename(tempPath.c_str(), path.c_str()) != 0) {
+    err = errno;
+    ::unlink(tempPath.c_str());
+    return ioError(path, "cannot rename the temporary file over it", err);
+  }
+  return syncDirectory(path, dir);
+}
+
+core::Status writeFileAtomic(const std::string& path, std::string_view bytes) {
+  return writeFileAtomic(path, [bytes](AtomicFileSink& sink) { return sink.write(bytes); });
+}
+
+}  // namespace penumbra::bake

@@ -1,0 +1,341 @@
+// The .pnb pack writer (docs/PACK_FORMAT.md): a deterministic layout, zeroed padding, zlib CRC-32s,
+// streamed through the atomic file writer.
+#include <penumbra/bake/atomic_file.h>
+#include <penumbra/bake/pack_writer.h>
+
+#include <Imath/half.h>
+#include <zlib.h>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <functional>
+#include <limits>
+
+namespace penumbra::bake {
+
+static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__,
+              "the pack writer assumes a little-endian host");
+static_assert(sizeof(glm::vec3) == 12, "glm::vec3 must be three packed floats");
+
+namespace pk = runtime::pack;
+
+namespace {
+
+std::uint32_t zcrc(const void* data, std::size_t size) {
+  uLong crc = ::crc32(0L, Z_NULL, 0);
+  const Bytef* p = static_cast<const Bytef*>(data);
+  while (size > 0) {  // zlib takes uInt lengths
+    const uInt n = static_cast<uInt>(std::min<std::size_t>(size, 1u << 30));
+    crc = ::crc32(crc, p, n);
+    p += n;
+    size -= n;
+  }
+  return static_cast<std::uint32_t>(crc);
+}
+
+void put32(std::string& s, std::size_t off, std::uint32_t v) { std::memcpy(&s[off], &v, 4); }
+void put64(std::string& s, std::size_t off, std::uint64_t v) { std::memcpy(&s[off], &v, 8); }
+
+struct ChunkSpec {
+  std::uint32_t type;
+  pk::ElementType element;
+  std::uint32_t count;
+  const void* data;
+  std::size_t size;
+  std::uint64_t offset = 0;
+  std::uint32_t crc = 0;
+};
+
+std::uint64_t alignUp(std::uint64_t v) {
+  return (v + pk::kAlignment - 1) / pk::kAlignment * pk::kAlignment;
+}
+
+using Emit = std::function<core::Status(const void*, std::size_t)>;
+
+}  // namespace
+
+core::Status PackBuilder::addObject(PackObject o) {
+  const std::string who = "pack object '" + o.name + "'";
+  if (o.name.empty()) return core::Status::invalid("pack object with an empty name");
+  if (o.name.find('\0') != std::string::npos) {
+    return core::Status::invalid(who + ": the name contains a NUL byte");
+  }
+  if (o.name.size() > std::numeric_limits<std::uint32_t>::max()) {
+    return core::Status::invalid(who + ": name too long");
+  }
+  for (const Stored& s : objects_) {
+    if (s.object.name == o.name) return core::Status::invalid(who + ": the name is used twice");
+  }
+  const std::size_t nv = o.positions.size();
+  if (nv > std::numeric_limits<std::uint32_t>::max()) {
+    return core::Status::invalid(who + ": " + std::to_string(nv) + " vertices, at most 2^32-1");
+  }
+  if (o.normals.size() != nv) {
+    return core::Status::invalid(who + ": " + std::to_string(o.normals.size()) + " normals for " +
+                                 std::to_string(nv) + " positions");
+  }
+  if (o.indices.size() % 3 != 0 ||
+      o.indices.size() / 3 > std::numeric_limits<std::uint32_t>::max()) {
+    return core::Status::invalid(who + ": " + std::to_string(o.indices.size()) +
+                                 " indices, not a triangle list of fewer than 2^32 triangles");
+  }
+  for (std::size_t k = 0; k < o.indices.size(); ++k) {
+    if (o.indices[k] >= nv) {
+      return core::Status::invalid(who + ": index " + std::to_string(o.indices[k]) + " (triangle " +
+                                   std::to_string(k / 3) + ") >= vertex count " +
+                                   std::to_string(nv));
+    }
+  }
+  for (std::size_t v = 0; v < nv; ++v) {
+    for (int c = 0; c < 3; ++c) {
+      if (!std::isfinite(o.positions[v][c]) || !std::isfinite(o.normals[v][c])) {
+        return core::Status::invalid(who + ": vertex " + std::to_string(v) +
+                                     " has a non-finite position or normal");
+      }
+    }
+  }
+  for (int c = 0; c < 4; ++c) {
+    for (int r = 0; r < 4; ++r) {
+      if (!std::isfinite(o.worldFromObject[c][r])) {
+        return core::Status::invalid(who + ": non-finite world transform");
+      }
+    }
+  }
+  for (int c = 0; c < 3; ++c) {
+    if (!std::isfinite(o.albedo[c])) return core::Status::invalid(who + ": non-finite albedo");
+  }
+
+  Stored stored;
+  if (o.transferOrder == 0) {
+    if (o.transferChannels != 0 || !o.transfer.empty()) {
+      return core::Status::invalid(who + ": transfer values or channels given with SH order 0");
+    }
+  } else {
+    if (o.transferOrder > pk::kMaxOrder) {
+      return core::Status::invalid(who + ": SH order " + std::to_string(o.transferOrder) +
+                                   ", the pack stores orders 1..8");
+    }
+    if (o.transferChannels != 1 && o.transferChannels != 3) {
+      return core::Status::invalid(who + ": " + std::to_string(o.transferChannels) +
+                                   " transfer channels, expected 1 or 3");
+    }
+    const std::size_t row = std::size_t{o.transferOrder} * o.transferOrder * o.transferChannels;
+    if (o.transfer.size() != nv * row) {
+      return core::Status::invalid(who + ": " + std::to_string(o.transfer.size()) +
+                                   " transfer values, expected " + std::to_string(nv) +
+                                   " vertices × " + std::to_string(row));
+    }
+    for (std::size_t k = 0; k < o.transfer.size(); ++k) {
+      if (!std::isfinite(o.transfer[k])) {
+        return core::Status::invalid(who + ": transfer value " + std::to_string(k) + " (vertex " +
+                                     std::to_string(k / row) + ") is not finite");
+      }
+    }
+    if (o.transferStorage == TransferStorage::kFloat16) {
+      stored.transferHalf.resize(o.transfer.size());
+      for (std::size_t k = 0; k < o.transfer.size(); ++k) {
+        const Imath::half h(o.transfer[k]);
+        if (!h.isFinite()) {
+          return core::Status::invalid(who + ": transfer value " + std::to_string(o.transfer[k]) +
+                                       " (vertex " + std::to_string(k / row) +
+                                       ") is outside float16's range (65504); store float32");
+        }
+        stored.transferHalf[k] = h.bits();
+      }
+      o.transfer.clear();
+      o.transfer.shrink_to_fit();
+    }
+  }
+  stored.object = std::move(o);
+  objects_.push_back(std::move(stored));
+  return core::Status::ok();
+}
+
+core::Status PackBuilder::setMetadataJson(const std::string& json) {
+  const nlohmann::json doc = nlohmann::json::parse(json, nullptr, /*allow_exceptions=*/false);
+  if (doc.is_discarded() || !doc.is_object()) {
+    return core::Status::invalid("pack metadata is not a JSON object");
+  }
+  metadataSource_ = json;
+  return core::Status::ok();
+}
+
+namespace {
+
+core::Status emitPack(const std::vector<ChunkSpec>& chunksIn, const Emit& emit) {
+  std::vector<ChunkSpec> chunks = chunksIn;
+  const std::uint64_t tableSize = chunks.size() * pk::kChunkEntrySize;
+  std::uint64_t cursor = alignUp(pk::kHeaderSize + tableSize);
+  for (ChunkSpec& c : chunks) {
+    c.offset = cursor;
+    c.crc = zcrc(c.data, c.size);
+    cursor = alignUp(cursor + c.size);
+  }
+  const std::uint64_t fileSize =
+      chunks.empty() ? cursor : chunks.back().offset + chunks.back().size;
+
+  std::string table(tableSize, '\0');
+  for (std::size_t i = 0; i < chunks.size(); ++i) {
+    const std::size_t e = i * pk::kChunkEntrySize;
+    put32(table, e, chunks[i].type);
+    put32(table, e + 4, static_cast<std::uint32_t>(chunks[i].element));
+    put64(table, e + 8, chunks[i].offset);
+    put64(table, e + 16, chunks[i].size);
+    put32(table, e + 24, chunks[i].crc);
+    put32(table, e + 28, chunks[i].count);
+  }
+  std::string header(pk::kHeaderSize, '\0');
+  std::memcpy(&header[0], pk::kMagic, 8);
+  put32(header, 8, pk::kVersionMajor);
+  put32(header, 12, pk::kVersionMinor);
+  put32(header, 16, static_cast<std::uint32_t>(chunks.size()));
+  put32(header, 20, 0);  // flags, reserved
+  put64(header, 24, pk::kHeaderSize);
+  put64(header, 32, fileSize);
+  put32(header, 40, zcrc(table.data(), table.size()));
+  put32(header, 60, zcrc(header.data(), 60));
+
+  static const char kZeros[pk::kAlignment] = {};
+  std::uint64_t written = 0;
+  auto write = [&](const void* p, std::size_t n) {
+    written += n;
+    return n == 0 ? core::Status::ok() : emit(p, n);
+  };
+  auto padTo = [&](std::uint64_t off) {
+    const std::size_t n = static_cast<std::size_t>(off - written);
+    return write(kZeros, n);
+  };
+  if (core::Status s = write(header.data(), header.size()); !s) return s;
+  if (core::Status s = write(table.data(), table.size()); !s) return s;
+  for (const ChunkSpec& c : chunks) {
+    if (core::Status s = padTo(c.offset); !s) return s;
+    if (core::Status s = write(c.data, c.size); !s) return s;
+  }
+  return core::Status::ok();
+}
+
+}  // namespace
+
+core::Status PackBuilder::stream(
+    const std::function<core::Status(const void*, std::size_t)>& emit) const {
+  nlohmann::json meta = nlohmann::json::parse(metadataSource_, nullptr, false);
+  if (meta.is_discarded() || !meta.is_object()) {
+    return core::Status::invalid("pack metadata is not a JSON object");
+  }
+  nlohmann::json list = nlohmann::json::array();
+  std::string strings;
+  std::string records(objects_.size() * pk::kObjectRecordSize, '\0');
+  std::vector<ChunkSpec> chunks;
+  // Fixed first three chunks; object chunks follow in object order.
+  chunks.push_back({pk::kChunkMeta, pk::ElementType::kBytes, 0, nullptr, 0});
+  chunks.push_back({pk::kChunkStrings, pk::ElementType::kBytes, 0, nullptr, 0});
+  chunks.push_back({pk::kChunkObjects, pk::ElementType::kBytes,
+                    static_cast<std::uint32_t>(objects_.size()), nullptr, records.size()});
+  for (std::size_t i = 0; i < objects_.size(); ++i) {
+    const PackObject& o = objects_[i].object;
+    const std::vector<std::uint16_t>& half = objects_[i].transferHalf;
+    const auto nv = static_cast<std::uint32_t>(o.positions.size());
+    const auto nt = static_cast<std::uint32_t>(o.indices.size() / 3);
+    const std::size_t r = i * pk::kObjectRecordSize;
+    put32(records, r + 0, static_cast<std::uint32_t>(strings.size()));
+    put32(records, r + 4, static_cast<std::uint32_t>(o.name.size()));
+    strings += o.name;
+    put32(records, r + 8, nv);
+    put32(records, r + 12, nt);
+    put32(records, r + 16, o.transferOrder);
+    put32(records, r + 20, o.transferChannels);
+    put32(records, r + 24,
+          o.transferOrder == 0 ? 0u : static_cast<std::uint32_t>(o.transferStorage));
+    put32(records, r + 28, o.albedoInTransfer ? pk::kObjectAlbedoInTransfer : 0u);
+    for (int c = 0; c < 4; ++c) {
+      for (int row = 0; row < 4; ++row) {
+        const double m = o.worldFromObject[c][row];
+        std::memcpy(&records[r + 32 + 8 * (4 * c + row)], &m, 8);
+      }
+    }
+    for (int c = 0; c < 3; ++c) {
+      const float a = o.albedo[c];
+      std::memcpy(&records[r + 160 + 4 * c], &a, 4);
+    }
+    const auto first = static_cast<std::uint32_t>(chunks.size());
+    put32(records, r + 172, first);
+    put32(records, r + 176, first + 1);
+    put32(records, r + 180, first + 2);
+    put32(records, r + 184, o.transferOrder == 0 ? pk::kNoChunk : first + 3);
+    chunks.push_back({pk::kChunkPositions, pk::ElementType::kFloat32, nv, o.positions.data(),
+                      o.positions.size() * sizeof(glm::vec3)});
+    chunks.push_back({pk::kChunkNormals, pk::ElementType::kFloat32, nv, o.normals.data(),
+                      o.normals.size() * sizeof(glm::vec3)});
+    chunks.push_back({pk::kChunkIndices, pk::ElementType::kUint32,
+                      static_cast<std::uint32_t>(o.indices.size()), o.indices.data(),
+                      o.indices.size() * sizeof(std::uint32_t)});
+    if (o.transferOrder != 0) {
+      if (o.transferStorage == TransferStorage::kFloat16) {
+        chunks.push_back({pk::kChunkTransfer, pk::ElementType::kFloat16, nv, half.data(),
+                          half.size() * sizeof(std::uint16_t)});
+      } else {
+        chunks.push_back({pk::kChunkTransfer, pk::ElementType::kFloat32, nv, o.transfer.data(),
+                          o.transfer.size() * sizeof(float)});
+      }
+    }
+    list.push_back({{"name", o.name},
+                    {"vertices", nv},
+                    {"triangles", nt},
+                    {"shOrder", o.transferOrder},
+                    {"channels", o.transferChannels},
+                    {"storage", o.transferOrder == 0                             ? "none"
+                                : o.transferStorage == TransferStorage::kFloat16 ? "float16"
+                                                                                 : "float32"},
+                    {"albedoInTransfer", o.albedoInTransfer}});
+  }
+  if (chunks.size() > std::numeric_limits<std::uint32_t>::max() ||
+      strings.size() > std::numeric_limits<std::uint32_t>::max()) {
+    return core::Status::invalid(
+        "pack has too many objects or names for the format's 32-bit counts");
+  }
+  meta["pack"] = {
+      {"format", "penumbra-pnb"},
+      {"version", std::to_string(pk::kVersionMajor) + "." + std::to_string(pk::kVersionMinor)},
+      {"transferLayout", "(vertex*order^2 + k)*channels + c, k = l(l+1)+m"},
+      {"shBasis", "real orthonormal, Condon-Shortley phase included"},
+      {"transferQuantity", "exit radiance B = sum_k L_k T_k, T includes rho/pi"},
+      {"objects", list}};
+  std::string metaText;
+  try {
+    metaText = meta.dump(2);
+  } catch (const std::exception& e) {
+    return core::Status::invalid(std::string("pack metadata cannot be written as JSON: ") +
+                                 e.what());
+  }
+  chunks[0].data = metaText.data();
+  chunks[0].size = metaText.size();
+  chunks[0].count = static_cast<std::uint32_t>(metaText.size());
+  if (metaText.size() > std::numeric_limits<std::uint32_t>::max()) {
+    return core::Status::invalid("pack metadata is larger than 4 GiB");
+  }
+  chunks[1].data = strings.data();
+  chunks[1].size = strings.size();
+  chunks[1].count = static_cast<std::uint32_t>(strings.size());
+  chunks[2].data = records.data();
+  return emitPack(chunks, emit);
+}
+
+core::Expected<std::string> PackBuilder::serialize() const {
+  std::string out;
+  core::Status s = stream([&out](const void* p, std::size_t n) {
+    out.append(static_cast<const char*>(p), n);
+    return core::Status::ok();
+  });
+  if (!s) return s;
+  return out;
+}
+
+core::Status PackBuilder::write(const std::string& path) const {
+  return writeFileAtomic(path, [this](AtomicFileSink& sink) {
+    return stream([&sink](const void* p, std::size_t n) { return sink.write(p, n); });
+  });
+}
+
+}  // namespace penumbra::bake

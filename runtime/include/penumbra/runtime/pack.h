@@ -1,0 +1,209 @@
+// The .pnb pack file: baked objects (mesh + SH transfer) that the runtime relights. Byte layout in
+// docs/PACK_FORMAT.md; bake/pack (penumbra::bake::PackBuilder) writes it, this header reads it.
+//
+// Reading validates everything before handing out a pointer: magic, version (the major must match,
+// a newer minor is accepted), sizes, header and chunk-table checksums, every chunk inside the file,
+// 64-byte aligned and non-overlapping, payload CRC-32s, counts consistent between the object table
+// and the chunks, every index < vertex count, names inside the string chunk, SH order in 1..8,
+// finite floats. Any failure is a Status::invalid (bad bytes) or Status::io (cannot read the file)
+// whose message names the pack and what is wrong. No exceptions; adversarial bytes never make the
+// reader touch memory outside the buffer.
+//
+// Conventions of the data handed out (the writer's contract):
+// - Positions and normals are object space, x y z per vertex; worldFromObject maps object to world
+//   (glTF frame: right-handed, +Y up, metres). Normals are unit length.
+// - Indices: triangle list, 3 per triangle, counter-clockwise front faces as imported.
+// - Transfer: exit radiance B_c = sum_k L_{k,c} T_{k,c} (DESIGN.md units: T includes ρ/π, the
+// cosine
+//   and visibility) with real orthonormal SH, index k = l(l+1)+m, Condon–Shortley phase included.
+//   Value of vertex v, coefficient k, channel c is at (v·order² + k)·channels + c. With
+//   albedoInTransfer false, T was baked for ρ = 1 and the caller multiplies B by `albedo` (the
+//   natural choice for one channel and a coloured albedo).
+// - Everything is little-endian; this reader only runs on little-endian hosts.
+#pragma once
+
+#include <penumbra/core/status.h>
+
+#include <cassert>
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace penumbra::runtime {
+
+// Format constants, shared with the writer. Offsets and meanings: docs/PACK_FORMAT.md.
+namespace pack {
+inline constexpr char kMagic[8] = {'P', 'N', 'M', 'B', 'R', 'P', 'A', 'K'};
+inline constexpr std::uint32_t kVersionMajor = 1;
+inline constexpr std::uint32_t kVersionMinor = 0;
+inline constexpr std::size_t kHeaderSize = 64;
+inline constexpr std::size_t kChunkEntrySize = 32;
+inline constexpr std::size_t kObjectRecordSize = 256;  // minimum; the stride is OBJS size / count
+inline constexpr std::size_t kAlignment = 64;          // of every chunk and of the chunk table
+inline constexpr std::uint32_t kNoChunk = 0xFFFFFFFFu;
+inline constexpr std::uint32_t kMaxOrder = 8;
+
+constexpr std::uint32_t fourcc(const char (&s)[5]) {
+  return std::uint32_t(std::uint8_t(s[0])) | std::uint32_t(std::uint8_t(s[1])) << 8 |
+         std::uint32_t(std::uint8_t(s[2])) << 16 | std::uint32_t(std::uint8_t(s[3])) << 24;
+}
+inline constexpr std::uint32_t kChunkMeta = fourcc("META");  // UTF-8 JSON
+inline constexpr std::uint32_t kChunkObjects = fourcc("OBJS");
+inline constexpr std::uint32_t kChunkStrings = fourcc("STRS");
+inline constexpr std::uint32_t kChunkPositions = fourcc("VPOS");
+inline constexpr std::uint32_t kChunkNormals = fourcc("VNRM");
+inline constexpr std::uint32_t kChunkIndices = fourcc("INDX");
+inline constexpr std::uint32_t kChunkTransfer = fourcc("TRSF");
+
+// Chunk flags, low 8 bits: the element type of the payload. Bits 8..31 are reserved (written 0,
+// ignored on read so a newer minor version can use them).
+enum class ElementType : std::uint32_t { kBytes = 0, kFloat32 = 1, kFloat16 = 2, kUint32 = 3 };
+inline constexpr std::uint32_t kElementTypeMask = 0xFFu;
+
+// Object record flags.
+inline constexpr std::uint32_t kObjectAlbedoInTransfer = 1u << 0;
+
+// CRC-32 (IEEE 802.3, reflected polynomial 0xEDB88320, as zlib's crc32()). Pass the previous
+// result as `crc` to continue over several pieces.
+std::uint32_t crc32(const void* data, std::size_t size, std::uint32_t crc = 0);
+
+// IEEE 754 binary16 bits to float (exact: every half is a float).
+float halfToFloat(std::uint16_t bits);
+}  // namespace pack
+
+enum class TransferStorage : std::uint32_t { kFloat32 = 0, kFloat16 = 1 };
+
+// A read-only view of `size()` elements owned by someone else (the pack's buffer).
+template <typename T>
+class Span {
+ public:
+  Span() = default;
+  Span(const T* data, std::size_t size) : data_(data), size_(size) {}
+  const T* data() const { return data_; }
+  std::size_t size() const { return size_; }
+  bool empty() const { return size_ == 0; }
+  const T* begin() const { return data_; }
+  const T* end() const { return data_ + size_; }
+  const T& operator[](std::size_t i) const {
+    assert(i < size_ && "runtime::Span::operator[]: index out of range");
+    return data_[i];
+  }
+
+ private:
+  const T* data_ = nullptr;
+  std::size_t size_ = 0;
+};
+
+struct PackObjectInfo {
+  std::string_view name;  // unique within the pack; points into the pack's buffer
+  std::uint32_t vertexCount = 0;
+  std::uint32_t triangleCount = 0;
+  std::uint32_t order = 0;     // SH order n (n² coefficients), 1..8; 0 = no transfer
+  std::uint32_t channels = 0;  // 1 or 3; 0 = no transfer
+  TransferStorage storage = TransferStorage::kFloat32;
+  bool albedoInTransfer = false;  // see the header comment
+  double worldFromObject[16] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};  // column-major
+                                                                                  // (glm::dmat4)
+  float albedo[3] = {0, 0, 0};  // linear diffuse reflectance ρ per channel
+
+  bool hasTransfer() const { return order != 0; }
+  // order² × channels: the values per vertex.
+  std::size_t transferRowSize() const { return std::size_t{order} * order * channels; }
+  std::size_t transferValueCount() const { return transferRowSize() * vertexCount; }
+};
+
+struct PackOptions {
+  // Payload CRC-32s cost one pass over the file. The structure (bounds, counts, indices, finite
+  // values) is always checked, so skipping them never makes reading unsafe, only blind to bit rot.
+  bool verifyPayloadChecksums = true;
+};
+
+// A validated pack over bytes the caller keeps alive (and unchanged) while the view is used.
+class PackView {
+ public:
+  // Validates `size` bytes at `data`, which must be 4-byte aligned (64 recommended: every array
+  // is then 64-byte aligned). `label` names the pack in error messages (usually its path).
+  static core::Expected<PackView> parse(const void* data, std::size_t size,
+                                        std::string_view label = "(memory)",
+                                        const PackOptions& options = {});
+
+  std::uint32_t versionMajor() const { return versionMajor_; }
+  std::uint32_t versionMinor() const { return versionMinor_; }
+  std::size_t sizeBytes() const { return size_; }
+
+  std::size_t objectCount() const { return objects_.size(); }
+  const PackObjectInfo& object(std::size_t i) const {
+    assert(i < objects_.size() && "PackView::object(): index out of range");
+    return objects_[i].info;
+  }
+  std::optional<std::size_t> findObject(std::string_view name) const;
+
+  // 3 × vertexCount floats each (x y z per vertex), 64-byte aligned when the buffer is.
+  Span<float> positions(std::size_t i) const;
+  Span<float> normals(std::size_t i) const;
+  // 3 × triangleCount indices, each < vertexCount.
+  Span<std::uint32_t> indices(std::size_t i) const;
+  // The transfer as stored: transferFloat32() is empty unless storage is kFloat32,
+  // transferFloat16Bits() (IEEE binary16 bit patterns) empty unless kFloat16.
+  Span<float> transferFloat32(std::size_t i) const;
+  Span<std::uint16_t> transferFloat16Bits(std::size_t i) const;
+  // The transfer as float whatever the storage, into `out`, which must hold exactly
+  // object(i).transferValueCount() floats.
+  void copyTransferFloat32(std::size_t i, float* out, std::size_t outCount) const;
+
+  // The META chunk: UTF-8 JSON written by the bake (settings, versions, counts, timings). Empty
+  // when the pack has none. Not parsed here.
+  std::string_view metadataJson() const { return metadata_; }
+
+ private:
+  struct Object {
+    PackObjectInfo info;
+    const float* positions = nullptr;
+    const float* normals = nullptr;
+    const std::uint32_t* indices = nullptr;
+    const void* transfer = nullptr;
+  };
+  const Object& at(std::size_t i) const {
+    assert(i < objects_.size() && "PackView: object index out of range");
+    return objects_[i];
+  }
+  friend class PackParser;
+
+  std::vector<Object> objects_;
+  std::string_view metadata_;
+  std::uint32_t versionMajor_ = 0;
+  std::uint32_t versionMinor_ = 0;
+  std::size_t size_ = 0;
+};
+
+// A pack file opened from disk: memory-mapped read-only (or, where mapping fails, read into a
+// 64-byte-aligned buffer) and validated. Move-only; views and spans stay valid while it lives.
+class PackFile {
+ public:
+  static core::Expected<PackFile> open(const std::string& path, const PackOptions& options = {});
+
+  PackFile(PackFile&& other) noexcept;
+  PackFile& operator=(PackFile&& other) noexcept;
+  PackFile(const PackFile&) = delete;
+  PackFile& operator=(const PackFile&) = delete;
+  ~PackFile();
+
+  const PackView& view() const { return view_; }
+  const PackView* operator->() const { return &view_; }
+  const std::string& path() const { return path_; }
+  bool isMapped() const;
+
+ private:
+  struct Storage;
+  PackFile(std::unique_ptr<Storage> storage, PackView view, std::string path);
+
+  std::unique_ptr<Storage> storage_;
+  PackView view_;
+  std::string path_;
+};
+
+}  // namespace penumbra::runtime

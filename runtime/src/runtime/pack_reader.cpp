@@ -1,0 +1,577 @@
+// Validating reader of the .pnb pack format (docs/PACK_FORMAT.md). Every offset, size and count is
+// checked against the buffer before it is used, in 64-bit arithmetic that cannot overflow, so that
+// adversarial bytes (tests/fuzz/pack_reader_fuzz.cpp) yield an error, never an out-of-bounds read.
+#include <penumbra/runtime/pack.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <limits>
+
+namespace penumbra::runtime {
+
+static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__,
+              "the pack reader assumes a little-endian host");
+static_assert(sizeof(float) == 4 && sizeof(double) == 8, "IEEE float and double expected");
+
+namespace {
+
+std::string hex32(std::uint32_t v) {
+  char buf[16];
+  std::snprintf(buf, sizeof buf, "0x%08x", v);
+  return buf;
+}
+
+// A fourcc as text, non-printable bytes escaped.
+std::string typeName(std::uint32_t type) {
+  std::string s;
+  for (int i = 0; i < 4; ++i) {
+    const unsigned char c = static_cast<unsigned char>(type >> (8 * i));
+    if (c >= 0x20 && c < 0x7F) {
+      s += static_cast<char>(c);
+    } else {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\x%02x", c);
+      s += buf;
+    }
+  }
+  return s;
+}
+
+std::string quoteBytes(const unsigned char* p, std::size_t n) {
+  std::string s = "\"";
+  for (std::size_t i = 0; i < n; ++i) {
+    if (p[i] >= 0x20 && p[i] < 0x7F && p[i] != '"') {
+      s += static_cast<char>(p[i]);
+    } else {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\x%02x", p[i]);
+      s += buf;
+    }
+  }
+  return s + "\"";
+}
+
+struct ChunkEntry {
+  std::uint32_t type = 0;
+  std::uint32_t flags = 0;
+  std::uint64_t offset = 0;
+  std::uint64_t size = 0;
+  std::uint32_t crc = 0;
+  std::uint32_t count = 0;
+  std::string owner;  // "object 'name'" once an object references it, for messages
+  bool crcChecked = false;
+};
+
+pack::ElementType elementType(const ChunkEntry& c) {
+  return static_cast<pack::ElementType>(c.flags & pack::kElementTypeMask);
+}
+
+}  // namespace
+
+// Does the parsing; a friend of PackView so it can fill the private object list.
+class PackParser {
+ public:
+  PackParser(const unsigned char* data, std::size_t size, std::string_view label,
+             const PackOptions& options)
+      : d_(data), n_(size), label_(label), options_(options) {}
+
+  core::Expected<PackView> run();
+
+ private:
+  core::Status fail(const std::string& what) const {
+    return core::Status::invalid("pack " + label_ + ": " + what);
+  }
+  std::uint32_t u32(std::uint64_t off) const {
+    std::uint32_t v;
+    std::memcpy(&v, d_ + off, 4);
+    return v;
+  }
+  std::uint64_t u64(std::uint64_t off) const {
+    std::uint64_t v;
+    std::memcpy(&v, d_ + off, 8);
+    return v;
+  }
+  std::string chunkLabel(std::size_t i) const {
+    const ChunkEntry& c = chunks_[i];
+    std::string s = "chunk " + std::to_string(i) + " (" + typeName(c.type);
+    if (!c.owner.empty()) s += " of " + c.owner;
+    return s + ")";
+  }
+
+  core::Status parseHeader();
+  core::Status parseChunkTable();
+  core::Status checkOverlaps();
+  core::Status verifyCrc(std::size_t i);
+  core::Status parseObjects(PackView& view);
+  core::Status bindChunk(std::uint32_t index, std::uint32_t expectedType, const std::string& owner,
+                         std::size_t& chunkOut);
+  core::Status checkContents(const PackView& view);
+
+  const unsigned char* d_;
+  std::size_t n_;
+  std::string label_;
+  PackOptions options_;
+
+  std::uint32_t versionMajor_ = 0, versionMinor_ = 0;
+  std::uint32_t chunkCount_ = 0;
+  std::uint64_t tableOffset_ = 0;
+  std::vector<ChunkEntry> chunks_;
+  std::size_t objsChunk_ = 0, strsChunk_ = 0, metaChunk_ = SIZE_MAX;
+};
+
+core::Status PackParser::parseHeader() {
+  if (n_ < pack::kHeaderSize) {
+    return fail("file is " + std::to_string(n_) + " bytes, shorter than the 64-byte header; " +
+                "truncated or not a pack");
+  }
+  if (std::memcmp(d_, pack::kMagic, 8) != 0) {
+    return fail("not a Penumbra pack: magic is " + quoteBytes(d_, 8) + ", expected \"PNMBRPAK\"");
+  }
+  versionMajor_ = u32(8);
+  versionMinor_ = u32(12);
+  if (versionMajor_ != pack::kVersionMajor) {
+    return fail("format version " + std::to_string(versionMajor_) + "." +
+                std::to_string(versionMinor_) + " is not readable by this runtime (reads " +
+                std::to_string(pack::kVersionMajor) +
+                ".x); rebake it with a matching penumbra-bake");
+  }
+  const std::uint32_t headerCrc = pack::crc32(d_, 60);
+  if (headerCrc != u32(60)) {
+    return fail("header has checksum " + hex32(headerCrc) + " expected " + hex32(u32(60)) +
+                "; file corrupt");
+  }
+  const std::uint64_t fileSize = u64(32);
+  if (fileSize > n_) {
+    return fail("truncated: the header says " + std::to_string(fileSize) + " bytes, only " +
+                std::to_string(n_) + " present");
+  }
+  if (fileSize < n_) {
+    return fail("has " + std::to_string(n_) + " bytes but the header says " +
+                std::to_string(fileSize) + "; trailing garbage or a bad copy");
+  }
+  chunkCount_ = u32(16);
+  tableOffset_ = u64(24);
+  return core::Status::ok();
+}
+
+core::Status PackParser::parseChunkTable() {
+  const std::uint64_t tableSize = std::uint64_t{chunkCount_} * pack::kChunkEntrySize;
+  if (tableOffset_ < pack::kHeaderSize || tableOffset_ % pack::kAlignment != 0 ||
+      tableOffset_ > n_ || tableSize > n_ - tableOffset_) {
+    return fail("chunk table (" + std::to_string(chunkCount_) + " entries at offset " +
+                std::to_string(tableOffset_) + ") lies outside the " + std::to_string(n_) +
+                "-byte file or is not 64-byte aligned; file corrupt");
+  }
+  const std::uint32_t tableCrc =
+      pack::crc32(d_ + tableOffset_, static_cast<std::size_t>(tableSize));
+  if (tableCrc != u32(40)) {
+    return fail("chunk table has checksum " + hex32(tableCrc) + " expected " + hex32(u32(40)) +
+                "; file corrupt");
+  }
+  chunks_.resize(chunkCount_);
+  std::size_t objsCount = 0, strsCount = 0, metaCount = 0;
+  for (std::size_t i = 0; i < chunkCount_; ++i) {
+    const std::uint64_t e = tableOffset_ + i * pack::kChunkEntrySize;
+    ChunkEntry& c = chunks_[i];
+    c.type = u32(e);
+    c.flags = u32(e + 4);
+    c.offset = u64(e + 8);
+    c.size = u64(e + 16);
+    c.crc = u32(e + 24);
+    c.count = u32(e + 28);
+    if (c.offset % pack::kAlignment != 0) {
+      return fail(chunkLabel(i) + " starts at offset " + std::to_string(c.offset) +
+                  ", not a multiple of 64; file corrupt");
+    }
+    if (c.offset < pack::kHeaderSize || c.offset > n_ || c.size > n_ - c.offset) {
+      return fail(chunkLabel(i) + " (offset " + std::to_string(c.offset) + ", " +
+                  std::to_string(c.size) + " bytes) lies outside the " + std::to_string(n_) +
+                  "-byte file; truncated or corrupt");
+    }
+    const pack::ElementType et = elementType(c);
+    auto wrongType = [&](const char* expected) {
+      return fail(chunkLabel(i) + " has element type " + std::to_string(c.flags & 0xFFu) +
+                  ", expected " + expected + "; file corrupt");
+    };
+    switch (c.type) {
+      case pack::kChunkMeta:
+      case pack::kChunkStrings:
+      case pack::kChunkObjects:
+        if (et != pack::ElementType::kBytes) return wrongType("0 (bytes)");
+        break;
+      case pack::kChunkPositions:
+      case pack::kChunkNormals:
+        if (et != pack::ElementType::kFloat32) return wrongType("1 (float32)");
+        if (c.size != std::uint64_t{c.count} * 12) {
+          return fail(chunkLabel(i) + " holds " + std::to_string(c.size) + " bytes for " +
+                      std::to_string(c.count) + " vertices (expected count × 12); file corrupt");
+        }
+        break;
+      case pack::kChunkIndices:
+        if (et != pack::ElementType::kUint32) return wrongType("3 (uint32)");
+        if (c.size != std::uint64_t{c.count} * 4 || c.count % 3 != 0) {
+          return fail(chunkLabel(i) + " holds " + std::to_string(c.size) + " bytes for " +
+                      std::to_string(c.count) +
+                      " indices (expected count × 4, count a multiple of 3); file corrupt");
+        }
+        break;
+      case pack::kChunkTransfer:
+        if (et != pack::ElementType::kFloat32 && et != pack::ElementType::kFloat16) {
+          return wrongType("1 (float32) or 2 (float16)");
+        }
+        break;
+      default:
+        break;  // unknown chunk types (a newer minor version) are bounds- and CRC-checked only
+    }
+    if ((c.type == pack::kChunkMeta || c.type == pack::kChunkStrings) && c.count != c.size) {
+      return fail(chunkLabel(i) + " says " + std::to_string(c.count) + " bytes but holds " +
+                  std::to_string(c.size) + "; file corrupt");
+    }
+    if (c.type == pack::kChunkObjects) {
+      ++objsCount;
+      objsChunk_ = i;
+    } else if (c.type == pack::kChunkStrings) {
+      ++strsCount;
+      strsChunk_ = i;
+    } else if (c.type == pack::kChunkMeta) {
+      ++metaCount;
+      metaChunk_ = i;
+    }
+  }
+  if (objsCount != 1 || strsCount != 1 || metaCount > 1) {
+    return fail("has " + std::to_string(objsCount) + " OBJS, " + std::to_string(strsCount) +
+                " STRS and " + std::to_string(metaCount) +
+                " META chunks; expected exactly one OBJS and STRS and at most one META");
+  }
+  return core::Status::ok();
+}
+
+core::Status PackParser::checkOverlaps() {
+  struct Range {
+    std::uint64_t begin, end;
+    std::size_t chunk;  // SIZE_MAX: header, SIZE_MAX - 1: chunk table
+  };
+  std::vector<Range> ranges;
+  ranges.reserve(chunks_.size() + 2);
+  ranges.push_back({0, pack::kHeaderSize, SIZE_MAX});
+  const std::uint64_t tableSize = std::uint64_t{chunkCount_} * pack::kChunkEntrySize;
+  if (tableSize > 0) ranges.push_back({tableOffset_, tableOffset_ + tableSize, SIZE_MAX - 1});
+  for (std::size_t i = 0; i < chunks_.size(); ++i) {
+    if (chunks_[i].size > 0) {
+      ranges.push_back({chunks_[i].offset, chunks_[i].offset + chunks_[i].size, i});
+    }
+  }
+  std::sort(ranges.begin(), ranges.end(), [](const Range& a, const Range& b) {
+    return a.begin != b.begin ? a.begin < b.begin : a.chunk < b.chunk;
+  });
+  auto name = [&](std::size_t c) {
+    if (c == SIZE_MAX) return std::string("the header");
+    if (c == SIZE_MAX - 1) return std::string("the chunk table");
+    return chunkLabel(c);
+  };
+  for (std::size_t k = 1; k < ranges.size(); ++k) {
+    if (ranges[k].begin < ranges[k - 1].end) {
+      return fail(name(ranges[k - 1].chunk) + " and " + name(ranges[k].chunk) +
+                  " overlap; file corrupt");
+    }
+  }
+  // Padding must be zero: then every byte of the file is covered by a checksum or by this check.
+  std::uint64_t cursor = 0;
+  for (std::size_t k = 0; k <= ranges.size(); ++k) {
+    const std::uint64_t gapEnd = k < ranges.size() ? ranges[k].begin : n_;
+    for (std::uint64_t b = cursor; b < gapEnd; ++b) {
+      if (d_[b] != 0) {
+        return fail("non-zero padding byte at offset " + std::to_string(b) + "; file corrupt");
+      }
+    }
+    if (k < ranges.size()) cursor = std::max(cursor, ranges[k].end);
+  }
+  return core::Status::ok();
+}
+
+core::Status PackParser::verifyCrc(std::size_t i) {
+  ChunkEntry& c = chunks_[i];
+  if (c.crcChecked || !options_.verifyPayloadChecksums) return core::Status::ok();
+  const std::uint32_t crc = pack::crc32(d_ + c.offset, static_cast<std::size_t>(c.size));
+  if (crc != c.crc) {
+    return fail(chunkLabel(i) + " has checksum " + hex32(crc) + " expected " + hex32(c.crc) +
+                "; file corrupt");
+  }
+  c.crcChecked = true;
+  return core::Status::ok();
+}
+
+core::Status PackParser::bindChunk(std::uint32_t index, std::uint32_t expectedType,
+                                   const std::string& owner, std::size_t& chunkOut) {
+  if (index >= chunks_.size()) {
+    return fail(owner + " refers to chunk " + std::to_string(index) + " for its " +
+                typeName(expectedType) + " but the pack has " + std::to_string(chunks_.size()) +
+                " chunks; file corrupt");
+  }
+  ChunkEntry& c = chunks_[index];
+  if (c.type != expectedType) {
+    return fail(owner + " refers to chunk " + std::to_string(index) + " for its " +
+                typeName(expectedType) + " but that chunk is " + typeName(c.type) +
+                "; file corrupt");
+  }
+  if (c.owner.empty()) c.owner = owner;
+  chunkOut = index;
+  return core::Status::ok();
+}
+
+core::Status PackParser::parseObjects(PackView& view) {
+  const ChunkEntry& objs = chunks_[objsChunk_];
+  const ChunkEntry& strs = chunks_[strsChunk_];
+  const std::uint64_t count = objs.count;
+  if (count == 0 ? objs.size != 0
+                 : (objs.size % count != 0 || objs.size / count < pack::kObjectRecordSize ||
+                    (objs.size / count) % 8 != 0)) {
+    return fail("object table holds " + std::to_string(objs.size) + " bytes for " +
+                std::to_string(count) +
+                " objects (expected a multiple of 8 bytes per object, at least 256); file corrupt");
+  }
+  const std::uint64_t stride = count == 0 ? pack::kObjectRecordSize : objs.size / count;
+  view.objects_.resize(static_cast<std::size_t>(count));
+  for (std::size_t i = 0; i < count; ++i) {
+    const std::uint64_t r = objs.offset + i * stride;
+    PackView::Object& o = view.objects_[i];
+    PackObjectInfo& info = o.info;
+    const std::uint32_t nameOffset = u32(r), nameLength = u32(r + 4);
+    if (nameLength == 0 || std::uint64_t{nameOffset} + nameLength > strs.size) {
+      return fail("object " + std::to_string(i) + " has its name at bytes " +
+                  std::to_string(nameOffset) + "+" + std::to_string(nameLength) + ", outside the " +
+                  std::to_string(strs.size) + "-byte string chunk (or empty)" + "; file corrupt");
+    }
+    info.name =
+        std::string_view(reinterpret_cast<const char*>(d_ + strs.offset + nameOffset), nameLength);
+    if (info.name.find('\0') != std::string_view::npos) {
+      return fail("object " + std::to_string(i) + " has a NUL byte in its name; file corrupt");
+    }
+    const std::string owner = "object '" + std::string(info.name) + "'";
+    info.vertexCount = u32(r + 8);
+    info.triangleCount = u32(r + 12);
+    info.order = u32(r + 16);
+    info.channels = u32(r + 20);
+    const std::uint32_t storage = u32(r + 24);
+    const std::uint32_t flags = u32(r + 28);
+    info.albedoInTransfer = (flags & pack::kObjectAlbedoInTransfer) != 0;
+    std::memcpy(info.worldFromObject, d_ + r + 32, sizeof info.worldFromObject);
+    std::memcpy(info.albedo, d_ + r + 160, sizeof info.albedo);
+    for (double m : info.worldFromObject) {
+      if (!std::isfinite(m)) return fail(owner + " has a non-finite world transform; file corrupt");
+    }
+    for (float a : info.albedo) {
+      if (!std::isfinite(a)) return fail(owner + " has a non-finite albedo; file corrupt");
+    }
+    const std::uint32_t chunkPos = u32(r + 172), chunkNrm = u32(r + 176), chunkIdx = u32(r + 180),
+                        chunkTrs = u32(r + 184);
+
+    std::size_t ci = 0;
+    if (core::Status s = bindChunk(chunkPos, pack::kChunkPositions, owner, ci); !s) return s;
+    if (chunks_[ci].count != info.vertexCount) {
+      return fail(owner + " has " + std::to_string(info.vertexCount) + " vertices but its VPOS " +
+                  "chunk holds " + std::to_string(chunks_[ci].count) + "; file corrupt");
+    }
+    o.positions = reinterpret_cast<const float*>(d_ + chunks_[ci].offset);
+    if (core::Status s = bindChunk(chunkNrm, pack::kChunkNormals, owner, ci); !s) return s;
+    if (chunks_[ci].count != info.vertexCount) {
+      return fail(owner + " has " + std::to_string(info.vertexCount) + " vertices but its VNRM " +
+                  "chunk holds " + std::to_string(chunks_[ci].count) + "; file corrupt");
+    }
+    o.normals = reinterpret_cast<const float*>(d_ + chunks_[ci].offset);
+    if (core::Status s = bindChunk(chunkIdx, pack::kChunkIndices, owner, ci); !s) return s;
+    if (chunks_[ci].count != std::uint64_t{info.triangleCount} * 3) {
+      return fail(owner + " has " + std::to_string(info.triangleCount) +
+                  " triangles but its INDX chunk holds " + std::to_string(chunks_[ci].count) +
+                  " indices; file corrupt");
+    }
+    o.indices = reinterpret_cast<const std::uint32_t*>(d_ + chunks_[ci].offset);
+
+    if (chunkTrs == pack::kNoChunk) {
+      if (info.order != 0 || info.channels != 0) {
+        return fail(owner + " has SH order " + std::to_string(info.order) + " and " +
+                    std::to_string(info.channels) + " channels but no TRSF chunk; file corrupt");
+      }
+      info.storage = TransferStorage::kFloat32;
+      continue;
+    }
+    if (info.order < 1 || info.order > pack::kMaxOrder) {
+      return fail(owner + " has SH order " + std::to_string(info.order) +
+                  ", outside 1..8; file corrupt");
+    }
+    if (info.channels != 1 && info.channels != 3) {
+      return fail(owner + " has " + std::to_string(info.channels) +
+                  " transfer channels, expected 1 or 3; file corrupt");
+    }
+    if (storage > 1) {
+      return fail(owner + " has transfer storage " + std::to_string(storage) +
+                  ", expected 0 (float32) or 1 (float16); file corrupt");
+    }
+    info.storage = static_cast<TransferStorage>(storage);
+    if (core::Status s = bindChunk(chunkTrs, pack::kChunkTransfer, owner, ci); !s) return s;
+    const ChunkEntry& t = chunks_[ci];
+    const pack::ElementType want = info.storage == TransferStorage::kFloat16
+                                       ? pack::ElementType::kFloat16
+                                       : pack::ElementType::kFloat32;
+    if (elementType(t) != want) {
+      return fail(owner + " stores its transfer as " +
+                  (want == pack::ElementType::kFloat16 ? "float16" : "float32") +
+                  " but its TRSF chunk is flagged otherwise; file corrupt");
+    }
+    // vertexCount < 2^32, row size <= 192, bytes <= 4: the product stays below 2^42.
+    const std::uint64_t bytes = std::uint64_t{info.vertexCount} * info.transferRowSize() *
+                                (want == pack::ElementType::kFloat16 ? 2 : 4);
+    if (t.count != info.vertexCount || t.size != bytes) {
+      return fail(owner + " needs " + std::to_string(bytes) + " transfer bytes (" +
+                  std::to_string(info.vertexCount) + " vertices × " + std::to_string(info.order) +
+                  "² coefficients × " + std::to_string(info.channels) +
+                  " channels) but its TRSF chunk holds " + std::to_string(t.size) + " bytes for " +
+                  std::to_string(t.count) + " vertices; file corrupt");
+    }
+    o.transfer = d_ + t.offset;
+  }
+
+  // Unique names: findObject() and the editor address objects by name.
+  std::vector<std::string_view> names;
+  names.reserve(view.objects_.size());
+  for (const auto& o : view.objects_) names.push_back(o.info.name);
+  std::sort(names.begin(), names.end());
+  const auto dup = std::adjacent_find(names.begin(), names.end());
+  if (dup != names.end()) {
+    return fail("two objects are named '" + std::string(*dup) + "'; file corrupt");
+  }
+  return core::Status::ok();
+}
+
+core::Status PackParser::checkContents(const PackView& view) {
+  for (const PackView::Object& o : view.objects_) {
+    const PackObjectInfo& info = o.info;
+    const std::string owner = "object '" + std::string(info.name) + "'";
+    const std::size_t nv = info.vertexCount;
+    for (std::size_t k = 0; k < 3 * nv; ++k) {
+      if (!std::isfinite(o.positions[k])) {
+        return fail(owner + ": position of vertex " + std::to_string(k / 3) +
+                    " is not finite; file corrupt");
+      }
+      if (!std::isfinite(o.normals[k])) {
+        return fail(owner + ": normal of vertex " + std::to_string(k / 3) +
+                    " is not finite; file corrupt");
+      }
+    }
+    const std::size_t ni = std::size_t{info.triangleCount} * 3;
+    for (std::size_t k = 0; k < ni; ++k) {
+      if (o.indices[k] >= info.vertexCount) {
+        return fail(owner + ": index " + std::to_string(o.indices[k]) + " (triangle " +
+                    std::to_string(k / 3) + ") is out of range, the object has " +
+                    std::to_string(info.vertexCount) + " vertices; file corrupt");
+      }
+    }
+    if (!o.transfer) continue;
+    const std::size_t nt = info.transferValueCount();
+    if (info.storage == TransferStorage::kFloat32) {
+      const float* t = static_cast<const float*>(o.transfer);
+      for (std::size_t k = 0; k < nt; ++k) {
+        if (!std::isfinite(t[k])) {
+          return fail(owner + ": transfer value " + std::to_string(k) + " (vertex " +
+                      std::to_string(k / info.transferRowSize()) + ") is not finite; file corrupt");
+        }
+      }
+    } else {
+      const std::uint16_t* t = static_cast<const std::uint16_t*>(o.transfer);
+      for (std::size_t k = 0; k < nt; ++k) {
+        if ((t[k] & 0x7C00u) == 0x7C00u) {
+          return fail(owner + ": transfer value " + std::to_string(k) + " (vertex " +
+                      std::to_string(k / info.transferRowSize()) + ") is not finite; file corrupt");
+        }
+      }
+    }
+  }
+  return core::Status::ok();
+}
+
+core::Expected<PackView> PackParser::run() {
+  if (reinterpret_cast<std::uintptr_t>(d_) % 4 != 0) {
+    return core::Status::usage("pack " + label_ +
+                               ": the buffer must be 4-byte aligned (64 recommended)");
+  }
+  if (n_ > 0 && !d_) return core::Status::usage("pack " + label_ + ": null buffer");
+  if (core::Status s = parseHeader(); !s) return s;
+  if (core::Status s = parseChunkTable(); !s) return s;
+  if (core::Status s = checkOverlaps(); !s) return s;
+  // The chunks the object table is made of first, so a flipped byte in them reads as corruption.
+  if (core::Status s = verifyCrc(objsChunk_); !s) return s;
+  if (core::Status s = verifyCrc(strsChunk_); !s) return s;
+  if (metaChunk_ != SIZE_MAX) {
+    if (core::Status s = verifyCrc(metaChunk_); !s) return s;
+  }
+  PackView view;
+  if (core::Status s = parseObjects(view); !s) return s;
+  for (std::size_t i = 0; i < chunks_.size(); ++i) {
+    if (core::Status s = verifyCrc(i); !s) return s;
+  }
+  if (core::Status s = checkContents(view); !s) return s;
+  if (metaChunk_ != SIZE_MAX) {
+    const ChunkEntry& m = chunks_[metaChunk_];
+    view.metadata_ = std::string_view(reinterpret_cast<const char*>(d_ + m.offset),
+                                      static_cast<std::size_t>(m.size));
+  }
+  view.versionMajor_ = versionMajor_;
+  view.versionMinor_ = versionMinor_;
+  view.size_ = n_;
+  return view;
+}
+
+core::Expected<PackView> PackView::parse(const void* data, std::size_t size, std::string_view label,
+                                         const PackOptions& options) {
+  return PackParser(static_cast<const unsigned char*>(data), size, label, options).run();
+}
+
+std::optional<std::size_t> PackView::findObject(std::string_view name) const {
+  for (std::size_t i = 0; i < objects_.size(); ++i) {
+    if (objects_[i].info.name == name) return i;
+  }
+  return std::nullopt;
+}
+
+Span<float> PackView::positions(std::size_t i) const {
+  return {at(i).positions, std::size_t{at(i).info.vertexCount} * 3};
+}
+
+Span<float> PackView::normals(std::size_t i) const {
+  return {at(i).normals, std::size_t{at(i).info.vertexCount} * 3};
+}
+
+Span<std::uint32_t> PackView::indices(std::size_t i) const {
+  return {at(i).indices, std::size_t{at(i).info.triangleCount} * 3};
+}
+
+Span<float> PackView::transferFloat32(std::size_t i) const {
+  const Object& o = at(i);
+  if (!o.transfer || o.info.storage != TransferStorage::kFloat32) return {};
+  return {static_cast<const float*>(o.transfer), o.info.transferValueCount()};
+}
+
+Span<std::uint16_t> PackView::transferFloat16Bits(std::size_t i) const {
+  const Object& o = at(i);
+  if (!o.transfer || o.info.storage != TransferStorage::kFloat16) return {};
+  return {static_cast<const std::uint16_t*>(o.transfer), o.info.transferValueCount()};
+}
+
+void PackView::copyTransferFloat32(std::size_t i, float* out, std::size_t outCount) const {
+  const Object& o = at(i);
+  const std::size_t n = o.info.transferValueCount();
+  assert(outCount == n && "PackView::copyTransferFloat32(): buffer size != transferValueCount()");
+  (void)outCount;
+  if (n == 0) return;
+  assert(out && "PackView::copyTransferFloat32(): null buffer");
+  if (o.info.storage == TransferStorage::kFloat32) {
+    std::memcpy(out, o.transfer, n * sizeof(float));
+  } else {
+    const std::uint16_t* h = static_cast<const std::uint16_t*>(o.transfer);
+    for (std::size_t k = 0; k < n; ++k) out[k] = pack::halfToFloat(h[k]);
+  }
+}
+
+}  // namespace penumbra::runtime

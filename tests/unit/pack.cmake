@@ -1,0 +1,8 @@
+# The .pnb pack (bake/pack writer, runtime reader) and atomic output files (bake/io).
+find_package(ZLIB REQUIRED)
+penumbra_add_gtest(pack_roundtrip_test SOURCES ${PENUMBRA_TEST_DIR}/pack_roundtrip_test.cpp
+  LIBS penumbra_pack_writer penumbra_runtime ZLIB::ZLIB Imath::Imath LABELS unit)
+penumbra_add_gtest(pack_corrupt_test SOURCES ${PENUMBRA_TEST_DIR}/pack_corrupt_test.cpp
+  LIBS penumbra_pack_writer penumbra_runtime ZLIB::ZLIB LABELS unit)
+penumbra_add_gtest(atomic_file_test SOURCES ${PENUMBRA_TEST_DIR}/atomic_file_test.cpp
+  LIBS penumbra_io LABELS unit)
