@@ -127,7 +127,10 @@ Status importOpenMesh(const std::string& path, const std::vector<unsigned char>&
   }
   OmMesh mesh;
   mesh.request_vertex_normals();
-  OpenMesh::IO::Options opt = OpenMesh::IO::Options::VertexNormal;
+  // STL stores facet normals only; asking its reader for vertex normals yields values that are not
+  // the file's, so STL normals are always generated.
+  OpenMesh::IO::Options opt = format == MeshFormat::kStl ? OpenMesh::IO::Options::Default
+                                                         : OpenMesh::IO::Options::VertexNormal;
   bool ok = false;
   try {
     const std::string ext = std::filesystem::path(path).extension().string();
@@ -157,7 +160,8 @@ Status importOpenMesh(const std::string& path, const std::vector<unsigned char>&
 
   MeshObject obj;
   obj.name = std::filesystem::path(path).stem().string();
-  const bool hasNormals = opt.check(OpenMesh::IO::Options::VertexNormal);
+  const bool hasNormals =
+      format != MeshFormat::kStl && opt.check(OpenMesh::IO::Options::VertexNormal);
   obj.positions.reserve(mesh.n_vertices());
   for (const auto vh : mesh.vertices()) {
     const auto& p = mesh.point(vh);
