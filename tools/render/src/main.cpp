@@ -1,0 +1,233 @@
+// penumbra-render: renders an imported scene lit by an environment map's SH irradiance
+// (Ramamoorthi & Hanrahan 2001) through a headless EGL context, to a tone-mapped PNG and/or EXR.
+#include "camera.h"
+#include "image_output.h"
+#include "render_scene.h"
+
+#include <penumbra/bake/env_loader.h>
+#include <penumbra/bake/import.h>
+#include <penumbra/core/sh_irradiance.h>
+#include <penumbra/core/sh_projection.h>
+#include <penumbra/gl/environment_background.h>
+#include <penumbra/gl/irradiance_shading.h>
+#include <penumbra/gl/tone_map.h>
+#include <penumbra/gl_headless/headless_context.h>
+
+#include <CLI/CLI.hpp>
+#include <glm/ext/scalar_constants.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <optional>
+#include <sstream>
+#include <string>
+
+namespace penumbra::render {
+namespace {
+
+struct Args {
+  std::string mesh, env, layout = "auto", window = "auto", shading = "fragment";
+  std::string camera = "auto", out, exr, albedo, tone = "aces", background = "env";
+  int order = 3, width = 1024, height = 768;
+  double rotateYDeg = 0, exposure = 0, fov = 40;
+};
+
+int fail(const core::Status& s) {
+  std::fprintf(stderr, "penumbra-render: %s\n", s.message().c_str());
+  return s.exitCode() == 0 ? 4 : s.exitCode();
+}
+
+// Right-handed rotation about +Y (a light at d moves to R·d), as penumbra-bake's --rotate-y.
+glm::dmat3 rotationY(double deg) {
+  const double a = deg * glm::pi<double>() / 180.0, c = std::cos(a), s = std::sin(a);
+  return glm::dmat3(glm::dvec3(c, 0, -s), glm::dvec3(0, 1, 0), glm::dvec3(s, 0, c));
+}
+
+bool parseRgb(const std::string& text, glm::vec3* out) {
+  std::istringstream in(text);
+  char c1 = 0, c2 = 0;
+  float r, g, b;
+  std::string rest;
+  if (!(in >> r >> c1 >> g >> c2 >> b) || c1 != ',' || c2 != ',' || (in >> rest)) return false;
+  *out = {r, g, b};
+  return r >= 0 && r <= 1 && g >= 0 && g <= 1 && b >= 0 && b <= 1;
+}
+
+int run(const Args& a) {
+  // ---- options that need no file ----------------------------------------------------------
+  bake::EnvLoadOptions envOptions;
+  if (!bake::parseEnvLayout(a.layout, &envOptions.layout)) {
+    return fail(core::Status::usage(
+        "--layout '" + a.layout + "' is not one of auto, equirect, hcross, vcross, probe, faces"));
+  }
+  core::ShWindow window;
+  if (!core::parseShWindow(a.window, &window)) {
+    return fail(
+        core::Status::usage("--window '" + a.window + "' is not one of none, hann, lanczos, auto"));
+  }
+  if (a.order < 1 || a.order > gl::kMaxGlShOrder) {
+    return fail(core::Status::usage("--order " + std::to_string(a.order) + " is outside 1.." +
+                                    std::to_string(gl::kMaxGlShOrder) +
+                                    " (the GL irradiance shaders' range)"));
+  }
+  const gl::ShadingRate rate =
+      a.shading == "vertex" ? gl::ShadingRate::kPerVertex : gl::ShadingRate::kPerFragment;
+  gl::ToneMapSettings tone;
+  tone.exposureEv = a.exposure;
+  tone.curve = a.tone == "reinhard" ? gl::ToneCurve::kReinhard
+               : a.tone == "clamp"  ? gl::ToneCurve::kClamp
+                                    : gl::ToneCurve::kAces;
+  std::optional<glm::vec3> albedo;
+  if (!a.albedo.empty()) {
+    glm::vec3 v;
+    if (!parseRgb(a.albedo, &v)) {
+      return fail(core::Status::usage("--albedo '" + a.albedo + "' is not r,g,b in [0, 1]"));
+    }
+    albedo = v;
+  }
+  if (a.out.empty() && a.exr.empty()) {
+    return fail(core::Status::usage("nothing to write: give -o OUT.png and/or --exr OUT.exr"));
+  }
+  if (!std::isfinite(a.rotateYDeg) || !std::isfinite(a.exposure)) {
+    return fail(core::Status::usage("--rotate-y and --exposure must be finite"));
+  }
+
+  // ---- inputs -----------------------------------------------------------------------------
+  envOptions.clampNegative = true;  // lossy EXR codecs leave small negative texels
+  bake::EnvLoadStats envStats;
+  auto env = bake::loadEnvironment(a.env, envOptions, &envStats);
+  if (!env) return fail(env.status());
+
+  bake::ImportedScene imported;
+  if (a.mesh == "builtin:sphere") {
+    imported = builtinSphere(96, 192, albedo.value_or(glm::vec3(0.8f)));
+  } else {
+    bake::ImportOptions importOptions;
+    importOptions.albedoOverride = albedo;
+    auto scene = bake::importScene(a.mesh, importOptions);
+    if (!scene) return fail(scene.status());
+    imported = std::move(scene.value());
+  }
+
+  // ---- lighting (CPU): project, window, convolve ------------------------------------------
+  const std::vector<glm::dvec3> radiance = core::projectEnvironment(*env, a.order);
+  for (const glm::dvec3& v : radiance) {
+    if (!std::isfinite(v.x) || !std::isfinite(v.y) || !std::isfinite(v.z)) {
+      return fail(core::Status::invalid(a.env + ": SH projection overflowed (radiance too large)"));
+    }
+  }
+  const core::WindowChoice choice = core::chooseShWindow(window, a.order, radiance);
+  const std::vector<glm::dvec3> irradiance =
+      core::irradianceFromRadiance(a.order, radiance, choice.factors);
+  const glm::dmat3 rotation = rotationY(a.rotateYDeg);
+
+  // ---- GL -----------------------------------------------------------------------------------
+  auto context = gl::HeadlessContext::create();
+  if (!context) return fail(core::Status::internal(context.status().message()));
+  auto scene = RenderScene::upload(imported);
+  if (!scene) return fail(scene.status());
+
+  FrameSettings frame;
+  frame.width = a.width;
+  frame.height = a.height;
+  frame.envRotation = rotation;
+  const double aspect = double(a.width) / double(a.height);
+  if (a.camera == "auto") {
+    frame.camera = autoCamera(scene->worldBounds(), aspect, a.fov);
+  } else {
+    auto cam = parseCamera(a.camera, scene->worldBounds());
+    if (!cam) return fail(core::Status::usage(cam.status().message()));
+    frame.camera = *cam;
+  }
+
+  auto shading = gl::IrradianceShading::create(rate);
+  if (!shading) return fail(shading.status());
+  if (auto s = shading->setLighting(a.order, irradiance, rotation); !s) return fail(s);
+  IrradianceSceneShader shader(std::move(shading.value()));
+
+  std::optional<gl::EnvironmentBackground> background;
+  if (a.background == "env") {
+    auto bg = gl::EnvironmentBackground::create(*env);
+    if (!bg) return fail(bg.status());
+    background.emplace(std::move(bg.value()));
+  }
+  auto image = renderFrame(*scene, shader, background ? &*background : nullptr, frame);
+  if (!image) return fail(image.status());
+
+  if (!a.out.empty()) {
+    if (auto s = writePng(a.out, *image, tone); !s) return fail(s);
+  }
+  if (!a.exr.empty()) {
+    if (auto s = writeLinearExr(a.exr, *image); !s) return fail(s);
+  }
+  std::printf(
+      "penumbra-render: %zu objects, %zu triangles; %s %s (%zu texels); order %d, window "
+      "%s width %.3g; %s shading; %s\n",
+      scene->objects().size(), scene->triangles(), a.env.c_str(), envStats.format.c_str(),
+      envStats.texels, a.order, core::shWindowName(choice.shape), choice.width,
+      gl::shadingRateName(rate), context->describe().c_str());
+  return 0;
+}
+
+}  // namespace
+}  // namespace penumbra::render
+
+int main(int argc, char** argv) {
+  using penumbra::render::Args;
+  Args a;
+  CLI::App app{
+      "penumbra-render: render a scene lit by an environment's SH irradiance (headless "
+      "OpenGL) to a tone-mapped PNG and/or a linear EXR"};
+  app.add_option("--mesh", a.mesh,
+                 "scene: glTF/GLB (Draco ok), PLY, OBJ, OFF, STL, or builtin:sphere")
+      ->required();
+  app.add_option("--env", a.env,
+                 "environment map: EXR or Radiance .hdr (file, directory or %s "
+                 "pattern of cube faces)")
+      ->required();
+  app.add_option("--layout", a.layout, "auto, equirect, hcross, vcross, probe, faces")
+      ->capture_default_str();
+  app.add_option("--order", a.order, "SH order (bands), 1..5")->capture_default_str();
+  app.add_option("--window", a.window, "SH window against ringing: none, hann, lanczos, auto")
+      ->capture_default_str();
+  app.add_option("--rotate-y", a.rotateYDeg, "rotate the environment about +Y by DEG degrees");
+  app.add_option("--shading", a.shading, "irradiance evaluated per vertex or per fragment")
+      ->check(CLI::IsMember({"vertex", "fragment"}))
+      ->capture_default_str();
+  app.add_option("--camera", a.camera, "auto, or \"eye=x,y,z;target=x,y,z;fov=deg[;up=x,y,z]\"")
+      ->capture_default_str();
+  app.add_option("--fov", a.fov, "vertical field of view of the auto camera, degrees")
+      ->check(CLI::Range(1.0, 170.0))
+      ->capture_default_str();
+  app.add_option("--width", a.width, "image width")
+      ->check(CLI::Range(1, 16384))
+      ->capture_default_str();
+  app.add_option("--height", a.height, "image height")
+      ->check(CLI::Range(1, 16384))
+      ->capture_default_str();
+  app.add_option("--exposure", a.exposure,
+                 "exposure in EV (multiplies radiance by 2^EV) for the PNG");
+  app.add_option("--tone", a.tone, "PNG tone curve: aces (Narkowicz fit), reinhard, clamp")
+      ->check(CLI::IsMember({"aces", "reinhard", "clamp"}))
+      ->capture_default_str();
+  app.add_option("--background", a.background, "env (the map itself) or grey (linear 0.18)")
+      ->check(CLI::IsMember({"env", "grey"}))
+      ->capture_default_str();
+  app.add_option("-o,--output", a.out, "tone-mapped sRGB PNG");
+  app.add_option("--exr", a.exr, "linear exit radiance as float RGB OpenEXR");
+  app.add_option("--albedo", a.albedo, "linear albedo r,g,b in [0,1] for every object");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp&) {
+    std::cout << app.help();
+    return 0;
+  } catch (const CLI::ParseError& e) {
+    std::string what = e.what();
+    for (char& c : what)
+      if (c == '\n') c = ' ';
+    std::fprintf(stderr, "penumbra-render: %s (see --help)\n", what.c_str());
+    return 1;
+  }
+  return penumbra::render::run(a);
+}
