@@ -87,9 +87,13 @@ TEST(ShHighOrder, Poles) {
   EXPECT_LT(worst, kTol);
   std::vector<double> y(kOrder * kOrder);
   pc::shEvaluate(kOrder, glm::dvec3(0, 0, 1), y.data());
-  for (int l = 1; l < kOrder; ++l)
-    for (int m = -l; m <= l; ++m)
-      if (m != 0) EXPECT_EQ(y[pc::shIndex(l, m)], 0.0);
+  for (int l = 1; l < kOrder; ++l) {
+    for (int m = -l; m <= l; ++m) {
+      if (m != 0) {
+        EXPECT_EQ(y[pc::shIndex(l, m)], 0.0);
+      }
+    }
+  }
 }
 
 TEST(ShHighOrder, JustOffThePoles) {

@@ -3,3 +3,5 @@ penumbra_add_gtest(sh_high_order_test SOURCES ${PENUMBRA_TEST_DIR}/sh_high_order
                    LIBS penumbra_core LABELS numeric)
 penumbra_add_gtest(sh_rotation_numeric_test SOURCES ${PENUMBRA_TEST_DIR}/sh_rotation_numeric_test.cpp
                    LIBS penumbra_core LABELS numeric)
+penumbra_add_gtest(sh_window_numeric_test SOURCES ${PENUMBRA_TEST_DIR}/sh_window_numeric_test.cpp
+                   LIBS penumbra_core LABELS numeric)

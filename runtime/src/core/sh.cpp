@@ -17,10 +17,48 @@ int shBand(int i) {
   return l;
 }
 
+namespace {
+
+// Recurrence factors depend only on (l, m): tabulate them once for the common orders so the hot
+// loop has no square roots. Larger orders compute them on the fly (same formulas).
+constexpr int kTableOrder = 32;
+
+struct RecurrenceTable {
+  double sectoral[kTableOrder];        // −√((2m+1)/(2m)), m >= 1
+  double a[kTableOrder][kTableOrder];  // [l][m], l > m
+  double b[kTableOrder][kTableOrder];
+  RecurrenceTable() {
+    for (int m = 1; m < kTableOrder; ++m) sectoral[m] = sectoralFactor(m);
+    for (int l = 0; l < kTableOrder; ++l)
+      for (int m = 0; m < l; ++m) {
+        a[l][m] = factorA(l, m);
+        b[l][m] = factorB(l, m);
+      }
+  }
+  static double sectoralFactor(int m) { return -std::sqrt((2.0 * m + 1.0) / (2.0 * m)); }
+  static double factorA(int l, int m) {
+    const double l2 = double(l) * l, m2 = double(m) * m;
+    return std::sqrt((4.0 * l2 - 1.0) / (l2 - m2));
+  }
+  static double factorB(int l, int m) {
+    if (l == m + 1) return 0.0;
+    const double lm1 = l - 1.0, m2 = double(m) * m;
+    return std::sqrt((lm1 * lm1 - m2) / (4.0 * lm1 * lm1 - 1.0));
+  }
+};
+
+const RecurrenceTable& recurrenceTable() {
+  static const RecurrenceTable table;
+  return table;
+}
+
+}  // namespace
+
 void shEvaluate(int order, const glm::dvec3& d, double* out) {
   assert(order >= 1 && "shEvaluate(): order must be >= 1");
   assert(std::abs(d.x * d.x + d.y * d.y + d.z * d.z - 1.0) < 1e-4 &&
          "shEvaluate(): direction must be unit length");
+  const RecurrenceTable& t = recurrenceTable();
   const double x = d.x, y = d.y, z = d.z;
   constexpr double kSqrt2 = 1.41421356237309504880;
   // pmm = K_m^m·P_m^m / sinᵐθ. Dividing out sinᵐθ (it is carried by (x + iy)ᵐ instead) keeps
@@ -30,7 +68,7 @@ void shEvaluate(int order, const glm::dvec3& d, double* out) {
   double c = 1.0, s = 0.0;
   for (int m = 0; m < order; ++m) {
     if (m > 0) {
-      pmm *= -std::sqrt((2.0 * m + 1.0) / (2.0 * m));
+      pmm *= m < kTableOrder ? t.sectoral[m] : RecurrenceTable::sectoralFactor(m);
       const double cNext = x * c - y * s;
       s = x * s + y * c;
       c = cNext;
@@ -43,10 +81,9 @@ void shEvaluate(int order, const glm::dvec3& d, double* out) {
     double pPrev = 0.0, p = pmm;
     for (int l = m; l < order; ++l) {
       if (l > m) {
-        const double l2 = double(l) * l, m2 = double(m) * m;
-        const double a = std::sqrt((4.0 * l2 - 1.0) / (l2 - m2));
-        const double lm1 = l - 1.0;
-        const double b = l == m + 1 ? 0.0 : std::sqrt((lm1 * lm1 - m2) / (4.0 * lm1 * lm1 - 1.0));
+        const bool tab = l < kTableOrder;
+        const double a = tab ? t.a[l][m] : RecurrenceTable::factorA(l, m);
+        const double b = tab ? t.b[l][m] : RecurrenceTable::factorB(l, m);
         const double pNext = a * (z * p - b * pPrev);
         pPrev = p;
         p = pNext;
@@ -61,9 +98,16 @@ void shEvaluate(int order, const glm::dvec3& d, double* out) {
 void shEvaluate(int order, const glm::vec3& d, float* out) {
   assert(order >= 1 && "shEvaluate(): order must be >= 1");
   if (order > kMaxFastShOrder) {
-    std::vector<double> tmp(static_cast<std::size_t>(order) * order);
-    shEvaluate(order, glm::dvec3(d), tmp.data());
-    for (std::size_t i = 0; i < tmp.size(); ++i) out[i] = static_cast<float>(tmp[i]);
+    const std::size_t n = static_cast<std::size_t>(order) * order;
+    double stack[16 * 16];
+    std::vector<double> heap;
+    double* tmp = stack;
+    if (n > sizeof(stack) / sizeof(double)) {
+      heap.resize(n);
+      tmp = heap.data();
+    }
+    shEvaluate(order, glm::dvec3(d), tmp);
+    for (std::size_t i = 0; i < n; ++i) out[i] = static_cast<float>(tmp[i]);
     return;
   }
   const float x = d.x, y = d.y, z = d.z;
