@@ -51,7 +51,7 @@ UnityShConstants toUnity(const std::vector<glm::dvec3>& irradiance) {
     *a[c] = glm::dvec4(f[3][c], f[1][c], f[2][c], f[0][c] - f[6][c]);
     *b[c] = glm::dvec4(f[4][c], f[5][c], 3.0 * f[6][c], f[7][c]);
   }
-  u.shC = glm::dvec4(f[8].x, f[8].y, f[8].z, 1.0);  // .w unused by ShadeSH9; Unity stores 1
+  u.shC = glm::dvec4(f[8].x, f[8].y, f[8].z, 1.0);  // .w is not read by ShadeSH9
   return u;
 }
 
