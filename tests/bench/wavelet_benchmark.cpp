@@ -1,0 +1,363 @@
+// penumbra-benchmark-wavelet: relight time against terms on a synthetic shadowed-like transport of
+// 140k vertices at 6×32² and 6×64² (Ng, Ramamoorthi & Hanrahan 2003), next to the streaming-read
+// memory bound measured in the same run, Eigen's SparseMatrix doing the same product, and Ng's
+// published rate.
+#include <penumbra/core/environment.h>
+#include <penumbra/core/wavelet_cube.h>
+#include <penumbra/core/wavelet_select.h>
+#include <penumbra/core/wavelet_sparse.h>
+#include <penumbra/runtime/wavelet_relight.h>
+#ifdef PENUMBRA_HAVE_ENV
+#include <penumbra/bake/env_loader.h>
+#endif
+
+#include <Eigen/Sparse>
+#include <benchmark/benchmark.h>
+#include <glm/geometric.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <memory>
+#include <random>
+#include <thread>
+#include <vector>
+
+namespace {
+
+using namespace penumbra;
+
+constexpr std::uint32_t kVertices = 140000;
+constexpr std::size_t kPoolRows = 8192;  // distinct rows; vertex v uses pool row v·K/V
+
+struct SparseRow {
+  std::vector<std::uint32_t> index;
+  std::vector<float> value;
+};
+
+// One shadowed-like row: ρ/π·max(n·ω,0)·ΔΩ (ρ = 1) with 0–4 random texel rectangles blacked out,
+// Haar-transformed in float, |T̃| <= threshold dropped.
+SparseRow makeRow(int n, std::size_t u, const std::vector<glm::vec3>& dir, const std::vector<float>& omega,
+                  float threshold, std::vector<float>& scratch) {
+  const std::size_t face = std::size_t(n) * n, lights = 6 * face;
+  // Normals along a slow spiral, so neighbouring vertices see similar transport (as on a mesh).
+  const double z = 1.0 - 2.0 * (double(u) + 0.5) / double(kPoolRows);
+  const double phi = 2.0 * M_PI * double(u) * 45.0 / double(kPoolRows);
+  const double s = std::sqrt(std::max(0.0, 1.0 - z * z));
+  const glm::vec3 nrm(float(s * std::cos(phi)), float(z), float(s * std::sin(phi)));
+  scratch.resize(lights);
+  for (std::size_t x = 0; x < lights; ++x)
+    scratch[x] = std::max(glm::dot(nrm, dir[x]), 0.0f) * omega[x] * float(1.0 / M_PI);
+  std::mt19937 rng(std::uint32_t(u) * 2654435761u + std::uint32_t(n));
+  std::uniform_int_distribution<int> pick(0, n - 1), pf(0, 5), count(0, 4);
+  for (int o = count(rng); o > 0; --o) {
+    const int f = pf(rng), i0 = pick(rng), j0 = pick(rng);
+    const int i1 = std::min(n, i0 + 1 + pick(rng) / 2), j1 = std::min(n, j0 + 1 + pick(rng) / 2);
+    for (int j = j0; j < j1; ++j)
+      for (int i = i0; i < i1; ++i) scratch[f * face + std::size_t(j) * n + i] = 0.0f;
+  }
+  core::cubeHaarForward(scratch.data(), n);
+  SparseRow r;
+  for (std::size_t x = 0; x < lights; ++x)
+    if (std::fabs(scratch[x]) > threshold) {
+      r.index.push_back(std::uint32_t(x));
+      r.value.push_back(scratch[x]);
+    }
+  return r;
+}
+
+core::EnvironmentMap lightingCube(int n) {
+#ifdef PENUMBRA_HAVE_ENV
+  auto eq = bake::loadEnvironment(std::string(PENUMBRA_DATA_DIR) + "/envmaps/pedestrian_overpass_1k.hdr", {});
+  if (eq) return core::equirectToCube(*eq, n, 2);
+  std::fprintf(stderr, "pedestrian_overpass_1k.hdr not loaded (%s); using a synthetic sky\n",
+               eq.status().message().c_str());
+#endif
+  core::EnvironmentMap m;
+  m.kind = core::EnvironmentMap::Kind::kCube;
+  for (int f = 0; f < 6; ++f) {
+    m.faces[f] = core::ImageRgb(n, n);
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) m.faces[f].set(i, j, glm::vec3(f == 2 ? 1.5f : 0.5f) * (1.0f + 0.3f * std::sin(0.3f * i * j)));
+  }
+  m.faces[2].set(n / 3, n / 4, glm::vec3(60000.0f));
+  return m;
+}
+
+std::vector<glm::vec3> gDir;
+std::vector<float> gOmega;
+void cubeTables(int n, std::vector<glm::vec3>& dir, std::vector<float>& omega) {
+  const std::size_t face = std::size_t(n) * n, lights = 6 * face;
+  dir.resize(lights);
+  omega.resize(lights);
+  for (int f = 0; f < 6; ++f)
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) {
+        dir[f * face + std::size_t(j) * n + i] = glm::vec3(core::cubeTexelDirection(core::CubeFace(f), n, i, j));
+        omega[f * face + std::size_t(j) * n + i] = float(core::cubeTexelSolidAngle(n, i, j));
+      }
+}
+
+// The drop threshold (in T̃ units) that leaves ~4% of a 6×64² row non-zero, from 128 sample rows
+// (Ng's Buddha: 3.8%). Fine details scale as 1/N², so 32² uses 4× the 64² threshold.
+float dropThreshold(int n) {
+  static float t64 = [] {
+    std::vector<glm::vec3> dir;
+    std::vector<float> omega;
+    cubeTables(64, dir, omega);
+    std::vector<float> mags, scratch;
+    for (std::size_t u = 0; u < kPoolRows; u += kPoolRows / 128) {
+      const SparseRow r = makeRow(64, u, dir, omega, 0.0f, scratch);
+      for (float v : r.value) mags.push_back(std::fabs(v));
+      mags.resize(mags.size() + (dir.size() - r.value.size()), 0.0f);
+    }
+    const std::size_t q = std::size_t(double(mags.size()) * 0.96);
+    std::nth_element(mags.begin(), mags.begin() + std::ptrdiff_t(q), mags.end());
+    return mags[q];
+  }();
+  return t64 * (64.0f * 64.0f) / float(n * n);
+}
+
+struct Fixture {
+  int n = 0;
+  core::WaveletTransport transport;
+  std::unique_ptr<runtime::WaveletRelighter> relighter;
+  Eigen::SparseMatrix<float, Eigen::ColMajor, int> eigen;
+  double buildSeconds = 0;
+
+  explicit Fixture(int faceSize) : n(faceSize) {
+    const auto t0 = std::chrono::steady_clock::now();
+    std::vector<glm::vec3> dir;
+    std::vector<float> omega;
+    cubeTables(n, dir, omega);
+    const float threshold = dropThreshold(n);
+    std::vector<SparseRow> pool(kPoolRows);
+    const unsigned threads = std::max(1u, std::thread::hardware_concurrency());
+    std::vector<std::thread> workers;
+    for (unsigned t = 0; t < threads; ++t)
+      workers.emplace_back([&, t] {
+        std::vector<float> scratch;
+        for (std::size_t u = t; u < kPoolRows; u += threads) pool[u] = makeRow(n, u, dir, omega, threshold, scratch);
+      });
+    for (auto& w : workers) w.join();
+    core::WaveletBuildOptions o;  // 8 bits, per-(light, block) scales, no dither
+    core::WaveletTransportBuilder b(n, o);
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<float> alb(0.3f, 0.9f);
+    for (std::uint32_t v = 0; v < kVertices; ++v) {
+      const SparseRow& r = pool[std::size_t(v) * kPoolRows / kVertices];
+      b.addSparseHaarRow(r.index.data(), r.value.data(), r.index.size(), glm::vec3(alb(rng), alb(rng), alb(rng)));
+    }
+    pool.clear();
+    transport = std::move(b.build().value());
+    relighter = std::make_unique<runtime::WaveletRelighter>(transport, 0);
+    relighter->setLighting(lightingCube(n));
+    buildSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::printf("6x%dx%d: %u vertices, drop |T~| <= %.3g, ",n, n, transport.rows, double(threshold));
+    std::printf(" %.2f%% non-zero after 8-bit quantization, %zu non-zeros, %zu runs, "
+                "%.1f MB (built in %.1f s, %d product threads)\n",
+                100.0 * transport.density(), transport.nonZeros(), transport.runs(),
+                transport.matrixBytes() / 1e6, buildSeconds, relighter->threads());
+  }
+
+  // The same matrix (dequantized floats) as an Eigen column-major SparseMatrix, built in place.
+  void buildEigen() {
+    if (eigen.nonZeros() > 0) return;
+    const core::WaveletTransport& t = transport;
+    eigen.resize(int(t.rows), int(t.lights()));
+    eigen.resizeNonZeros(Eigen::Index(t.nonZeros()));
+    int* outer = eigen.outerIndexPtr();
+    int* inner = eigen.innerIndexPtr();
+    float* val = eigen.valuePtr();
+    for (std::size_t j = 0; j < t.lights(); ++j) {
+      outer[j] = int(t.runNnzBegin[t.lightRunBegin[j]]);
+      for (std::uint64_t h = t.lightRunBegin[j]; h < t.lightRunBegin[j + 1]; ++h)
+        for (std::uint64_t e = t.runNnzBegin[h]; e < t.runNnzBegin[h + 1]; ++e) {
+          inner[e] = int(t.runBlock[h] * 256 + t.rowInBlock[e]);
+          val[e] = float(t.qvalue[e]) * t.runScale[h];
+        }
+    }
+    outer[t.lights()] = int(t.nonZeros());
+  }
+};
+
+std::unique_ptr<Fixture> gFixture;
+Fixture& fixture(int n) {
+  if (!gFixture || gFixture->n != n) {
+    gFixture.reset();
+    gFixture = std::make_unique<Fixture>(n);
+  }
+  return *gFixture;
+}
+
+// Streaming read bandwidth with the relighter's thread count, best of 5 passes over 512 MiB.
+double gBandwidth = 0;  // bytes per second
+double gBandwidth1 = 0;
+double measureBandwidth(unsigned threads) {
+  const std::size_t words = (512u << 20) / 8;
+  static std::vector<std::uint64_t> buf(words, 1);
+  double best = 0;
+  for (int pass = 0; pass < 5; ++pass) {
+    std::vector<std::uint64_t> sums(threads * 8);
+    const auto t0 = std::chrono::steady_clock::now();
+    std::vector<std::thread> ws;
+    for (unsigned t = 0; t < threads; ++t)
+      ws.emplace_back([&, t] {
+        const std::size_t a = words * t / threads, b = words * (t + 1) / threads;
+        std::uint64_t s0 = 0, s1 = 0, s2 = 0, s3 = 0;
+        for (std::size_t i = a; i + 4 <= b; i += 4) {
+          s0 += buf[i];
+          s1 += buf[i + 1];
+          s2 += buf[i + 2];
+          s3 += buf[i + 3];
+        }
+        sums[t * 8] = s0 + s1 + s2 + s3;
+      });
+    for (auto& w : ws) w.join();
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    benchmark::DoNotOptimize(sums.data());
+    best = std::max(best, double(words * 8) / s);
+  }
+  return best;
+}
+
+void BM_StreamRead(benchmark::State& state) {
+  const unsigned threads = unsigned(state.range(0));
+  double bw = 0;
+  for (auto _ : state) bw = measureBandwidth(threads);
+  if (threads == 1) gBandwidth1 = bw; else gBandwidth = bw;
+  state.counters["GB/s"] = bw / 1e9;
+}
+
+struct Row {
+  double ms = 0, selectMs = 0, mb = 0, nnz = 0, boundMs = 0, eigenMs = 0, oneThreadMs = 0;
+};
+std::map<std::pair<int, int>, Row> gTable;
+
+void BM_Relight(benchmark::State& state) {
+  const int n = int(state.range(0));
+  const std::size_t terms = std::size_t(state.range(1));
+  Fixture& f = fixture(n);
+  std::vector<float> out(std::size_t(f.transport.rows) * 3);
+  runtime::WaveletRelightOptions o;
+  o.priority = core::WaveletPriority::kArea;
+  o.terms = terms;
+  runtime::WaveletFrameStats s;
+  double ms = 0, sel = 0;
+  std::size_t it = 0;
+  for (auto _ : state) {
+    s = f.relighter->relight(o, out.data());
+    ms += s.milliseconds;
+    sel += s.selectMilliseconds;
+    ++it;
+    benchmark::DoNotOptimize(out.data());
+  }
+  Row& r = gTable[{n, int(terms)}];
+  r.ms = ms / double(it);
+  r.selectMs = sel / double(it);
+  r.mb = s.bytesRead / 1e6;
+  r.nnz = double(s.nonZerosTouched);
+  r.boundMs = gBandwidth > 0 ? 1e3 * double(s.bytesRead) / gBandwidth : 0;
+  state.counters["nnz"] = double(s.nonZerosTouched);
+  state.counters["MB"] = r.mb;
+  state.counters["Hz"] = 1e3 / r.ms;
+  state.counters["bound_ms"] = r.boundMs;
+}
+
+void BM_RelightOneThread(benchmark::State& state) {
+  const int n = int(state.range(0));
+  const std::size_t terms = std::size_t(state.range(1));
+  Fixture& f = fixture(n);
+  runtime::WaveletRelighter one(f.transport, 1);
+  one.setLightingWavelets(f.relighter->lightingWavelets());
+  std::vector<float> out(std::size_t(f.transport.rows) * 3);
+  runtime::WaveletRelightOptions o;
+  o.terms = terms;
+  double ms = 0;
+  std::size_t it = 0;
+  for (auto _ : state) {
+    ms += one.relight(o, out.data()).milliseconds;
+    ++it;
+  }
+  gTable[{n, int(terms)}].oneThreadMs = ms / double(it);
+}
+
+// The same selection, the product through Eigen: for each selected column, an InnerIterator
+// walk adding value·L̃ (RGB) into a dense V×3 result, then the albedo; one thread.
+void BM_EigenProduct(benchmark::State& state) {
+  const int n = int(state.range(0));
+  const std::size_t terms = std::size_t(state.range(1));
+  Fixture& f = fixture(n);
+  f.buildEigen();
+  const core::CubeWaveletsRgb& l = f.relighter->lightingWavelets();
+  const std::vector<float> area = core::cubeSupportTexels(n);
+  std::vector<float> prio;
+  core::waveletPriorities(l, core::WaveletPriority::kArea, area.data(), prio);
+  const std::vector<std::uint32_t> sel = core::selectWaveletTerms(prio, terms);
+  Eigen::Matrix<float, Eigen::Dynamic, 3, Eigen::RowMajor> y(f.transport.rows, 3);
+  Eigen::Map<const Eigen::Matrix<float, Eigen::Dynamic, 3, Eigen::RowMajor>> albedo(f.transport.albedo.data(), f.transport.rows, 3);
+  double ms = 0;
+  std::size_t it = 0;
+  for (auto _ : state) {
+    const auto t0 = std::chrono::steady_clock::now();
+    y.setZero();
+    for (std::uint32_t j : sel) {
+      const Eigen::RowVector3f c(l.r[j], l.g[j], l.b[j]);
+      for (Eigen::SparseMatrix<float, Eigen::ColMajor, int>::InnerIterator e(f.eigen, int(j)); e; ++e)
+        y.row(e.index()) += e.value() * c;
+    }
+    y.array() *= albedo.array();
+    benchmark::DoNotOptimize(y.data());
+    ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    ++it;
+  }
+  gTable[{n, int(terms)}].eigenMs = ms / double(it);
+}
+
+const int kTerms[] = {10, 30, 100, 200, 300, 1000};
+
+void registerAll() {
+  benchmark::RegisterBenchmark("StreamRead/threads:1", BM_StreamRead)->Arg(1)->Iterations(1)->Unit(benchmark::kMillisecond);
+  const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
+  benchmark::RegisterBenchmark("StreamRead/threads:all", BM_StreamRead)->Arg(hw)->Iterations(1)->Unit(benchmark::kMillisecond);
+  for (int n : {32, 64}) {
+    for (int k : kTerms)
+      benchmark::RegisterBenchmark("Relight", BM_Relight)->Args({n, k})->Unit(benchmark::kMillisecond)->UseRealTime();
+    benchmark::RegisterBenchmark("RelightOneThread", BM_RelightOneThread)->Args({n, 200})->Unit(benchmark::kMillisecond)->UseRealTime();
+    for (int k : kTerms)
+      benchmark::RegisterBenchmark("EigenProduct", BM_EigenProduct)->Args({n, k})->Unit(benchmark::kMillisecond)->UseRealTime();
+  }
+}
+
+void printTable() {
+  std::printf("\nPer-frame relight, 140,000 vertices, RGB, area-weighted top-k (ms = selection + product)\n");
+  std::printf("streaming read bandwidth: %.2f GB/s (%u threads), %.2f GB/s (1 thread)\n", gBandwidth / 1e9,
+              std::max(1u, std::thread::hardware_concurrency()), gBandwidth1 / 1e9);
+  std::printf("| cube | terms | non-zeros | MB read | ms | Hz | memory bound ms | ms / bound | 1 thread ms | Eigen ms |\n");
+  std::printf("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+  for (const auto& [key, r] : gTable) {
+    if (r.ms == 0) continue;
+    char one[32] = "";
+    if (r.oneThreadMs > 0) std::snprintf(one, sizeof one, "%.2f", r.oneThreadMs);
+    std::printf("| 6x%dx%d | %d | %.3gM | %.1f | %.2f | %.0f | %.2f | %.2f | %s | %.2f |\n", key.first, key.first,
+                key.second, r.nnz / 1e6, r.mb, r.ms, 1e3 / r.ms, r.boundMs, r.boundMs > 0 ? r.ms / r.boundMs : 0.0,
+                one, r.eigenMs);
+  }
+  std::printf("\nNg, Ramamoorthi & Hanrahan 2003 (published): 200 terms, colour, 80k-vertex Buddha, 6x64x64, "
+              "314 MB at 3.8%% non-zero, 2.8 GHz Pentium 4: 3.5 Hz (286 ms).\n");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  registerAll();
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  printTable();
+  gFixture.reset();
+  return 0;
+}
