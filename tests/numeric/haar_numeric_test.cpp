@@ -6,8 +6,8 @@
 #include <penumbra/core/wavelet_sparse.h>
 #include <penumbra/runtime/wavelet_relight.h>
 
-#include <glm/geometric.hpp>
 #include <gtest/gtest.h>
+#include <glm/geometric.hpp>
 
 #include <cmath>
 #include <random>
@@ -80,7 +80,8 @@ TEST(HaarNumeric, Cube256RoundTripAndParseval) {
   }
   EXPECT_LT(worstD, 1e-14);
   EXPECT_LT(worstF, 1e-6);
-  std::printf("N=256 cube round trip: max error / max value: double %.3g, float %.3g\n", worstD, worstF);
+  std::printf("N=256 cube round trip: max error / max value: double %.3g, float %.3g\n", worstD,
+              worstF);
 }
 
 TEST(HaarNumeric, Face1024RoundTrip) {
@@ -91,7 +92,14 @@ TEST(HaarNumeric, Face1024RoundTrip) {
   for (float& v : f) v = u(rng);
   const std::vector<float> x = f;
   core::haarForward2d(f.data(), n);
-  EXPECT_NEAR(f[0], [&] { double s = 0; for (float v : x) s += v; return s / n; }(), 1e-3);
+  EXPECT_NEAR(
+      f[0],
+      [&] {
+        double s = 0;
+        for (float v : x) s += v;
+        return s / n;
+      }(),
+      1e-3);
   core::haarInverse2d(f.data(), n);
   for (std::size_t k = 0; k < f.size(); ++k) ASSERT_NEAR(f[k], x[k], 1e-6) << k;
 }
@@ -124,7 +132,8 @@ TEST(HaarNumeric, ColumnSpanningTwelveDecades) {
     }
     for (std::size_t blk = 0; blk < 4; ++blk) {
       double maxAbs = 0;
-      for (std::size_t r = blk * 256; r < blk * 256 + 256; ++r) maxAbs = std::max(maxAbs, std::fabs(x[r]));
+      for (std::size_t r = blk * 256; r < blk * 256 + 256; ++r)
+        maxAbs = std::max(maxAbs, std::fabs(x[r]));
       const double bound = maxAbs / (2.0 * levels) * (1 + 1e-5);
       for (std::size_t r = blk * 256; r < blk * 256 + 256; ++r) {
         ASSERT_LE(std::fabs(decoded[r] - x[r]), bound) << "bits " << bits << " row " << r;

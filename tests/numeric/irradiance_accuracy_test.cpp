@@ -9,6 +9,8 @@
 #include <penumbra/core/sh_irradiance.h>
 #include <penumbra/core/sh_projection.h>
 
+#include <glm/geometric.hpp>
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -65,8 +67,8 @@ TEST(IrradianceAccuracy, NineTermsAgainstBruteForceOnEveryRealMap) {
   // projection, the A_l or the basis drift, while maps with a small bright sun are allowed the
   // larger truncation error that 9 terms have there.
   const MapCase cases[] = {
-      {"envmaps/royal_esplanade_1k.hdr", 0.03},   {"envmaps/blender_courtyard.exr", 0.03},
-      {"envmaps/StageEnvLatLong.exr", 0.05},      {"envmaps/pisa_cube", 0.03},
+      {"envmaps/royal_esplanade_1k.hdr", 0.03},     {"envmaps/blender_courtyard.exr", 0.03},
+      {"envmaps/StageEnvLatLong.exr", 0.05},        {"envmaps/pisa_cube", 0.03},
       {"envmaps/pedestrian_overpass_1k.hdr", 0.10}, {"envmaps/spot1Lux.hdr", 0.25},
   };
   const std::vector<glm::dvec3> normals = fibonacciNormals(256);

@@ -4,8 +4,10 @@
 #include <penumbra/core/status.h>
 
 #include <CLI/CLI.hpp>
+#include <glm/vec3.hpp>
 #include <nlohmann/json.hpp>
 
+#include <chrono>
 #include <functional>
 #include <string>
 #include <vector>
@@ -20,6 +22,9 @@ struct Command {
 };
 
 Command registerIrradiance(CLI::App& root);
+Command registerPrt(CLI::App& root);
+Command registerInfo(CLI::App& root);
+Command registerRelight(CLI::App& root);
 
 // Prints "penumbra-bake: <message>" on stderr and returns the status's exit code.
 int reportFailure(const core::Status& status);

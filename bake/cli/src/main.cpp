@@ -14,6 +14,9 @@ int main(int argc, char** argv) {
 
   std::vector<cli::Command> commands;
   commands.push_back(cli::registerIrradiance(app));
+  commands.push_back(cli::registerPrt(app));
+  commands.push_back(cli::registerInfo(app));
+  commands.push_back(cli::registerRelight(app));
 
   try {
     app.parse(argc, argv);
