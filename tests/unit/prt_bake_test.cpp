@@ -10,6 +10,7 @@
 #include <glm/geometric.hpp>
 #include <glm/gtc/matrix_transform.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -304,37 +305,45 @@ TEST(PrtBake, TiltedFarPlaneHasNoAcne) {
   PrtSettings s;
   s.rays = 128;
   s.order = 3;
+  for (PrtDirections mode : {PrtDirections::kSharedFibonacci, PrtDirections::kRotatedFibonacci}) {
+    s.directions = mode;
+    PrtStats stats;
+    auto r = bakePrt(one(p), s, &stats);
+    ASSERT_TRUE(r) << r.status().message();
+    EXPECT_EQ(stats.raysOccluded, 0u) << "self-hits on a flat plane";
+    // Without occlusion the bake must equal the same Monte Carlo sum with V ≡ 1, formed here.
+    const auto set = sphericalFibonacci(s.rays);
+    std::vector<double> y(9);
+    double worst = 0;
+    for (std::uint32_t v = 0; v < p.positions.size(); ++v) {
+      const glm::dmat3 rot =
+          mode == PrtDirections::kRotatedFibonacci ? vertexRotation(s.seed, 0, v) : glm::dmat3(1.0);
+      std::vector<double> sum(9, 0.0);
+      for (const auto& d0 : set) {
+        const glm::dvec3 d = glm::normalize(rot * d0);
+        const double c = glm::dot(n, d);
+        if (c <= 0) continue;
+        core::shEvaluate(3, d, y.data());
+        for (int i = 0; i < 9; ++i) sum[i] += c * y[i];
+      }
+      for (int i = 0; i < 9; ++i) {
+        const double ref = 0.6 / M_PI * 4 * M_PI / s.rays * sum[i];
+        worst = std::max(worst, std::fabs(r->objects[0].transfer[v * 9 + i] - ref));
+        ASSERT_NEAR(r->objects[0].transfer[v * 9 + i], ref, 2e-6) << "vertex " << v;
+      }
+    }
+    std::printf("far tilted plane (%s): 0 self-hits, worst |bake − V≡1 sum| %.3g\n",
+                mode == PrtDirections::kRotatedFibonacci ? "rotated" : "shared", worst);
+  }
   PrtStats stats;
   auto r = bakePrt(one(p), s, &stats);
-  ASSERT_TRUE(r) << r.status().message();
-  EXPECT_EQ(stats.raysOccluded, 0u) << "self-hits on a flat plane";
-  // Without occlusion the bake must equal the same Monte Carlo sum with V ≡ 1, formed here.
-  const auto set = sphericalFibonacci(s.rays);
-  std::vector<double> y(9);
-  double worst = 0;
-  for (std::uint32_t v = 0; v < p.positions.size(); ++v) {
-    const glm::dmat3 rot = vertexRotation(s.seed, 0, v);
-    std::vector<double> sum(9, 0.0);
-    for (const auto& d0 : set) {
-      const glm::dvec3 d = glm::normalize(rot * d0);
-      const double c = glm::dot(n, d);
-      if (c <= 0) continue;
-      core::shEvaluate(3, d, y.data());
-      for (int i = 0; i < 9; ++i) sum[i] += c * y[i];
-    }
-    for (int i = 0; i < 9; ++i) {
-      const double ref = 0.6 / M_PI * 4 * M_PI / s.rays * sum[i];
-      worst = std::max(worst, std::fabs(r->objects[0].transfer[v * 9 + i] - ref));
-      ASSERT_NEAR(r->objects[0].transfer[v * 9 + i], ref, 2e-6) << "vertex " << v;
-    }
-  }
+  ASSERT_TRUE(r);
   // Interreflection on a lone plane finds nothing to gather: bitwise the shadowed result.
   s.mode = PrtMode::kInterreflected;
   s.bounces = 2;
   auto ir = bakePrt(one(p), s);
   ASSERT_TRUE(ir);
   EXPECT_EQ(ir->objects[0].transfer, r->objects[0].transfer);
-  std::printf("far tilted plane: 0 self-hits, worst |bake − V≡1 sum| %.3g\n", worst);
 }
 
 TEST(PrtBake, ThinParallelWallsDoNotLeak) {
@@ -462,6 +471,26 @@ TEST(PrtBake, ByteIdenticalAtAnyThreadCount) {
   double total = 0;
   for (float t : runs[0]) total += std::fabs(t);
   EXPECT_GT(total, 1.0);
+}
+
+TEST(PrtBake, ProgressCoversEveryPhaseOnce) {
+  std::map<std::string, std::vector<double>> seen;
+  PrtSettings s;
+  s.mode = PrtMode::kInterreflected;
+  s.bounces = 2;
+  s.rays = 32;
+  auto r = bakePrt(determinismScene(), s, nullptr, [&](const char* phase, double f) {
+    seen[phase].push_back(f);  // calls never overlap, so no lock here
+  });
+  ASSERT_TRUE(r) << r.status().message();
+  ASSERT_EQ(seen.size(), 3u);
+  for (const char* phase : {"visibility", "bounce 1", "bounce 2"}) {
+    auto& f = seen[phase];
+    ASSERT_FALSE(f.empty()) << phase;
+    std::sort(f.begin(), f.end());
+    EXPECT_DOUBLE_EQ(f.back(), 1.0) << phase;
+    EXPECT_GT(f.front(), 0.0) << phase;
+  }
 }
 
 TEST(PrtBake, BadInputIsReportedNotCrashed) {
