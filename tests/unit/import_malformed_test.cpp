@@ -81,14 +81,19 @@ TEST(ImportMalformed, CorruptDracoPayload) {
   std::string bytes = readFile(suzi);
   // Overwrite the middle of the BIN chunk (the Draco bitstream) with garbage.
   for (std::size_t i = bytes.size() / 2; i < bytes.size() - 16; ++i) bytes[i] = char(0xA5);
-  auto r = importScene(writeFile("bad_draco.glb", bytes), ImportOptions{});
-  // Draco either rejects the stream or decodes garbage that preparation then rejects or cleans;
-  // what matters is a clean Status, no crash.
-  if (!r) {
-    EXPECT_EQ(r.status().errorClass(), ErrorClass::kInvalidInput) << r.status().message();
-  }
-  std::cout << "corrupt Draco: " << (r ? "imported (garbage decoded)" : r.status().message())
-            << "\n";
+  expectError(writeFile("bad_draco.glb", bytes), ErrorClass::kInvalidInput,
+              "Draco decoding failed");
+}
+
+TEST(ImportMalformed, DracoAttributeIdNotInStream) {
+  PENUMBRA_REQUIRE_DATA(suzi, "meshes/suzi_draco.glb");
+  std::string bytes = readFile(suzi);
+  // Same length: the Draco stream has attribute ids 0 and 1 only.
+  const std::string from = "\"attributes\":{\"POSITION\":0,\"NORMAL\":1}";
+  const std::size_t at = bytes.find(from);
+  ASSERT_NE(at, std::string::npos);
+  bytes.replace(at, from.size(), "\"attributes\":{\"POSITION\":7,\"NORMAL\":1}");
+  expectError(writeFile("draco_bad_id.glb", bytes), ErrorClass::kInvalidInput, "Draco");
 }
 
 TEST(ImportMalformed, BadJson) {

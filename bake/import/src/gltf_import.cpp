@@ -3,6 +3,8 @@
 #include "importers.h"
 #include "tinygltf_config.h"
 
+#include <draco/compression/decode.h>
+#include <draco/core/decoder_buffer.h>
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/quaternion.hpp>
 #include <glm/gtc/type_ptr.hpp>
@@ -11,6 +13,8 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <map>
 #include <sstream>
 
@@ -33,7 +37,7 @@ std::string primitiveWhere(const std::string& path, const tinygltf::Model& model
 // tinygltf checks less than this (and reads past a short file's end in some versions), so the
 // container is validated here first.
 Status extractGlbJson(const std::string& path, const std::vector<unsigned char>& bytes,
-                      std::string& json) {
+                      std::string& json, std::string& bin) {
   auto u32 = [&](std::size_t at) {
     std::uint32_t v;
     std::memcpy(&v, bytes.data() + at, 4);
@@ -61,6 +65,7 @@ Status extractGlbJson(const std::string& path, const std::vector<unsigned char>&
     if (at + 8 + binLength > total)
       return Status::invalid(path + ": truncated GLB: BIN chunk of " + std::to_string(binLength) +
                              " bytes runs past the end of the file");
+    bin.assign(reinterpret_cast<const char*>(bytes.data()) + at + 8, binLength);
   }
   json.assign(reinterpret_cast<const char*>(bytes.data()) + 20, jsonLength);
   return Status::ok();
@@ -71,10 +76,69 @@ bool isIndex(const Json& v, std::size_t size) {
          static_cast<std::size_t>(v.get<long long>()) < size;
 }
 
+std::string decodeBase64(const std::string& in) {
+  std::string out;
+  std::uint32_t acc = 0;
+  int bits = 0;
+  for (char ch : in) {
+    int v;
+    if (ch >= 'A' && ch <= 'Z')
+      v = ch - 'A';
+    else if (ch >= 'a' && ch <= 'z')
+      v = ch - 'a' + 26;
+    else if (ch >= '0' && ch <= '9')
+      v = ch - '0' + 52;
+    else if (ch == '+' || ch == '-')
+      v = 62;
+    else if (ch == '/' || ch == '_')
+      v = 63;
+    else
+      continue;
+    acc = (acc << 6) | static_cast<std::uint32_t>(v);
+    bits += 6;
+    if (bits >= 8) {
+      bits -= 8;
+      out.push_back(static_cast<char>((acc >> bits) & 0xFF));
+    }
+  }
+  return out;
+}
+
+// The bytes of buffer `b` (GLB BIN chunk, data URI or external file); empty when unavailable.
+std::string bufferBytes(const Json& buffer, const std::filesystem::path& base,
+                        const std::string& glbBin) {
+  if (!buffer.is_object() || !buffer.contains("uri") || !buffer["uri"].is_string()) return glbBin;
+  const std::string uri = buffer["uri"].get<std::string>();
+  if (uri.rfind("data:", 0) == 0) {
+    const std::size_t comma = uri.find(',');
+    return comma == std::string::npos ? std::string() : decodeBase64(uri.substr(comma + 1));
+  }
+  std::ifstream in(base / uri, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+// tinygltf 2.7.0 dereferences a null attribute when an extension's attribute id is not in the
+// Draco stream, and reports a failed decode only as a later accessor error. Decode once here to
+// give a clear message (costs a second decode of each Draco primitive).
+Status checkDracoStream(const std::string& where, const std::string& data, const Json& attributes) {
+  draco::DecoderBuffer buffer;
+  buffer.Init(data.data(), data.size());
+  draco::Decoder decoder;
+  auto decoded = decoder.DecodeMeshFromBuffer(&buffer);
+  if (!decoded.ok())
+    return Status::invalid(where + "Draco decoding failed: " + decoded.status().error_msg_string());
+  const std::unique_ptr<draco::Mesh>& mesh = decoded.value();
+  for (const auto& [name, id] : attributes.items())
+    if (mesh->GetAttributeByUniqueId(id.get<std::uint32_t>()) == nullptr)
+      return Status::invalid(where + "Draco attribute '" + name + "' id " +
+                             std::to_string(id.get<long long>()) + " is not in the Draco stream");
+  return Status::ok();
+}
+
 // tinygltf 2.7.0 indexes bufferViews/buffers/accessors from a Draco extension without bounds
 // checks, and reports a missing external buffer only as text. Check both on the JSON before handing
 // over.
-Status precheckJson(const std::string& path, const std::string& text) {
+Status precheckJson(const std::string& path, const std::string& text, const std::string& glbBin) {
   Json doc;
   try {
     doc = Json::parse(text);
@@ -143,6 +207,18 @@ Status precheckJson(const std::string& path, const std::string& text) {
       }
       if (prim.contains("indices") && !isIndex(prim["indices"], accessors.size()))
         return Status::invalid(where + "indices accessor out of range");
+      for (const auto& [name, id] : (*ext)["attributes"].items())
+        if (id.get<long long>() < 0)
+          return Status::invalid(where + "Draco attribute '" + name + "' id is negative");
+      const std::string data = bufferBytes(buffer, base, glbBin);
+      if (offset + length > data.size())
+        return Status::invalid(where + "Draco bufferView lies outside the buffer's bytes");
+      if (Status s = checkDracoStream(
+              where,
+              data.substr(static_cast<std::size_t>(offset), static_cast<std::size_t>(length)),
+              (*ext)["attributes"]);
+          !s)
+        return s;
     }
   }
   return Status::ok();
@@ -470,12 +546,13 @@ class GltfWalker {
 Status importGltf(const std::string& path, const std::vector<unsigned char>& bytes, bool binary,
                   ImportedScene& scene) {
   std::string json;
+  std::string glbBin;
   if (binary) {
-    if (Status s = extractGlbJson(path, bytes, json); !s) return s;
+    if (Status s = extractGlbJson(path, bytes, json, glbBin); !s) return s;
   } else {
     json.assign(bytes.begin(), bytes.end());
   }
-  if (Status s = precheckJson(path, json); !s) return s;
+  if (Status s = precheckJson(path, json, glbBin); !s) return s;
   if (bytes.size() > 0xFFFFFFFFu) return Status::invalid(path + ": larger than 4 GiB");
 
   tinygltf::Model model;

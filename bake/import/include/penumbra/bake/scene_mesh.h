@@ -50,8 +50,7 @@ struct ImportedScene {
   std::size_t sourceMeshes = 0;       // meshes the file defines (glTF meshes; 1 for other formats)
   std::size_t sourcePrimitives = 0;   // primitives over those meshes (1 per file for other formats)
   std::size_t skippedPrimitives = 0;  // instanced primitives not imported (points, lines)
-  std::vector<std::string>
-      warnings;  // non-fatal notes for the report (e.g. faces a reader dropped)
+  std::vector<std::string> warnings;  // non-fatal notes (faces a reader dropped, objects emptied)
 };
 
 }  // namespace penumbra::bake
