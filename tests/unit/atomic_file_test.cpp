@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <filesystem>
@@ -133,15 +134,28 @@ TEST_F(AtomicFile, MissingDirectoryIsAnIoErrorNamingThePath) {
 
 TEST_F(AtomicFile, ReadOnlyDirectoryKeepsOldFile) {
   put(path("keep.json"), "OLD");
-  fs::permissions(dir_, fs::perms::owner_read | fs::perms::owner_exec, fs::perm_options::replace);
-  if (::access(dir_.c_str(), W_OK) == 0) {
-    // Root (or CAP_DAC_OVERRIDE) writes anyway; RenameFailureRemovesTemp covers a late failure.
-    GTEST_SKIP() << "running with permission to write into read-only directories";
+  ::chmod(path("keep.json").c_str(), 0644);
+  ::chmod(dir_.c_str(), 0555);
+  const std::string target = path("keep.json");
+  // As root the permission bits do not bind: drop to "nobody" in a child so the directory really
+  // is read-only for the writer.
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    if (::geteuid() == 0 && (::setgid(65534) != 0 || ::setuid(65534) != 0)) ::_exit(10);
+    if (::access(dir_.c_str(), W_OK) == 0) ::_exit(11);  // still writable: the test is void
+    const Status st = writeFileAtomic(target, "NEW");
+    if (st.isOk()) ::_exit(12);
+    if (st.errorClass() != ErrorClass::kIo) ::_exit(13);
+    if (st.message().find(target) == std::string::npos) ::_exit(14);
+    if (st.message().find("Permission denied") == std::string::npos) ::_exit(15);
+    ::_exit(0);
   }
-  const Status s = writeFileAtomic(path("keep.json"), "NEW");
-  EXPECT_EQ(s.errorClass(), ErrorClass::kIo);
-  EXPECT_NE(s.message().find("keep.json"), std::string::npos) << s.message();
-  EXPECT_EQ(read(path("keep.json")), "OLD");
+  int wstatus = 0;
+  ASSERT_EQ(::waitpid(pid, &wstatus, 0), pid);
+  ASSERT_TRUE(WIFEXITED(wstatus));
+  EXPECT_EQ(WEXITSTATUS(wstatus), 0) << "child failed at check " << WEXITSTATUS(wstatus);
+  EXPECT_EQ(read(target), "OLD");
   EXPECT_EQ(entries(), std::vector<std::string>{"keep.json"});
 }
 

@@ -370,7 +370,30 @@ TEST(PackCorrupt, ObjectTableReferences) {
   }
 }
 
-// The Utah teapot as a pack: 3,644 vertices, 12,640 triangles (quads split), order-3 RGB transfer.
+TEST(PackCorrupt, SharedChunksAreAcceptedWhenCountsAgree) {
+  PackBuilder builder;
+  ASSERT_TRUE(
+      builder.addObject(makeObject("a", 30, 12, 2, 3, TransferStorage::kFloat32, 1)).isOk());
+  ASSERT_TRUE(
+      builder.addObject(makeObject("b", 30, 12, 2, 3, TransferStorage::kFloat32, 2)).isOk());
+  Bytes b{*builder.serialize()};
+  for (int k = 0; k < 4; ++k) b.set32(b.record(1) + 172 + 4 * k, 3 + k);  // b reuses a's chunks
+  b.fixCrcs();
+  std::vector<std::uint64_t> buf(b.s.size() / 8 + 9);
+  auto* p = reinterpret_cast<unsigned char*>(buf.data());
+  p += (64 - reinterpret_cast<std::uintptr_t>(p) % 64) % 64;
+  std::memcpy(p, b.s.data(), b.s.size());
+  auto v = PackView::parse(p, b.s.size());
+  ASSERT_TRUE(v.hasValue()) << v.status().message();
+  EXPECT_EQ(v->positions(0).data(), v->positions(1).data());
+  EXPECT_EQ(v->transferFloat32(0).data(), v->transferFloat32(1).data());
+  // A shared chunk still has to fit the second record's counts.
+  b.set32(b.record(1) + 8, 29);
+  b.fixCrcs();
+  EXPECT_REJECTED(b.s, "object 'b' has 29 vertices but its VPOS chunk holds 30");
+}
+
+// The Utah teapot as a pack: 3,644 vertices, 6,320 triangles, order-3 RGB transfer.
 void teapotPack(std::string& out) {
   PENUMBRA_REQUIRE_DATA(path, "meshes/teapot.obj");
   std::ifstream f(path);

@@ -4,6 +4,7 @@
 #include <penumbra/runtime/pack.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -62,6 +63,9 @@ struct ChunkEntry {
   std::uint32_t count = 0;
   std::string owner;  // "object 'name'" once an object references it, for messages
   bool crcChecked = false;
+  // Contents are scanned once per chunk even when many records share it (no quadratic blow-up).
+  bool contentChecked = false;
+  std::uint32_t maxIndex = 0;  // INDX: the largest index, once scanned
 };
 
 pack::ElementType elementType(const ChunkEntry& c) {
@@ -118,6 +122,7 @@ class PackParser {
   std::uint32_t chunkCount_ = 0;
   std::uint64_t tableOffset_ = 0;
   std::vector<ChunkEntry> chunks_;
+  std::vector<std::array<std::size_t, 4>> chunkOf_;  // per object: VPOS VNRM INDX TRSF chunk
   std::size_t objsChunk_ = 0, strsChunk_ = 0, metaChunk_ = SIZE_MAX;
 };
 
@@ -334,6 +339,7 @@ core::Status PackParser::parseObjects(PackView& view) {
   }
   const std::uint64_t stride = count == 0 ? pack::kObjectRecordSize : objs.size / count;
   view.objects_.resize(static_cast<std::size_t>(count));
+  chunkOf_.assign(static_cast<std::size_t>(count), {0, 0, 0, 0});
   for (std::size_t i = 0; i < count; ++i) {
     const std::uint64_t r = objs.offset + i * stride;
     PackView::Object& o = view.objects_[i];
@@ -375,12 +381,14 @@ core::Status PackParser::parseObjects(PackView& view) {
                   "chunk holds " + std::to_string(chunks_[ci].count) + "; file corrupt");
     }
     o.positions = reinterpret_cast<const float*>(d_ + chunks_[ci].offset);
+    chunkOf_[i][0] = ci;
     if (core::Status s = bindChunk(chunkNrm, pack::kChunkNormals, owner, ci); !s) return s;
     if (chunks_[ci].count != info.vertexCount) {
       return fail(owner + " has " + std::to_string(info.vertexCount) + " vertices but its VNRM " +
                   "chunk holds " + std::to_string(chunks_[ci].count) + "; file corrupt");
     }
     o.normals = reinterpret_cast<const float*>(d_ + chunks_[ci].offset);
+    chunkOf_[i][1] = ci;
     if (core::Status s = bindChunk(chunkIdx, pack::kChunkIndices, owner, ci); !s) return s;
     if (chunks_[ci].count != std::uint64_t{info.triangleCount} * 3) {
       return fail(owner + " has " + std::to_string(info.triangleCount) +
@@ -388,6 +396,7 @@ core::Status PackParser::parseObjects(PackView& view) {
                   " indices; file corrupt");
     }
     o.indices = reinterpret_cast<const std::uint32_t*>(d_ + chunks_[ci].offset);
+    chunkOf_[i][2] = ci;
 
     if (chunkTrs == pack::kNoChunk) {
       if (info.order != 0 || info.channels != 0) {
@@ -431,6 +440,7 @@ core::Status PackParser::parseObjects(PackView& view) {
                   std::to_string(t.count) + " vertices; file corrupt");
     }
     o.transfer = d_ + t.offset;
+    chunkOf_[i][3] = ci;
   }
 
   // Unique names: findObject() and the editor address objects by name.
@@ -446,36 +456,57 @@ core::Status PackParser::parseObjects(PackView& view) {
 }
 
 core::Status PackParser::checkContents(const PackView& view) {
-  for (const PackView::Object& o : view.objects_) {
+  for (std::size_t oi = 0; oi < view.objects_.size(); ++oi) {
+    const PackView::Object& o = view.objects_[oi];
     const PackObjectInfo& info = o.info;
     const std::string owner = "object '" + std::string(info.name) + "'";
     const std::size_t nv = info.vertexCount;
-    for (std::size_t k = 0; k < 3 * nv; ++k) {
-      if (!std::isfinite(o.positions[k])) {
-        return fail(owner + ": position of vertex " + std::to_string(k / 3) +
-                    " is not finite; file corrupt");
+    ChunkEntry& pos = chunks_[chunkOf_[oi][0]];
+    ChunkEntry& nrm = chunks_[chunkOf_[oi][1]];
+    ChunkEntry& idx = chunks_[chunkOf_[oi][2]];
+    if (!pos.contentChecked) {
+      for (std::size_t k = 0; k < 3 * nv; ++k) {
+        if (!std::isfinite(o.positions[k])) {
+          return fail(owner + ": position of vertex " + std::to_string(k / 3) +
+                      " is not finite; file corrupt");
+        }
       }
-      if (!std::isfinite(o.normals[k])) {
-        return fail(owner + ": normal of vertex " + std::to_string(k / 3) +
-                    " is not finite; file corrupt");
+      pos.contentChecked = true;
+    }
+    if (!nrm.contentChecked) {
+      for (std::size_t k = 0; k < 3 * nv; ++k) {
+        if (!std::isfinite(o.normals[k])) {
+          return fail(owner + ": normal of vertex " + std::to_string(k / 3) +
+                      " is not finite; file corrupt");
+        }
       }
+      nrm.contentChecked = true;
     }
     const std::size_t ni = std::size_t{info.triangleCount} * 3;
-    for (std::size_t k = 0; k < ni; ++k) {
-      if (o.indices[k] >= info.vertexCount) {
-        return fail(owner + ": index " + std::to_string(o.indices[k]) + " (triangle " +
-                    std::to_string(k / 3) + ") is out of range, the object has " +
-                    std::to_string(info.vertexCount) + " vertices; file corrupt");
-      }
+    if (!idx.contentChecked) {
+      std::uint32_t m = 0;
+      for (std::size_t k = 0; k < ni; ++k) m = std::max(m, o.indices[k]);
+      idx.maxIndex = m;
+      idx.contentChecked = true;
+    }
+    if (ni > 0 && idx.maxIndex >= info.vertexCount) {
+      std::size_t k = 0;
+      while (o.indices[k] < info.vertexCount) ++k;  // the first offender, for the message
+      return fail(owner + ": index " + std::to_string(o.indices[k]) + " (triangle " +
+                  std::to_string(k / 3) + ") is out of range, the object has " +
+                  std::to_string(info.vertexCount) + " vertices; file corrupt");
     }
     if (!o.transfer) continue;
+    ChunkEntry& trs = chunks_[chunkOf_[oi][3]];
+    if (trs.contentChecked) continue;
     const std::size_t nt = info.transferValueCount();
+    const std::size_t row = info.transferRowSize();
     if (info.storage == TransferStorage::kFloat32) {
       const float* t = static_cast<const float*>(o.transfer);
       for (std::size_t k = 0; k < nt; ++k) {
         if (!std::isfinite(t[k])) {
           return fail(owner + ": transfer value " + std::to_string(k) + " (vertex " +
-                      std::to_string(k / info.transferRowSize()) + ") is not finite; file corrupt");
+                      std::to_string(k / row) + ") is not finite; file corrupt");
         }
       }
     } else {
@@ -483,10 +514,11 @@ core::Status PackParser::checkContents(const PackView& view) {
       for (std::size_t k = 0; k < nt; ++k) {
         if ((t[k] & 0x7C00u) == 0x7C00u) {
           return fail(owner + ": transfer value " + std::to_string(k) + " (vertex " +
-                      std::to_string(k / info.transferRowSize()) + ") is not finite; file corrupt");
+                      std::to_string(k / row) + ") is not finite; file corrupt");
         }
       }
     }
+    trs.contentChecked = true;
   }
   return core::Status::ok();
 }

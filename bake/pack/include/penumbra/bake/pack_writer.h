@@ -46,7 +46,7 @@ class PackBuilder {
   // 65504) and takes it. Status::invalid naming the object and the problem otherwise.
   core::Status addObject(PackObject object);
 
-  // A JSON object (settings, tool version, conventions, timings...). The writer adds a "pack" key
+  // A JSON object (settings, tool version, conventions, timings...). The writer sets its "pack" key
   // (format version and per-object counts) and stores it re-serialised, keys sorted.
   // Status::invalid when it is not a JSON object. Without a call the metadata is just the "pack"
   // key.

@@ -1,0 +1,39 @@
+// libFuzzer entry point for the .pnb reader (runtime/src/runtime/pack_reader.cpp). Not built by
+// default. Build by hand, e.g.:
+//   clang++ -std=c++17 -g -O1 -fsanitize=fuzzer,address,undefined -Iruntime/include \
+//     tests/fuzz/pack_reader_fuzz.cpp runtime/src/runtime/pack_*.cpp -o pack_reader_fuzz
+//   ./pack_reader_fuzz -max_len=65536 corpus/   (seed corpus: small packs from PackBuilder)
+// Both with and without payload checksums, so mutations reach the structural checks too.
+#include <penumbra/runtime/pack.h>
+
+#include <cstddef>
+#include <cstdint>
+#include <cstring>
+#include <vector>
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  // The reader wants 4-byte alignment (64 as from mmap); libFuzzer's buffer promises none.
+  std::vector<std::uint64_t> storage(size / 8 + 8);
+  auto* p = reinterpret_cast<unsigned char*>(storage.data());
+  p += (64 - reinterpret_cast<std::uintptr_t>(p) % 64) % 64;
+  if (size > 0) std::memcpy(p, data, size);
+  for (bool checksums : {true, false}) {
+    penumbra::runtime::PackOptions options;
+    options.verifyPayloadChecksums = checksums;
+    auto view = penumbra::runtime::PackView::parse(p, size, "fuzz", options);
+    if (!view) continue;
+    // Read everything an accepted view hands out.
+    volatile float sink = 0;
+    for (std::size_t i = 0; i < view->objectCount(); ++i) {
+      for (float x : view->positions(i)) sink = sink + x;
+      for (float x : view->normals(i)) sink = sink + x;
+      for (std::uint32_t k : view->indices(i)) sink = sink + view->positions(i)[3 * k];
+      std::vector<float> t(view->object(i).transferValueCount());
+      view->copyTransferFloat32(i, t.data(), t.size());
+      for (float x : t) sink = sink + x;
+      (void)view->findObject(view->object(i).name);
+    }
+    for (char c : view->metadataJson()) sink = sink + c;
+  }
+  return 0;
+}
