@@ -11,8 +11,8 @@
 #include <penumbra/bake/env_loader.h>
 #endif
 
-#include <Eigen/Sparse>
 #include <benchmark/benchmark.h>
+#include <Eigen/Sparse>
 #include <glm/geometric.hpp>
 
 #include <algorithm>
@@ -39,8 +39,8 @@ struct SparseRow {
 
 // One shadowed-like row: ρ/π·max(n·ω,0)·ΔΩ (ρ = 1) with 0–4 random texel rectangles blacked out,
 // Haar-transformed in float, |T̃| <= threshold dropped.
-SparseRow makeRow(int n, std::size_t u, const std::vector<glm::vec3>& dir, const std::vector<float>& omega,
-                  float threshold, std::vector<float>& scratch) {
+SparseRow makeRow(int n, std::size_t u, const std::vector<glm::vec3>& dir,
+                  const std::vector<float>& omega, float threshold, std::vector<float>& scratch) {
   const std::size_t face = std::size_t(n) * n, lights = 6 * face;
   // Normals along a slow spiral, so neighbouring vertices see similar transport (as on a mesh).
   const double z = 1.0 - 2.0 * (double(u) + 0.5) / double(kPoolRows);
@@ -70,7 +70,8 @@ SparseRow makeRow(int n, std::size_t u, const std::vector<glm::vec3>& dir, const
 
 core::EnvironmentMap lightingCube(int n) {
 #ifdef PENUMBRA_HAVE_ENV
-  auto eq = bake::loadEnvironment(std::string(PENUMBRA_DATA_DIR) + "/envmaps/pedestrian_overpass_1k.hdr", {});
+  auto eq = bake::loadEnvironment(
+      std::string(PENUMBRA_DATA_DIR) + "/envmaps/pedestrian_overpass_1k.hdr", {});
   if (eq) return core::equirectToCube(*eq, n, 2);
   std::fprintf(stderr, "pedestrian_overpass_1k.hdr not loaded (%s); using a synthetic sky\n",
                eq.status().message().c_str());
@@ -80,7 +81,9 @@ core::EnvironmentMap lightingCube(int n) {
   for (int f = 0; f < 6; ++f) {
     m.faces[f] = core::ImageRgb(n, n);
     for (int j = 0; j < n; ++j)
-      for (int i = 0; i < n; ++i) m.faces[f].set(i, j, glm::vec3(f == 2 ? 1.5f : 0.5f) * (1.0f + 0.3f * std::sin(0.3f * i * j)));
+      for (int i = 0; i < n; ++i)
+        m.faces[f].set(i, j,
+                       glm::vec3(f == 2 ? 1.5f : 0.5f) * (1.0f + 0.3f * std::sin(0.3f * i * j)));
   }
   m.faces[2].set(n / 3, n / 4, glm::vec3(60000.0f));
   return m;
@@ -95,7 +98,8 @@ void cubeTables(int n, std::vector<glm::vec3>& dir, std::vector<float>& omega) {
   for (int f = 0; f < 6; ++f)
     for (int j = 0; j < n; ++j)
       for (int i = 0; i < n; ++i) {
-        dir[f * face + std::size_t(j) * n + i] = glm::vec3(core::cubeTexelDirection(core::CubeFace(f), n, i, j));
+        dir[f * face + std::size_t(j) * n + i] =
+            glm::vec3(core::cubeTexelDirection(core::CubeFace(f), n, i, j));
         omega[f * face + std::size_t(j) * n + i] = float(core::cubeTexelSolidAngle(n, i, j));
       }
 }
@@ -139,7 +143,8 @@ struct Fixture {
     for (unsigned t = 0; t < threads; ++t)
       workers.emplace_back([&, t] {
         std::vector<float> scratch;
-        for (std::size_t u = t; u < kPoolRows; u += threads) pool[u] = makeRow(n, u, dir, omega, threshold, scratch);
+        for (std::size_t u = t; u < kPoolRows; u += threads)
+          pool[u] = makeRow(n, u, dir, omega, threshold, scratch);
       });
     for (auto& w : workers) w.join();
     core::WaveletBuildOptions o;  // 8 bits, per-(light, block) scales, no dither
@@ -148,18 +153,21 @@ struct Fixture {
     std::uniform_real_distribution<float> alb(0.3f, 0.9f);
     for (std::uint32_t v = 0; v < kVertices; ++v) {
       const SparseRow& r = pool[std::size_t(v) * kPoolRows / kVertices];
-      b.addSparseHaarRow(r.index.data(), r.value.data(), r.index.size(), glm::vec3(alb(rng), alb(rng), alb(rng)));
+      b.addSparseHaarRow(r.index.data(), r.value.data(), r.index.size(),
+                         glm::vec3(alb(rng), alb(rng), alb(rng)));
     }
     pool.clear();
     transport = std::move(b.build().value());
     relighter = std::make_unique<runtime::WaveletRelighter>(transport, 0);
     relighter->setLighting(lightingCube(n));
     buildSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    std::printf("6x%dx%d: %u vertices, drop |T~| <= %.3g, ",n, n, transport.rows, double(threshold));
-    std::printf(" %.2f%% non-zero after 8-bit quantization, %zu non-zeros, %zu runs, "
-                "%.1f MB (built in %.1f s, %d product threads)\n",
-                100.0 * transport.density(), transport.nonZeros(), transport.runs(),
-                transport.matrixBytes() / 1e6, buildSeconds, relighter->threads());
+    std::printf("6x%dx%d: %u vertices, drop |T~| <= %.3g, ", n, n, transport.rows,
+                double(threshold));
+    std::printf(
+        " %.2f%% non-zero after 8-bit quantization, %zu non-zeros, %zu runs, "
+        "%.1f MB (built in %.1f s, %d product threads)\n",
+        100.0 * transport.density(), transport.nonZeros(), transport.runs(),
+        transport.matrixBytes() / 1e6, buildSeconds, relighter->threads());
   }
 
   // The same matrix (dequantized floats) as an Eigen column-major SparseMatrix, built in place.
@@ -227,7 +235,10 @@ void BM_StreamRead(benchmark::State& state) {
   const unsigned threads = unsigned(state.range(0));
   double bw = 0;
   for (auto _ : state) bw = measureBandwidth(threads);
-  if (threads == 1) gBandwidth1 = bw; else gBandwidth = bw;
+  if (threads == 1)
+    gBandwidth1 = bw;
+  else
+    gBandwidth = bw;
   state.counters["GB/s"] = bw / 1e9;
 }
 
@@ -259,7 +270,7 @@ void BM_Relight(benchmark::State& state) {
   r.selectMs = sel / double(it);
   r.mb = s.bytesRead / 1e6;
   r.nnz = double(s.nonZerosTouched);
-  r.boundMs = gBandwidth > 0 ? 1e3 * double(s.bytesRead) / gBandwidth : 0;
+  r.boundMs = gBandwidth > 0 ? 1e3 * double(s.bytesRead + s.bytesWritten) / gBandwidth : 0;
   state.counters["nnz"] = double(s.nonZerosTouched);
   state.counters["MB"] = r.mb;
   state.counters["Hz"] = 1e3 / r.ms;
@@ -297,7 +308,8 @@ void BM_EigenProduct(benchmark::State& state) {
   core::waveletPriorities(l, core::WaveletPriority::kArea, area.data(), prio);
   const std::vector<std::uint32_t> sel = core::selectWaveletTerms(prio, terms);
   Eigen::Matrix<float, Eigen::Dynamic, 3, Eigen::RowMajor> y(f.transport.rows, 3);
-  Eigen::Map<const Eigen::Matrix<float, Eigen::Dynamic, 3, Eigen::RowMajor>> albedo(f.transport.albedo.data(), f.transport.rows, 3);
+  Eigen::Map<const Eigen::Matrix<float, Eigen::Dynamic, 3, Eigen::RowMajor>> albedo(
+      f.transport.albedo.data(), f.transport.rows, 3);
   double ms = 0;
   std::size_t it = 0;
   for (auto _ : state) {
@@ -305,7 +317,8 @@ void BM_EigenProduct(benchmark::State& state) {
     y.setZero();
     for (std::uint32_t j : sel) {
       const Eigen::RowVector3f c(l.r[j], l.g[j], l.b[j]);
-      for (Eigen::SparseMatrix<float, Eigen::ColMajor, int>::InnerIterator e(f.eigen, int(j)); e; ++e)
+      for (Eigen::SparseMatrix<float, Eigen::ColMajor, int>::InnerIterator e(f.eigen, int(j)); e;
+           ++e)
         y.row(e.index()) += e.value() * c;
     }
     y.array() *= albedo.array();
@@ -319,34 +332,56 @@ void BM_EigenProduct(benchmark::State& state) {
 const int kTerms[] = {10, 30, 100, 200, 300, 1000};
 
 void registerAll() {
-  benchmark::RegisterBenchmark("StreamRead/threads:1", BM_StreamRead)->Arg(1)->Iterations(1)->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("StreamRead/threads:1", BM_StreamRead)
+      ->Arg(1)
+      ->Iterations(1)
+      ->Unit(benchmark::kMillisecond);
   const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
-  benchmark::RegisterBenchmark("StreamRead/threads:all", BM_StreamRead)->Arg(hw)->Iterations(1)->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("StreamRead/threads:all", BM_StreamRead)
+      ->Arg(hw)
+      ->Iterations(1)
+      ->Unit(benchmark::kMillisecond);
   for (int n : {32, 64}) {
     for (int k : kTerms)
-      benchmark::RegisterBenchmark("Relight", BM_Relight)->Args({n, k})->Unit(benchmark::kMillisecond)->UseRealTime();
-    benchmark::RegisterBenchmark("RelightOneThread", BM_RelightOneThread)->Args({n, 200})->Unit(benchmark::kMillisecond)->UseRealTime();
+      benchmark::RegisterBenchmark("Relight", BM_Relight)
+          ->Args({n, k})
+          ->Unit(benchmark::kMillisecond)
+          ->UseRealTime();
+    benchmark::RegisterBenchmark("RelightOneThread", BM_RelightOneThread)
+        ->Args({n, 200})
+        ->Unit(benchmark::kMillisecond)
+        ->UseRealTime();
     for (int k : kTerms)
-      benchmark::RegisterBenchmark("EigenProduct", BM_EigenProduct)->Args({n, k})->Unit(benchmark::kMillisecond)->UseRealTime();
+      benchmark::RegisterBenchmark("EigenProduct", BM_EigenProduct)
+          ->Args({n, k})
+          ->Unit(benchmark::kMillisecond)
+          ->UseRealTime();
   }
 }
 
 void printTable() {
-  std::printf("\nPer-frame relight, 140,000 vertices, RGB, area-weighted top-k (ms = selection + product)\n");
-  std::printf("streaming read bandwidth: %.2f GB/s (%u threads), %.2f GB/s (1 thread)\n", gBandwidth / 1e9,
-              std::max(1u, std::thread::hardware_concurrency()), gBandwidth1 / 1e9);
-  std::printf("| cube | terms | non-zeros | MB read | ms | Hz | memory bound ms | ms / bound | 1 thread ms | Eigen ms |\n");
+  std::printf(
+      "\nPer-frame relight, 140,000 vertices, RGB, area-weighted top-k (ms = selection + "
+      "product)\n");
+  std::printf("streaming read bandwidth: %.2f GB/s (%u threads), %.2f GB/s (1 thread)\n",
+              gBandwidth / 1e9, std::max(1u, std::thread::hardware_concurrency()),
+              gBandwidth1 / 1e9);
+  std::printf(
+      "| cube | terms | non-zeros | MB read | ms | Hz | memory bound ms | ms / bound | 1 thread ms "
+      "| Eigen ms |\n");
   std::printf("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   for (const auto& [key, r] : gTable) {
     if (r.ms == 0) continue;
     char one[32] = "";
     if (r.oneThreadMs > 0) std::snprintf(one, sizeof one, "%.2f", r.oneThreadMs);
-    std::printf("| 6x%dx%d | %d | %.3gM | %.1f | %.2f | %.0f | %.2f | %.2f | %s | %.2f |\n", key.first, key.first,
-                key.second, r.nnz / 1e6, r.mb, r.ms, 1e3 / r.ms, r.boundMs, r.boundMs > 0 ? r.ms / r.boundMs : 0.0,
-                one, r.eigenMs);
+    std::printf("| 6x%dx%d | %d | %.3gM | %.1f | %.2f | %.0f | %.2f | %.2f | %s | %.2f |\n",
+                key.first, key.first, key.second, r.nnz / 1e6, r.mb, r.ms, 1e3 / r.ms, r.boundMs,
+                r.boundMs > 0 ? r.ms / r.boundMs : 0.0, one, r.eigenMs);
   }
-  std::printf("\nNg, Ramamoorthi & Hanrahan 2003 (published): 200 terms, colour, 80k-vertex Buddha, 6x64x64, "
-              "314 MB at 3.8%% non-zero, 2.8 GHz Pentium 4: 3.5 Hz (286 ms).\n");
+  std::printf(
+      "\nNg, Ramamoorthi & Hanrahan 2003 (published): 200 terms, colour, 80k-vertex Buddha, "
+      "6x64x64, "
+      "314 MB at 3.8%% non-zero, 2.8 GHz Pentium 4: 3.5 Hz (286 ms).\n");
 }
 
 }  // namespace

@@ -70,10 +70,10 @@ TEST(HaarTransform, HandExampleImpulse4x4) {
   haarForward2d(f, 4);
   double expect[16] = {};
   expect[0] = 1;
-  expect[1] = -1;   // (1, 0)
-  expect[4] = 1;    // (0, 1)
-  expect[5] = -1;   // (1, 1)
-  expect[3] = -2;   // (3, 0)
+  expect[1] = -1;          // (1, 0)
+  expect[4] = 1;           // (0, 1)
+  expect[5] = -1;          // (1, 1)
+  expect[3] = -2;          // (3, 0)
   expect[2 * 4 + 1] = 2;   // (1, 2)
   expect[2 * 4 + 3] = -2;  // (3, 2)
   for (int k = 0; k < 16; ++k) EXPECT_NEAR(f[k], expect[k], 1e-15) << "k = " << k;
@@ -159,10 +159,10 @@ TEST(HaarTransform, OrthonormalBasisVectors) {
 
 TEST(HaarTransform, SupportAreas) {
   EXPECT_EQ(haarSupportTexels(1, 0), 1u);
-  EXPECT_EQ(haarSupportTexels(64, 0), 64u * 64u);       // scaling
-  EXPECT_EQ(haarSupportTexels(64, 1), 64u * 64u);       // level-1 horizontal
-  EXPECT_EQ(haarSupportTexels(64, 64 * 64 - 1), 4u);    // finest diagonal: 2×2 texels
-  const HaarSupport s = haarSupport(8, 5 * 8 + 6);      // (x, y) = (6, 5): s = 4, diagonal
+  EXPECT_EQ(haarSupportTexels(64, 0), 64u * 64u);     // scaling
+  EXPECT_EQ(haarSupportTexels(64, 1), 64u * 64u);     // level-1 horizontal
+  EXPECT_EQ(haarSupportTexels(64, 64 * 64 - 1), 4u);  // finest diagonal: 2×2 texels
+  const HaarSupport s = haarSupport(8, 5 * 8 + 6);    // (x, y) = (6, 5): s = 4, diagonal
   EXPECT_EQ(s.size, 2);
   EXPECT_EQ(s.x0, 4);
   EXPECT_EQ(s.y0, 2);
@@ -209,7 +209,8 @@ TEST(CubeWavelets, FacesAreSeparateTrees) {
   cubeHaarForward(cube.data(), n);
   for (int f = 0; f < 6; ++f) {
     double e = 0;
-    for (int k = 0; k < n * n; ++k) e += cube[std::size_t(f) * n * n + k] * cube[std::size_t(f) * n * n + k];
+    for (int k = 0; k < n * n; ++k)
+      e += cube[std::size_t(f) * n * n + k] * cube[std::size_t(f) * n * n + k];
     EXPECT_NEAR(e, f == 2 ? 1.0 : 0.0, 1e-15) << "face " << f;
   }
 }

@@ -7,9 +7,9 @@
 #include <penumbra/core/wavelet_sparse.h>
 #include <penumbra/runtime/wavelet_relight.h>
 
-#include <glm/geometric.hpp>
 #include <gtest/gtest.h>
 #include <test_data.h>
+#include <glm/geometric.hpp>
 
 #include <cmath>
 #include <cstdio>
@@ -34,7 +34,8 @@ TEST(WaveletEnvmap, AreaWeightedBeatsUnweightedAt100TermsWithASun) {
   for (int f = 0; f < 6; ++f)
     for (int j = 0; j < n; ++j)
       for (int i = 0; i < n; ++i) {
-        dir[f * face + std::size_t(j) * n + i] = core::cubeTexelDirection(core::CubeFace(f), n, i, j);
+        dir[f * face + std::size_t(j) * n + i] =
+            core::cubeTexelDirection(core::CubeFace(f), n, i, j);
         omega[f * face + std::size_t(j) * n + i] = core::cubeTexelSolidAngle(n, i, j);
       }
   const std::size_t rows = 1500;
@@ -58,7 +59,8 @@ TEST(WaveletEnvmap, AreaWeightedBeatsUnweightedAt100TermsWithASun) {
   for (std::size_t r = 0; r < rows; ++r) {
     long double acc[3] = {0, 0, 0};
     for (std::size_t x = 0; x < lights; ++x)
-      for (int c = 0; c < 3; ++c) acc[c] += (long double)t[r * lights + x] * cube.faces[x / face].rgb[(x % face) * 3 + c];
+      for (int c = 0; c < 3; ++c)
+        acc[c] += (long double)t[r * lights + x] * cube.faces[x / face].rgb[(x % face) * 3 + c];
     for (int c = 0; c < 3; ++c) ref[3 * r + c] = double(acc[c]);
   }
 
@@ -82,11 +84,13 @@ TEST(WaveletEnvmap, AreaWeightedBeatsUnweightedAt100TermsWithASun) {
     }
     return std::sqrt(double(e2 / r2));
   };
-  std::printf("pedestrian_overpass, 6x%dx%d, %zu shadowed-like vertices: relative L2 error of B\n", n, n, rows);
+  std::printf("pedestrian_overpass, 6x%dx%d, %zu shadowed-like vertices: relative L2 error of B\n",
+              n, n, rows);
   std::printf("%8s %12s %12s %12s\n", "terms", "unweighted", "transport", "area");
   for (std::size_t k : {10u, 30u, 100u, 300u, 1000u}) {
     std::printf("%8zu %12.4f %12.4f %12.4f\n", k, error(core::WaveletPriority::kUnweighted, k),
-                error(core::WaveletPriority::kTransport, k), error(core::WaveletPriority::kArea, k));
+                error(core::WaveletPriority::kTransport, k),
+                error(core::WaveletPriority::kArea, k));
   }
   const double unweighted = error(core::WaveletPriority::kUnweighted, 100);
   const double area = error(core::WaveletPriority::kArea, 100);

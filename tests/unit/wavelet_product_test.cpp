@@ -5,9 +5,10 @@
 #include <penumbra/core/wavelet_sparse.h>
 #include <penumbra/runtime/wavelet_relight.h>
 
-#include <glm/geometric.hpp>
 #include <gtest/gtest.h>
+#include <glm/geometric.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -37,9 +38,10 @@ core::EnvironmentMap randomCube(int n, unsigned seed, bool sun) {
     f = core::ImageRgb(n, n);
     for (float& v : f.rgb) v = u(rng);
   }
-  if (sun) {  // a bright 2×2 patch on +Y
-    for (int j = 1; j < 3; ++j)
-      for (int i = n / 2; i < n / 2 + 2; ++i) m.faces[2].set(i, j, glm::vec3(500.0f, 450.0f, 400.0f));
+  if (sun) {  // a bright patch of up to 2×2 texels on +Y
+    for (int j = std::min(1, n - 1); j < std::min(3, n); ++j)
+      for (int i = n / 2; i < std::min(n, n / 2 + 2); ++i)
+        m.faces[2].set(i, j, glm::vec3(500.0f, 450.0f, 400.0f));
   }
   return m;
 }
@@ -88,7 +90,8 @@ Problem cosineRows(int n, std::size_t rows, unsigned seed, int occluders) {
   for (int f = 0; f < 6; ++f)
     for (int j = 0; j < n; ++j)
       for (int i = 0; i < n; ++i) {
-        dir[f * face + std::size_t(j) * n + i] = core::cubeTexelDirection(core::CubeFace(f), n, i, j);
+        dir[f * face + std::size_t(j) * n + i] =
+            core::cubeTexelDirection(core::CubeFace(f), n, i, j);
         omega[f * face + std::size_t(j) * n + i] = core::cubeTexelSolidAngle(n, i, j);
       }
   std::mt19937 rng(seed);
@@ -129,7 +132,8 @@ std::vector<std::uint32_t> allTerms(int n) {
   return all;
 }
 
-std::vector<float> relightAll(const WaveletTransport& t, const core::EnvironmentMap& light, int threads) {
+std::vector<float> relightAll(const WaveletTransport& t, const core::EnvironmentMap& light,
+                              int threads) {
   runtime::WaveletRelighter r(t, threads);
   EXPECT_TRUE(r.setLighting(light));
   std::vector<float> out(std::size_t(t.rows) * 3, -1.0f);
@@ -168,7 +172,7 @@ TEST(WaveletProduct, AllTermsFloatEqualsDenseUnshadowed) {
 }
 
 TEST(WaveletProduct, IdenticalAtAnyThreadCount) {
-  const Problem p = cosineRows(8, 256 * 40 + 17, 3, 3);  // 41 blocks → 3 tiles
+  const Problem p = cosineRows(8, 256 * 140 + 17, 3, 3);  // 141 blocks: several tiles of 64
   const WaveletTransport t = build(p, true);
   const std::vector<float> one = relightAll(t, p.light, 1);
   for (int threads : {2, 3, 8}) {
@@ -213,9 +217,11 @@ TEST(WaveletProduct, QuantizedErrorWithinStoredScaleBound) {
   std::vector<double> bound(p.rows * 3, 0.0);
   for (std::size_t j = 0; j < q.lights(); ++j)
     for (std::uint64_t h = q.lightRunBegin[j]; h < q.lightRunBegin[j + 1]; ++h)
-      for (std::uint32_t rr = q.runBlock[h] * 256; rr < std::min<std::uint32_t>(q.rows, q.runBlock[h] * 256 + 256); ++rr) {
+      for (std::uint32_t rr = q.runBlock[h] * 256;
+           rr < std::min<std::uint32_t>(q.rows, q.runBlock[h] * 256 + 256); ++rr) {
         const float l[3] = {lw.r[j], lw.g[j], lw.b[j]};
-        for (int c = 0; c < 3; ++c) bound[3 * rr + c] += std::fabs(l[c]) * q.runScale[h] * 0.5 * p.albedo[3 * rr + c];
+        for (int c = 0; c < 3; ++c)
+          bound[3 * rr + c] += std::fabs(l[c]) * q.runScale[h] * 0.5 * p.albedo[3 * rr + c];
       }
   long double e2 = 0, r2 = 0;
   for (std::size_t i = 0; i < out.size(); ++i) {
@@ -272,7 +278,8 @@ TEST(WaveletProduct, StatsCountWhatIsRead) {
     nnz += t.runNnzBegin[t.lightRunBegin[j + 1]] - t.runNnzBegin[t.lightRunBegin[j]];
   }
   EXPECT_EQ(s.nonZerosTouched, nnz);
-  EXPECT_EQ(s.bytesRead, 2 * nnz + 16 * runs);
+  EXPECT_EQ(s.bytesRead, 2 * nnz + 16 * runs + 300 * 12);
+  EXPECT_EQ(s.bytesWritten, 300u * 12);
   EXPECT_GE(s.productMilliseconds, 0.0);
 }
 

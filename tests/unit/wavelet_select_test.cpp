@@ -55,8 +55,8 @@ TEST(WaveletSelect, LargestNegativeCoefficientIsSelected) {
 TEST(WaveletSelect, PriorityWeights) {
   const int n = 4;  // per face: k = 0 scaling (16 texels), k = 15 finest diagonal (4 texels)
   std::vector<float> grey(6 * 16, 0.0f);
-  grey[0] = 1.0f;    // area 16 → 16
-  grey[15] = 3.0f;   // area 4 → 12
+  grey[0] = 1.0f;   // area 16 → 16
+  grey[15] = 3.0f;  // area 4 → 12
   CubeWaveletsRgb w = lightingOf(n, grey);
   w.r[15] = 0.0f;  // |L̃| is the RGB length: √(0 + 9 + 9)
   const std::vector<float> area = cubeSupportTexels(n);

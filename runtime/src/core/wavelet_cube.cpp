@@ -15,10 +15,18 @@ void perFace(T* cube, int n, Fn fn) {
 }
 }  // namespace
 
-void cubeHaarForward(float* cube, int n) { perFace(cube, n, [](float* p, int m) { haarForward2d(p, m); }); }
-void cubeHaarForward(double* cube, int n) { perFace(cube, n, [](double* p, int m) { haarForward2d(p, m); }); }
-void cubeHaarInverse(float* cube, int n) { perFace(cube, n, [](float* p, int m) { haarInverse2d(p, m); }); }
-void cubeHaarInverse(double* cube, int n) { perFace(cube, n, [](double* p, int m) { haarInverse2d(p, m); }); }
+void cubeHaarForward(float* cube, int n) {
+  perFace(cube, n, [](float* p, int m) { haarForward2d(p, m); });
+}
+void cubeHaarForward(double* cube, int n) {
+  perFace(cube, n, [](double* p, int m) { haarForward2d(p, m); });
+}
+void cubeHaarInverse(float* cube, int n) {
+  perFace(cube, n, [](float* p, int m) { haarInverse2d(p, m); });
+}
+void cubeHaarInverse(double* cube, int n) {
+  perFace(cube, n, [](double* p, int m) { haarInverse2d(p, m); });
+}
 
 Expected<CubeWaveletsRgb> cubeHaarForwardRgb(const EnvironmentMap& cube) {
   if (cube.kind != EnvironmentMap::Kind::kCube)

@@ -39,8 +39,10 @@ float quantizeBlock(const float* x, std::size_t count, const QuantizeOptions& op
   // Divide rather than multiply by 1/scale so that x = ±maxAbs lands on ±Q exactly.
   for (std::size_t i = 0; i < count; ++i) {
     const float t = x[i] / scale;
-    float r = options.dither ? std::floor(t + quantizeDither(options.seed, key, rows ? rows[i] : std::uint32_t(i)))
-                             : std::nearbyint(t);
+    float r =
+        options.dither
+            ? std::floor(t + quantizeDither(options.seed, key, rows ? rows[i] : std::uint32_t(i)))
+            : std::nearbyint(t);
     r = std::min(std::max(r, float(-levels)), float(levels));
     q[i] = std::int8_t(r);
   }

@@ -41,7 +41,9 @@ std::vector<std::uint32_t> selectWaveletTerms(const std::vector<float>& priority
       if (c < cand.size() && cand[c].j == j) cand[c].p *= 1.0f + margin;
     }
   }
-  const auto before = [](const Cand& a, const Cand& b) { return a.p > b.p || (a.p == b.p && a.j < b.j); };
+  const auto before = [](const Cand& a, const Cand& b) {
+    return a.p > b.p || (a.p == b.p && a.j < b.j);
+  };
   if (k < cand.size()) {
     std::nth_element(cand.begin(), cand.begin() + std::ptrdiff_t(k), cand.end(), before);
     cand.resize(k);

@@ -102,9 +102,9 @@ struct WaveletTransportBuilder::Impl {
       std::uint16_t kept = 0;
       if (options.quantize) {
         runQ.resize(c);
-        const float scale = quantizeBlock(runValues.data(), c, options.quantization,
-                                          std::uint64_t(j) << 24 | block, runQ.data(),
-                                          runRows.data());
+        const float scale =
+            quantizeBlock(runValues.data(), c, options.quantization, std::uint64_t(j) << 24 | block,
+                          runQ.data(), runRows.data());
         for (std::size_t i = 0; i < c; ++i) {
           if (runQ[i] == 0) continue;
           out.row.push_back(runRows[i]);
@@ -135,8 +135,9 @@ struct WaveletTransportBuilder::Impl {
 WaveletTransportBuilder::WaveletTransportBuilder(int faceSize, const WaveletBuildOptions& options)
     : impl_(std::make_unique<Impl>()) {
   assert(isHaarSize(faceSize) && "WaveletTransportBuilder(): face size must be a power of two");
-  assert((!options.quantize || (options.quantization.bits >= 6 && options.quantization.bits <= 8)) &&
-         "WaveletTransportBuilder(): bits must be 6, 7 or 8");
+  assert(
+      (!options.quantize || (options.quantization.bits >= 6 && options.quantization.bits <= 8)) &&
+      "WaveletTransportBuilder(): bits must be 6, 7 or 8");
   impl_->n = faceSize;
   impl_->lights = cubeWaveletCount(faceSize);
   impl_->options = options;
@@ -248,8 +249,9 @@ Expected<WaveletTransport> buildWaveletTransport(const float* texelMatrix, std::
   WaveletTransportBuilder builder(faceSize, options);
   const std::size_t lights = cubeWaveletCount(faceSize);
   for (std::size_t r = 0; r < rows; ++r) {
-    const glm::vec3 a = albedoRgb ? glm::vec3(albedoRgb[3 * r], albedoRgb[3 * r + 1], albedoRgb[3 * r + 2])
-                                  : glm::vec3(1.0f);
+    const glm::vec3 a =
+        albedoRgb ? glm::vec3(albedoRgb[3 * r], albedoRgb[3 * r + 1], albedoRgb[3 * r + 2])
+                  : glm::vec3(1.0f);
     builder.addTexelRow(texelMatrix + r * lights, a);
   }
   return builder.build();

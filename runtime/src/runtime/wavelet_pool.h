@@ -1,5 +1,6 @@
-// A fixed std::thread pool for the wavelet product: run(fn) calls fn(t) for t = 0..size−1, part 0 on
-// the caller, and returns when all are done. Workers sleep on a condition variable between frames.
+// A fixed std::thread pool for the wavelet product: run(fn) calls fn(t) for t = 0..size−1, part 0
+// on the caller, and returns when all are done. Workers sleep on a condition variable between
+// frames.
 #pragma once
 
 #include <condition_variable>

@@ -18,8 +18,9 @@
 namespace penumbra::runtime {
 
 namespace {
-constexpr std::uint32_t kTileBlocks = 16;  // 4,096 rows: a 64 KiB RGBx accumulator stays in L2
-constexpr std::size_t kRunHeaderBytes = sizeof(std::uint32_t) + sizeof(float) + sizeof(std::uint64_t);
+constexpr std::uint32_t kTileBlocks = 64;  // 16,384 rows: a 256 KiB RGBx accumulator stays in L2
+constexpr std::size_t kRunHeaderBytes =
+    sizeof(std::uint32_t) + sizeof(float) + sizeof(std::uint64_t);
 
 double msSince(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
@@ -28,16 +29,21 @@ double msSince(std::chrono::steady_clock::time_point t0) {
 // acc (RGBx per row) += value · c over one run. Four lanes per row (the fourth is padding) make
 // the body one 4-wide multiply-add, which SSE2 issues as mulps/addps on an unaligned load/store;
 // the scatter through the row index is inherent to the sparse layout.
+constexpr std::size_t kMaxRun = 256;
+
 template <typename V>
 inline void accumulateRun(float* __restrict acc, const std::uint8_t* __restrict rows,
                           const V* __restrict values, std::size_t count, const float c[4]) {
 #if defined(__SSE2__)
   // Written with SSE2 intrinsics because GCC's SLP pass packs four scalar products for the int8
-  // path instead of one broadcast and mulps.
+  // path instead of one broadcast and mulps. The values are first widened to float in a
+  // vectorised pass over the run's bytes (runs hold at most 256 values).
+  float f[kMaxRun];
+  for (std::size_t e = 0; e < count; ++e) f[e] = float(values[e]);
   const __m128 cv = _mm_loadu_ps(c);
   for (std::size_t e = 0; e < count; ++e) {
     float* o = acc + std::size_t(rows[e]) * 4;
-    const __m128 v = _mm_set1_ps(float(values[e]));
+    const __m128 v = _mm_set1_ps(f[e]);
     _mm_storeu_ps(o, _mm_add_ps(_mm_loadu_ps(o), _mm_mul_ps(v, cv)));
   }
 #else
@@ -73,13 +79,12 @@ struct WaveletRelighter::Impl {
 
   void productPart(int part, const std::vector<std::uint32_t>& terms, float* out) {
     const std::uint32_t blocks = t.blocks();
-    const std::uint32_t tiles = (blocks + kTileBlocks - 1) / kTileBlocks;
     const std::uint32_t parts = std::uint32_t(pool.size());
-    const std::uint32_t tile0 = std::uint32_t(std::uint64_t(tiles) * part / parts);
-    const std::uint32_t tile1 = std::uint32_t(std::uint64_t(tiles) * (part + 1) / parts);
+    const std::uint32_t first = std::uint32_t(std::uint64_t(blocks) * part / parts);
+    const std::uint32_t last = std::uint32_t(std::uint64_t(blocks) * (part + 1) / parts);
     Counts& cnt = counts[std::size_t(part)];
     cnt.nnz = cnt.runs = 0;
-    if (tile0 == tile1) return;
+    if (first == last) return;
 
     // Per term, a cursor on its first run at or after this part's first block.
     std::vector<std::uint64_t> cursor(terms.size()), end(terms.size());
@@ -88,7 +93,7 @@ struct WaveletRelighter::Impl {
       const std::uint32_t j = terms[i];
       const auto b = t.runBlock.begin() + std::ptrdiff_t(t.lightRunBegin[j]);
       const auto e = t.runBlock.begin() + std::ptrdiff_t(t.lightRunBegin[j + 1]);
-      cursor[i] = std::uint64_t(std::lower_bound(b, e, tile0 * kTileBlocks) - t.runBlock.begin());
+      cursor[i] = std::uint64_t(std::lower_bound(b, e, first) - t.runBlock.begin());
       end[i] = t.lightRunBegin[j + 1];
       coef[3 * i] = lighting.r[j];
       coef[3 * i + 1] = lighting.g[j];
@@ -96,9 +101,8 @@ struct WaveletRelighter::Impl {
     }
     float* a = acc[std::size_t(part)].data();
     const std::uint8_t* rows = t.rowInBlock.data();
-    for (std::uint32_t tile = tile0; tile < tile1; ++tile) {
-      const std::uint32_t blockBegin = tile * kTileBlocks;
-      const std::uint32_t blockEnd = std::min(blocks, blockBegin + kTileBlocks);
+    for (std::uint32_t blockBegin = first; blockBegin < last; blockBegin += kTileBlocks) {
+      const std::uint32_t blockEnd = std::min(last, blockBegin + kTileBlocks);
       std::fill(a, a + std::size_t(blockEnd - blockBegin) * core::kWaveletBlockRows * 4, 0.0f);
       for (std::size_t i = 0; i < terms.size(); ++i) {
         std::uint64_t h = cursor[i];
@@ -119,7 +123,8 @@ struct WaveletRelighter::Impl {
         cursor[i] = h;
       }
       const std::size_t row0 = std::size_t(blockBegin) * core::kWaveletBlockRows;
-      const std::size_t row1 = std::min<std::size_t>(t.rows, std::size_t(blockEnd) * core::kWaveletBlockRows);
+      const std::size_t row1 =
+          std::min<std::size_t>(t.rows, std::size_t(blockEnd) * core::kWaveletBlockRows);
       const float* alb = t.albedo.data();
       for (std::size_t r = row0; r < row1; ++r) {
         const float* s = a + (r - row0) * 4;
@@ -133,7 +138,8 @@ struct WaveletRelighter::Impl {
 
 WaveletRelighter::WaveletRelighter(const core::WaveletTransport& transport, int threads) {
   int n = threads > 0 ? threads : int(std::thread::hardware_concurrency());
-  n = std::max(1, std::min<int>(n, int(std::max<std::uint32_t>(1, (transport.blocks() + kTileBlocks - 1) / kTileBlocks))));
+  n = std::max(1, std::min<int>(n, int(std::max<std::uint32_t>(
+                                       1, (transport.blocks() + kTileBlocks - 1) / kTileBlocks))));
   impl_ = std::make_unique<Impl>(transport, n);
   impl_->lighting.n = transport.faceSize;
   const std::size_t lights = core::cubeWaveletCount(transport.faceSize);
@@ -152,8 +158,8 @@ core::Status WaveletRelighter::setLighting(const core::EnvironmentMap& cube) {
 
 core::Status WaveletRelighter::setLightingWavelets(core::CubeWaveletsRgb wavelets) {
   const std::size_t lights = core::cubeWaveletCount(impl_->t.faceSize);
-  if (wavelets.n != impl_->t.faceSize || wavelets.r.size() != lights || wavelets.g.size() != lights ||
-      wavelets.b.size() != lights)
+  if (wavelets.n != impl_->t.faceSize || wavelets.r.size() != lights ||
+      wavelets.g.size() != lights || wavelets.b.size() != lights)
     return core::Status::invalid("lighting cube has " + std::to_string(wavelets.n) +
                                  "-texel faces but the wavelet transport was baked at " +
                                  std::to_string(impl_->t.faceSize) + "; resample the lighting");
@@ -167,10 +173,12 @@ WaveletFrameStats WaveletRelighter::relight(const WaveletRelightOptions& options
   const auto t0 = std::chrono::steady_clock::now();
   Impl& m = *impl_;
   const float* weights = options.priority == core::WaveletPriority::kArea ? m.supportTexels.data()
-                         : options.priority == core::WaveletPriority::kTransport ? m.t.columnNorm.data()
-                                                                                  : nullptr;
+                         : options.priority == core::WaveletPriority::kTransport
+                             ? m.t.columnNorm.data()
+                             : nullptr;
   core::waveletPriorities(m.lighting, options.priority, weights, m.priority);
-  m.selection = core::selectWaveletTerms(m.priority, options.terms, m.selection, options.hysteresis);
+  m.selection =
+      core::selectWaveletTerms(m.priority, options.terms, m.selection, options.hysteresis);
   const double selectMs = msSince(t0);
   WaveletFrameStats s = relightTerms(m.selection, rgbOut);
   s.selectMilliseconds = selectMs;
@@ -178,7 +186,8 @@ WaveletFrameStats WaveletRelighter::relight(const WaveletRelightOptions& options
   return s;
 }
 
-WaveletFrameStats WaveletRelighter::relightTerms(const std::vector<std::uint32_t>& terms, float* rgbOut) {
+WaveletFrameStats WaveletRelighter::relightTerms(const std::vector<std::uint32_t>& terms,
+                                                 float* rgbOut) {
   Impl& m = *impl_;
   assert(std::is_sorted(terms.begin(), terms.end()) && "relightTerms(): terms must be increasing");
   assert((terms.empty() || terms.back() < m.t.lights()) && "relightTerms(): light out of range");
@@ -192,7 +201,9 @@ WaveletFrameStats WaveletRelighter::relightTerms(const std::vector<std::uint32_t
     s.nonZerosTouched += c.nnz;
     runs += c.runs;
   }
-  s.bytesRead = s.nonZerosTouched * m.t.bytesPerNonZero() + runs * kRunHeaderBytes;
+  s.bytesRead = s.nonZerosTouched * m.t.bytesPerNonZero() + runs * kRunHeaderBytes +
+                std::uint64_t(m.t.rows) * 3 * sizeof(float);
+  s.bytesWritten = std::uint64_t(m.t.rows) * 3 * sizeof(float);
   s.productMilliseconds = msSince(t0);
   s.milliseconds = s.productMilliseconds;
   return s;

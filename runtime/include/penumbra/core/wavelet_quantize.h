@@ -8,9 +8,9 @@
 // Error bound, per value:  rounding |q·scale − x| <= scale/2 = max|x|_block / (2Q);
 //                          dither   |q·scale − x| <  scale.
 // Dither (off by default): q = floor(x/scale + u) with u in [0, 1) from a hash of (seed, key,
-// in-block row), so it is deterministic and thread-count independent; it removes the bias of small values
-// always rounding to zero, at twice the worst-case error.
-// Values that quantize to 0 are dropped by the sparse builder (wavelet_sparse.h).
+// in-block row), so it is deterministic and thread-count independent; it removes the bias of small
+// values always rounding to zero, at twice the worst-case error. Values that quantize to 0 are
+// dropped by the sparse builder (wavelet_sparse.h).
 #pragma once
 
 #include <cstddef>
@@ -19,9 +19,9 @@
 namespace penumbra::core {
 
 struct QuantizeOptions {
-  int bits = 8;             // 6, 7 or 8
-  bool dither = false;      // default: round to nearest
-  std::uint32_t seed = 0;   // dither seed
+  int bits = 8;            // 6, 7 or 8
+  bool dither = false;     // default: round to nearest
+  std::uint32_t seed = 0;  // dither seed
 };
 
 // Q = 2^(bits−1) − 1.

@@ -7,8 +7,9 @@
 // run h covers block runBlock[h] and the non-zeros e in [runNnzBegin[h], runNnzBegin[h+1]), each
 // an 8-bit in-block row rowInBlock[e] (increasing within the run) and a value. Indices and values
 // are SEPARATE byte arrays (no padded structs): 2 bytes per quantized non-zero.
-//   quantized: value = qvalue[e] · runScale[h]   (int8, per-(light, block) scale; wavelet_quantize.h)
-//   float:     value = fvalue[e]                 (4 bytes; the exact variant for tests and references)
+//   quantized: value = qvalue[e] · runScale[h]   (int8, per-(light, block) scale;
+//   wavelet_quantize.h) float:     value = fvalue[e]                 (4 bytes; the exact variant
+//   for tests and references)
 // Colour: the stored transport is MONO, T̃ of V·max(n·ω,0)·ΔΩ/π (ρ = 1), and each row carries an RGB
 // albedo: B_c(v) = albedo_c(v) · Σ_j L̃_{j,c} T̃_j(v). For diffuse direct transport (unshadowed or
 // shadowed) colour enters only through ρ, so three value arrays would triple memory and bandwidth
@@ -30,10 +31,10 @@ namespace penumbra::core {
 constexpr int kWaveletBlockRows = 256;
 
 struct WaveletTransport {
-  int faceSize = 0;          // N: lights = 6·N²
-  std::uint32_t rows = 0;    // vertices
+  int faceSize = 0;        // N: lights = 6·N²
+  std::uint32_t rows = 0;  // vertices
   bool quantized = true;
-  int bits = 8;              // quantized only
+  int bits = 8;  // quantized only
 
   std::vector<std::uint64_t> lightRunBegin;  // lights + 1
   std::vector<std::uint32_t> runBlock;       // runs
@@ -45,7 +46,7 @@ struct WaveletTransport {
 
   std::vector<float> columnNorm;  // lights: ‖T̃_·j‖₂ over rows, of the exact values before drop
                                   // and quantization (mono); the "transport" priority weight
-  std::vector<float> albedo;      // rows · 3, linear RGB ρ
+  std::vector<float> albedo;  // rows · 3, linear RGB ρ
 
   std::size_t lights() const { return lightRunBegin.empty() ? 0 : lightRunBegin.size() - 1; }
   std::size_t runs() const { return runBlock.size(); }
@@ -76,8 +77,8 @@ class WaveletTransportBuilder {
   WaveletTransportBuilder(WaveletTransportBuilder&&) noexcept;
   WaveletTransportBuilder& operator=(WaveletTransportBuilder&&) noexcept;
 
-  // One row in the texel domain: 6·N² values T(texel), face-major (wavelet_cube.h); Haar-transformed
-  // here (in double).
+  // One row in the texel domain: 6·N² values T(texel), face-major (wavelet_cube.h);
+  // Haar-transformed here (in double).
   void addTexelRow(const float* texels, const glm::vec3& albedo = glm::vec3(1.0f));
   // One row already in the Haar domain, dense (6·N² values).
   void addHaarRow(const float* coefficients, const glm::vec3& albedo = glm::vec3(1.0f));

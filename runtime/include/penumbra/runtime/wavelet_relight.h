@@ -6,8 +6,9 @@
 // with L̃ the Haar transform of RAW texel radiance (no solid angle: ΔΩ is in T) — linear radiance
 // in the lighting's units, out as diffuse exit radiance in the same units.
 //
-// Threads: a small std::thread pool owned by the relighter; rows are cut into tiles of 16 blocks
-// (4,096 vertices), each thread owns a contiguous range of tiles, so nothing is shared or atomic.
+// Threads: a small std::thread pool owned by the relighter; each thread owns a contiguous range of
+// 256-row blocks (walked in tiles of up to 64 blocks, whose RGBx accumulator stays in L2), so
+// nothing is shared or atomic.
 // Each vertex adds its terms in increasing light order whatever the partition, so the output is
 // byte-identical at any thread count. A relighter is used from one thread at a time.
 #pragma once
@@ -31,12 +32,13 @@ struct WaveletRelightOptions {
 };
 
 struct WaveletFrameStats {
-  std::size_t terms = 0;                // used this frame
-  std::uint64_t nonZerosTouched = 0;    // transport non-zeros read
-  std::uint64_t bytesRead = 0;          // indices + values + run headers read by the product
-  double selectMilliseconds = 0.0;      // priorities + nth_element
-  double productMilliseconds = 0.0;     // sparse product incl. albedo and output write
-  double milliseconds = 0.0;            // both
+  std::size_t terms = 0;              // used this frame
+  std::uint64_t nonZerosTouched = 0;  // transport non-zeros read
+  std::uint64_t bytesRead = 0;        // indices + values + run headers + albedo read by the product
+  std::uint64_t bytesWritten = 0;     // the RGB output
+  double selectMilliseconds = 0.0;    // priorities + nth_element
+  double productMilliseconds = 0.0;   // sparse product incl. albedo and output write
+  double milliseconds = 0.0;          // both
 };
 
 class WaveletRelighter {
