@@ -24,3 +24,17 @@ if(PENUMBRA_GL_TESTS AND TARGET penumbra-render)
     PENUMBRA_RENDER_EXE="$<TARGET_FILE:penumbra-render>")
   add_dependencies(gl_render_tool_test penumbra-render)
 endif()
+
+# SH PRT and streamed vertex colours against the CPU (runtime::PrtScene::relight, quadrature).
+if(PENUMBRA_GL_TESTS AND TARGET penumbra_gl AND TARGET penumbra_gl_headless
+   AND TARGET penumbra_pack_writer)
+  penumbra_add_gtest(gl_prt_shading_test
+    SOURCES ${PENUMBRA_TEST_DIR}/prt_shading_test.cpp
+    LIBS penumbra_gl penumbra_gl_headless penumbra_pack_writer penumbra_runtime penumbra_core
+    LABELS gl)
+endif()
+if(PENUMBRA_GL_TESTS AND TARGET penumbra_gl AND TARGET penumbra_gl_headless)
+  penumbra_add_gtest(gl_streamed_color_test
+    SOURCES ${PENUMBRA_TEST_DIR}/streamed_color_test.cpp
+    LIBS penumbra_gl penumbra_gl_headless LABELS gl)
+endif()

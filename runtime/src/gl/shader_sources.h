@@ -10,5 +10,8 @@ extern const char* const k_irradiance_per_fragment_vert;
 extern const char* const k_irradiance_per_fragment_frag;
 extern const char* const k_environment_background_vert;
 extern const char* const k_environment_background_frag;
+extern const char* const k_prt_transfer_vert;
+extern const char* const k_vertex_color_vert;
+extern const char* const k_vertex_radiance_frag;  // PRT and streamed colours
 
 }  // namespace penumbra::gl::shaders

@@ -1,0 +1,59 @@
+// SH precomputed radiance transfer drawn in GLSL 3.30 core (Sloan, Kautz & Snyder 2002): the
+// vertex program forms
+//   B_c = outputScale_c · Σ_{i < order²} L_{i,c} T_{i,c}     (mono transfer: T_{i,c} = T_i)
+// per vertex from the object's transfer texture (prt_mesh_buffers.h) and a uniform array of up to
+// 64 RGB radiance coefficients L_i, and the colour is interpolated to the fragment stage.
+//
+// L_i are *radiance* SH (runtime/lighting.h basis and units) in the object's bake frame: pass
+// runtime::Lighting::inObjectFrame(worldFromBake, order, &L) each frame (worldFromBake identity
+// for an object that has not moved since its bake). Coefficients past the uploaded count are
+// zero, so lighting of a lower order than the object's truncates the sum.
+//
+// Sums are in float on the GPU; against runtime::PrtScene::relight (double) the difference stays
+// within ~1e-5 of Σ_i |L_i T_i| (tests/gl/prt_shading_test.cpp measures it).
+//
+// Output: linear exit radiance in the RGB of an RGBA32F target (alpha 1), unclamped.
+// Needs a current OpenGL 3.3+ core context. Not thread-safe (GL state).
+#pragma once
+
+#include <penumbra/core/status.h>
+#include <penumbra/gl/program.h>
+#include <penumbra/gl/prt_mesh_buffers.h>
+
+#include <glm/mat4x4.hpp>
+#include <glm/vec3.hpp>
+
+#include <vector>
+
+namespace penumbra::gl {
+
+constexpr int kMaxPrtOrder = 8;  // 64 coefficients: uLighting[64] in prt_transfer.vert
+
+class PrtShading {
+ public:
+  // Internal error (with the driver's log) when the program does not build.
+  static core::Expected<PrtShading> create();
+
+  // `radiance`: n² RGB coefficients, n in 1..kMaxPrtOrder, all finite; anything else is invalid
+  // input and leaves the previous lighting in place. Cheap: one glUniform3fv of 64 vec3.
+  core::Status setLighting(const std::vector<glm::vec3>& radiance);
+  // World-to-view and view-to-clip (OpenGL clip conventions).
+  void setCamera(const glm::dmat4& view, const glm::dmat4& projection);
+  // Draws the triangles of `mesh` with world transform `model` into the bound framebuffer, depth
+  // test GL_LESS on, no culling, no blending.
+  void draw(const PrtMeshBuffers& mesh, const glm::dmat4& model) const;
+  // Each vertex as one 1-pixel point (no index buffer): the vertex program's output lands in a
+  // pixel unchanged by interpolation. For tests and debugging views.
+  void drawPoints(const PrtMeshBuffers& mesh, const glm::dmat4& model) const;
+
+  const Program& program() const { return program_; }
+
+ private:
+  explicit PrtShading(Program program);
+  void prepare(const PrtMeshBuffers& mesh, const glm::dmat4& model) const;
+  Program program_;
+  int locModel_ = -1, locView_ = -1, locProjection_ = -1, locTransfer_ = -1;
+  int locLighting_ = -1, locOutputScale_ = -1, locGroups_ = -1, locChannels_ = -1;
+};
+
+}  // namespace penumbra::gl

@@ -1,0 +1,31 @@
+// Draws per-vertex linear colours computed on the CPU (StreamedColorMesh; e.g. the all-frequency
+// wavelet path of Ng, Ramamoorthi & Hanrahan 2003, whose relighter outputs RGB exit radiance per
+// vertex) in GLSL 3.30 core, interpolated across triangles, into the RGB of an RGBA32F target
+// (alpha 1), unclamped. Needs a current OpenGL 3.3+ core context.
+#pragma once
+
+#include <penumbra/core/status.h>
+#include <penumbra/gl/program.h>
+#include <penumbra/gl/streamed_color_mesh.h>
+
+#include <glm/mat4x4.hpp>
+
+namespace penumbra::gl {
+
+class VertexColorShading {
+ public:
+  static core::Expected<VertexColorShading> create();
+
+  void setCamera(const glm::dmat4& view, const glm::dmat4& projection);
+  // Depth test GL_LESS on, no culling, no blending.
+  void draw(StreamedColorMesh& mesh, const glm::dmat4& model) const;
+
+  const Program& program() const { return program_; }
+
+ private:
+  explicit VertexColorShading(Program program);
+  Program program_;
+  int locModel_ = -1, locView_ = -1, locProjection_ = -1;
+};
+
+}  // namespace penumbra::gl
