@@ -5,6 +5,7 @@
 #include <stb_image.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <cstring>
 #include <memory>
 
@@ -21,8 +22,12 @@ struct MemoryReader {
     auto* r = static_cast<MemoryReader*>(user);
     const std::size_t left = r->bytes->size() - r->pos;
     if (left == 0 && size > 0) {
+      // stb would read zeros from here on, and a zero RLE count never advances its scanline loop.
+      // 0xFF bytes always advance it (a 127-texel run, or a flat texel) or make it fail, so the
+      // decode ends within the image size; the result is discarded anyway.
       r->pastEnd = true;
-      return 0;
+      std::memset(data, 0xFF, static_cast<std::size_t>(size));
+      return size;
     }
     const std::size_t n = std::min<std::size_t>(left, static_cast<std::size_t>(std::max(size, 0)));
     std::memcpy(data, r->bytes->data() + r->pos, n);
@@ -45,26 +50,59 @@ struct MemoryReader {
 
 const stbi_io_callbacks kCallbacks = {&MemoryReader::read, &MemoryReader::skip, &MemoryReader::eof};
 
+// The header lines up to the blank line, then "-Y H +X W" (the only orientation stb reads). Parsed
+// here so that a truncated header is reported before stb reads past the end.
+bool parseHeader(const std::string& b, long long* w, long long* h, std::string* why) {
+  std::size_t pos = 0;
+  for (;;) {
+    const std::size_t eol = b.find('\n', pos);
+    if (eol == std::string::npos) {
+      *why = "header ends before its blank line";
+      return false;
+    }
+    const bool blank = eol == pos;
+    pos = eol + 1;
+    if (blank) break;
+  }
+  const std::size_t eol = b.find('\n', pos);
+  if (eol == std::string::npos) {
+    *why = "header ends before the resolution line";
+    return false;
+  }
+  const std::string line = b.substr(pos, eol - pos);
+  char y[3] = {}, x[3] = {};
+  if (std::sscanf(line.c_str(), "%2s %lld %2s %lld", y, h, x, w) != 4 || std::string(y) != "-Y" ||
+      std::string(x) != "+X") {
+    *why = "unsupported resolution line '" + line.substr(0, 40) + "' (expected -Y H +X W)";
+    return false;
+  }
+  return true;
+}
+
 }  // namespace
 
 core::Expected<HdrImage> decodeRadiance(const std::string& path, const std::string& bytes) {
-  int w = 0, h = 0, comp = 0;
-  {
-    MemoryReader info{&bytes};
-    if (!stbi_info_from_callbacks(&kCallbacks, &info, &w, &h, &comp)) {
-      return core::Status::invalid(path + ": bad Radiance .hdr header (" + stbi_failure_reason() +
-                                   ")");
-    }
+  long long hw = 0, hh = 0;
+  std::string why;
+  if (!parseHeader(bytes, &hw, &hh, &why)) {
+    return core::Status::invalid(path + ": bad or truncated Radiance .hdr header (" + why + ")");
   }
-  if (core::Status s = checkImageSize(path, w, h); !s) return s;
+  if (core::Status s = checkImageSize(path, hw, hh); !s) return s;
+  int w = static_cast<int>(hw), h = static_cast<int>(hh), comp = 0;
+  // Every scanline takes at least 4 bytes: fail fast on files far shorter than their header says.
+  if (bytes.size() < std::size_t(h) * 4) {
+    return core::Status::invalid(path + ": truncated Radiance .hdr (" +
+                                 std::to_string(bytes.size()) + " bytes for " + std::to_string(w) +
+                                 "x" + std::to_string(h) + ")");
+  }
   MemoryReader reader{&bytes};
   std::unique_ptr<float, void (*)(void*)> data(
       stbi_loadf_from_callbacks(&kCallbacks, &reader, &w, &h, &comp, 3), &stbi_image_free);
-  if (!data) {
-    return core::Status::invalid(path + ": corrupt Radiance .hdr (" + stbi_failure_reason() + ")");
-  }
   if (reader.pastEnd) {
     return core::Status::invalid(path + ": truncated Radiance .hdr (pixel data ends early)");
+  }
+  if (!data) {
+    return core::Status::invalid(path + ": corrupt Radiance .hdr (" + stbi_failure_reason() + ")");
   }
   HdrImage out;
   out.image = core::ImageRgb(w, h);
