@@ -19,7 +19,8 @@ endif()
 if(PENUMBRA_GL_TESTS AND TARGET penumbra-render)
   penumbra_add_gtest(gl_render_tool_test
     SOURCES ${PENUMBRA_TEST_DIR}/render_tool_test.cpp
-    LIBS penumbra_env penumbra_core penumbra_gl_headless OpenEXR::OpenEXR LABELS gl cli)
+    LIBS penumbra_env penumbra_core penumbra_gl_headless penumbra_pack_writer OpenEXR::OpenEXR
+         LABELS gl cli)
   target_compile_definitions(gl_render_tool_test PRIVATE
     PENUMBRA_RENDER_EXE="$<TARGET_FILE:penumbra-render>")
   add_dependencies(gl_render_tool_test penumbra-render)

@@ -1,17 +1,23 @@
 // penumbra-render: renders an imported scene lit by an environment map's SH irradiance
-// (Ramamoorthi & Hanrahan 2001) through a headless EGL context, to a tone-mapped PNG and/or EXR.
+// (Ramamoorthi & Hanrahan 2001), or a baked .pnb pack's SH PRT objects (Sloan, Kautz & Snyder
+// 2002), through a headless EGL context, to a tone-mapped PNG and/or EXR.
 #include "camera.h"
 #include "image_output.h"
+#include "prt_render_scene.h"
 #include "render_scene.h"
 
 #include <penumbra/bake/env_loader.h>
 #include <penumbra/bake/import.h>
+#include <penumbra/core/sh.h>
 #include <penumbra/core/sh_irradiance.h>
 #include <penumbra/core/sh_projection.h>
 #include <penumbra/gl/environment_background.h>
 #include <penumbra/gl/irradiance_shading.h>
 #include <penumbra/gl/tone_map.h>
 #include <penumbra/gl_headless/headless_context.h>
+#include <penumbra/runtime/lighting.h>
+#include <penumbra/runtime/pack.h>
+#include <penumbra/runtime/prt_scene.h>
 
 #include <CLI/CLI.hpp>
 #include <glm/ext/scalar_constants.hpp>
@@ -19,6 +25,7 @@
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <memory>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -27,7 +34,7 @@ namespace penumbra::render {
 namespace {
 
 struct Args {
-  std::string mesh, env, layout = "auto", window = "auto", shading = "fragment";
+  std::string mesh, pack, env, layout = "auto", window = "auto", shading = "fragment";
   std::string camera = "auto", out, exr, albedo, tone = "aces", background = "env";
   int order = 3, width = 1024, height = 768;
   double rotateYDeg = 0, exposure = 0, fov = 40;
@@ -66,7 +73,14 @@ int run(const Args& a) {
     return fail(
         core::Status::usage("--window '" + a.window + "' is not one of none, hann, lanczos, auto"));
   }
-  if (a.order < 1 || a.order > gl::kMaxGlShOrder) {
+  const bool prt = !a.pack.empty();
+  if (prt == !a.mesh.empty()) {
+    return fail(core::Status::usage("give exactly one of --mesh MESH and --pack PACK.pnb"));
+  }
+  if (prt && !a.albedo.empty()) {
+    return fail(core::Status::usage("--albedo applies to --mesh only (a pack's albedo is baked)"));
+  }
+  if (!prt && (a.order < 1 || a.order > gl::kMaxGlShOrder)) {
     return fail(core::Status::usage("--order " + std::to_string(a.order) + " is outside 1.." +
                                     std::to_string(gl::kMaxGlShOrder) +
                                     " (the GL irradiance shaders' range)"));
@@ -100,7 +114,16 @@ int run(const Args& a) {
   if (!env) return fail(env.status());
 
   bake::ImportedScene imported;
-  if (a.mesh == "builtin:sphere") {
+  std::optional<runtime::PrtScene> prtScene;
+  if (prt) {
+    auto pack = runtime::PackFile::open(a.pack);
+    if (!pack) return fail(pack.status());
+    auto scene = runtime::PrtScene::fromPack(pack->view());
+    if (!scene)
+      return fail(
+          core::Status(scene.status().errorClass(), a.pack + ": " + scene.status().message()));
+    prtScene.emplace(std::move(scene.value()));  // owns copies: the pack may close
+  } else if (a.mesh == "builtin:sphere") {
     imported = builtinSphere(96, 192, albedo.value_or(glm::vec3(0.8f)));
   } else {
     bake::ImportOptions importOptions;
@@ -110,23 +133,58 @@ int run(const Args& a) {
     imported = std::move(scene.value());
   }
 
-  // ---- lighting (CPU): project, window, convolve ------------------------------------------
-  const std::vector<glm::dvec3> radiance = core::projectEnvironment(*env, a.order);
+  // ---- lighting (CPU): project (to the pack's highest order for PRT), window -------------
+  const int order = prt ? prtScene->maxOrder() : a.order;
+  std::vector<glm::dvec3> radiance = core::projectEnvironment(*env, order);
   for (const glm::dvec3& v : radiance) {
     if (!std::isfinite(v.x) || !std::isfinite(v.y) || !std::isfinite(v.z)) {
       return fail(core::Status::invalid(a.env + ": SH projection overflowed (radiance too large)"));
     }
   }
-  const core::WindowChoice choice = core::chooseShWindow(window, a.order, radiance);
-  const std::vector<glm::dvec3> irradiance =
-      core::irradianceFromRadiance(a.order, radiance, choice.factors);
+  const core::WindowChoice choice = core::chooseShWindow(window, order, radiance);
   const glm::dmat3 rotation = rotationY(a.rotateYDeg);
+  std::vector<glm::dvec3> irradiance;
+  std::optional<runtime::Lighting> lighting;
+  if (prt) {
+    // PRT takes radiance: the window multiplies L_lm itself (T already holds the cosine).
+    for (std::size_t i = 0; i < radiance.size(); ++i)
+      radiance[i] *= choice.factors[std::size_t(core::shBand(int(i)))];
+    auto built = runtime::Lighting::Builder().radiance(order, radiance).rotation(rotation).build();
+    if (!built) return fail(built.status());
+    lighting.emplace(std::move(built.value()));
+  } else {
+    irradiance = core::irradianceFromRadiance(order, radiance, choice.factors);
+  }
 
   // ---- GL -----------------------------------------------------------------------------------
   auto context = gl::HeadlessContext::create();
   if (!context) return fail(core::Status::internal(context.status().message()));
-  auto scene = RenderScene::upload(imported);
-  if (!scene) return fail(scene.status());
+  std::optional<RenderScene> meshScene;
+  std::optional<PrtRenderScene> packScene;
+  std::unique_ptr<SceneShader> shader;
+  Bounds bounds;
+  std::size_t objects = 0, triangles = 0;
+  if (prt) {
+    auto scene = PrtRenderScene::upload(*prtScene, a.pack);
+    if (!scene) return fail(scene.status());
+    scene->setLighting(*lighting);
+    packScene.emplace(std::move(scene.value()));
+    bounds = packScene->worldBounds();
+    objects = packScene->objectCount();
+    triangles = packScene->triangles();
+  } else {
+    auto scene = RenderScene::upload(imported);
+    if (!scene) return fail(scene.status());
+    meshScene.emplace(std::move(scene.value()));
+    auto shading = gl::IrradianceShading::create(rate);
+    if (!shading) return fail(shading.status());
+    if (auto s = shading->setLighting(order, irradiance, rotation); !s) return fail(s);
+    shader = std::make_unique<IrradianceSceneShader>(std::move(shading.value()), *meshScene);
+    bounds = meshScene->worldBounds();
+    objects = meshScene->objects().size();
+    triangles = meshScene->triangles();
+  }
+  SceneShader& sceneShader = prt ? static_cast<SceneShader&>(*packScene) : *shader;
 
   FrameSettings frame;
   frame.width = a.width;
@@ -134,17 +192,12 @@ int run(const Args& a) {
   frame.envRotation = rotation;
   const double aspect = double(a.width) / double(a.height);
   if (a.camera == "auto") {
-    frame.camera = autoCamera(scene->worldBounds(), aspect, a.fov);
+    frame.camera = autoCamera(bounds, aspect, a.fov);
   } else {
-    auto cam = parseCamera(a.camera, scene->worldBounds());
+    auto cam = parseCamera(a.camera, bounds);
     if (!cam) return fail(core::Status::usage(cam.status().message()));
     frame.camera = *cam;
   }
-
-  auto shading = gl::IrradianceShading::create(rate);
-  if (!shading) return fail(shading.status());
-  if (auto s = shading->setLighting(a.order, irradiance, rotation); !s) return fail(s);
-  IrradianceSceneShader shader(std::move(shading.value()));
 
   std::optional<gl::EnvironmentBackground> background;
   if (a.background == "env") {
@@ -152,7 +205,7 @@ int run(const Args& a) {
     if (!bg) return fail(bg.status());
     background.emplace(std::move(bg.value()));
   }
-  auto image = renderFrame(*scene, shader, background ? &*background : nullptr, frame);
+  auto image = renderFrame(sceneShader, background ? &*background : nullptr, frame);
   if (!image) return fail(image.status());
 
   if (!a.out.empty()) {
@@ -163,10 +216,12 @@ int run(const Args& a) {
   }
   std::printf(
       "penumbra-render: %zu objects, %zu triangles; %s %s (%zu texels); order %d, window "
-      "%s width %.3g; %s shading; %s\n",
-      scene->objects().size(), scene->triangles(), a.env.c_str(), envStats.format.c_str(),
-      envStats.texels, a.order, core::shWindowName(choice.shape), choice.width,
-      gl::shadingRateName(rate), context->describe().c_str());
+      "%s width %.3g; %s; %s\n",
+      objects, triangles, a.env.c_str(), envStats.format.c_str(), envStats.texels, order,
+      core::shWindowName(choice.shape), choice.width,
+      prt ? "PRT per-vertex transfer"
+          : (std::string(gl::shadingRateName(rate)) + " irradiance shading").c_str(),
+      context->describe().c_str());
   return 0;
 }
 
@@ -180,19 +235,24 @@ int main(int argc, char** argv) {
       "penumbra-render: render a scene lit by an environment's SH irradiance (headless "
       "OpenGL) to a tone-mapped PNG and/or a linear EXR"};
   app.add_option("--mesh", a.mesh,
-                 "scene: glTF/GLB (Draco ok), PLY, OBJ, OFF, STL, or builtin:sphere")
-      ->required();
+                 "scene lit by SH irradiance: glTF/GLB (Draco ok), PLY, OBJ, OFF, STL, or "
+                 "builtin:sphere");
+  app.add_option("--pack", a.pack,
+                 "instead of --mesh: a .pnb pack (penumbra-bake prt) whose PRT objects are drawn "
+                 "with their baked transfer; the map is projected to the pack's highest order");
   app.add_option("--env", a.env,
                  "environment map: EXR or Radiance .hdr (file, directory or %s "
                  "pattern of cube faces)")
       ->required();
   app.add_option("--layout", a.layout, "auto, equirect, hcross, vcross, probe, faces")
       ->capture_default_str();
-  app.add_option("--order", a.order, "SH order (bands), 1..5")->capture_default_str();
+  app.add_option("--order", a.order, "SH order (bands) of the irradiance, 1..5 (--mesh only)")
+      ->capture_default_str();
   app.add_option("--window", a.window, "SH window against ringing: none, hann, lanczos, auto")
       ->capture_default_str();
   app.add_option("--rotate-y", a.rotateYDeg, "rotate the environment about +Y by DEG degrees");
-  app.add_option("--shading", a.shading, "irradiance evaluated per vertex or per fragment")
+  app.add_option("--shading", a.shading,
+                 "irradiance evaluated per vertex or per fragment (--mesh only; PRT is per vertex)")
       ->check(CLI::IsMember({"vertex", "fragment"}))
       ->capture_default_str();
   app.add_option("--camera", a.camera, "auto, or \"eye=x,y,z;target=x,y,z;fov=deg[;up=x,y,z]\"")

@@ -32,7 +32,7 @@ std::size_t RenderScene::triangles() const {
   return n;
 }
 
-core::Expected<gl::RgbaImage> renderFrame(const RenderScene& scene, SceneShader& shader,
+core::Expected<gl::RgbaImage> renderFrame(SceneShader& shader,
                                           const gl::EnvironmentBackground* background,
                                           const FrameSettings& s) {
   auto fb = gl::Framebuffer::create(s.width, s.height);
@@ -42,7 +42,7 @@ core::Expected<gl::RgbaImage> renderFrame(const RenderScene& scene, SceneShader&
   const glm::dmat4 projection = s.camera.projection(double(s.width) / double(s.height));
   if (background) background->draw(view, projection, s.envRotation);
   shader.setCamera(view, projection);
-  for (const SceneObject& o : scene.objects()) shader.draw(o);
+  shader.drawScene();
   return fb->readColor();
 }
 

@@ -43,25 +43,31 @@ class RenderScene {
   Bounds bounds_;
 };
 
-// A shading technique for scene objects. Later: a PRT shader reading per-vertex transfer from a
-// pack, keyed by object name.
+// What a frame draws after the background: a set of GPU objects and the technique shading them
+// (SH irradiance for imported meshes here, SH PRT for packs in prt_render_scene.h).
 class SceneShader {
  public:
   virtual ~SceneShader() = default;
   virtual void setCamera(const glm::dmat4& view, const glm::dmat4& projection) = 0;
-  virtual void draw(const SceneObject& object) = 0;
+  virtual void drawScene() = 0;
 };
 
 class IrradianceSceneShader : public SceneShader {
  public:
-  explicit IrradianceSceneShader(gl::IrradianceShading shading) : shading_(std::move(shading)) {}
+  // `scene` must outlive the shader.
+  IrradianceSceneShader(gl::IrradianceShading shading, const RenderScene& scene)
+      : shading_(std::move(shading)), scene_(scene) {}
   void setCamera(const glm::dmat4& view, const glm::dmat4& projection) override {
     shading_.setCamera(view, projection);
   }
-  void draw(const SceneObject& o) override { shading_.draw(o.mesh, o.worldFromObject, o.albedo); }
+  void drawScene() override {
+    for (const SceneObject& o : scene_.objects())
+      shading_.draw(o.mesh, o.worldFromObject, o.albedo);
+  }
 
  private:
   gl::IrradianceShading shading_;
+  const RenderScene& scene_;
 };
 
 struct FrameSettings {
@@ -71,8 +77,8 @@ struct FrameSettings {
   glm::vec3 clearColor{0.18f};  // used when there is no background
 };
 
-// Background (optional, else the clear colour), then every object; returns the linear image.
-core::Expected<gl::RgbaImage> renderFrame(const RenderScene& scene, SceneShader& shader,
+// Background (optional, else the clear colour), then the shader's scene; returns the linear image.
+core::Expected<gl::RgbaImage> renderFrame(SceneShader& shader,
                                           const gl::EnvironmentBackground* background,
                                           const FrameSettings& settings);
 

@@ -1,0 +1,48 @@
+// GPU upload and drawing of a pack's SH PRT objects for penumbra-render (Sloan, Kautz & Snyder
+// 2002: per-vertex B = Σ L_i T_i in the vertex program).
+#include "prt_render_scene.h"
+
+#include <glm/vec4.hpp>
+
+#include <cassert>
+#include <utility>
+
+namespace penumbra::render {
+
+core::Expected<PrtRenderScene> PrtRenderScene::upload(const runtime::PrtScene& scene,
+                                                      const std::string& label) {
+  auto shading = gl::PrtShading::create();
+  if (!shading) return shading.status();
+  PrtRenderScene out(std::move(shading.value()));
+  for (std::size_t i = 0; i < scene.objectCount(); ++i) {
+    const runtime::PrtObject& o = scene.object(i);
+    auto buffers = gl::PrtMeshBuffers::create(o);
+    if (!buffers)
+      return core::Status(buffers.status().errorClass(), label + ": " + buffers.status().message());
+    for (const glm::vec3& p : o.positions)
+      out.bounds_.add(glm::dvec3(o.worldFromObject * glm::dvec4(glm::dvec3(p), 1.0)));
+    out.triangles_ += o.indices.size() / 3;
+    out.objects_.push_back({std::move(buffers.value()), o.worldFromObject, {}});
+  }
+  return out;
+}
+
+void PrtRenderScene::setLighting(const runtime::Lighting& lighting) {
+  for (Object& o : objects_)
+    lighting.inObjectFrame(glm::dmat3(1.0), o.buffers.order(), &o.lighting);
+}
+
+void PrtRenderScene::setCamera(const glm::dmat4& view, const glm::dmat4& projection) {
+  shading_.setCamera(view, projection);
+}
+
+void PrtRenderScene::drawScene() {
+  for (const Object& o : objects_) {
+    // Validated shapes (order² ≤ 64, finite: Lighting checked them), so this cannot fail.
+    [[maybe_unused]] const core::Status s = shading_.setLighting(o.lighting);
+    assert(s && "PrtRenderScene::drawScene(): setLighting() was not called");
+    shading_.draw(o.buffers, o.worldFromObject);
+  }
+}
+
+}  // namespace penumbra::render
