@@ -1,0 +1,12 @@
+#!/bin/sh
+# Runs a windowed GL program under a virtual X server. Missing xvfb-run FAILS under CI=true, and is
+# a ctest skip (77) elsewhere.
+if ! command -v xvfb-run >/dev/null 2>&1; then
+  if [ "$CI" = true ] || [ "$CI" = 1 ]; then
+    echo "xvfb-run is missing and CI=true: failing (install xvfb)" >&2
+    exit 1
+  fi
+  echo "xvfb-run is missing: skipped (set CI=true to make this a failure)" >&2
+  exit 77
+fi
+exec xvfb-run -a -s "-screen 0 1024x768x24" "$@"
