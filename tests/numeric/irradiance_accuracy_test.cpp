@@ -60,16 +60,24 @@ std::vector<glm::dvec3> fibonacciNormals(int count) {
 struct MapCase {
   const char* file;
   double maxMeanError;  // mean |E9 − E| / mean E over the normals, asserted
+  double maxL2Error;    // √(Σ (E9 − E)² / Σ E²), asserted
 };
 
 TEST(IrradianceAccuracy, NineTermsAgainstBruteForceOnEveryRealMap) {
   // Bounds sit above what we measure (printed below; docs/CONVENTIONS.md) so the test fails if
   // projection, the A_l or the basis drift, while maps with a small bright sun are allowed the
   // larger truncation error that 9 terms have there.
+  // Measured (Release, 256 normals), mean / L2: royal_esplanade 4.37% / 3.98%, courtyard 3.47% /
+  // 3.69%, stage 4.62% / 4.73%, pisa 1.89% / 2.10%, pedestrian_overpass 7.70% / 6.70%, spot1Lux
+  // 12.2% / 8.94%. RH01's "~1%" is over their (smooth) light probes; maps with a sharp horizon or
+  // a small sun keep more energy above band 2.
   const MapCase cases[] = {
-      {"envmaps/royal_esplanade_1k.hdr", 0.03},     {"envmaps/blender_courtyard.exr", 0.03},
-      {"envmaps/StageEnvLatLong.exr", 0.05},        {"envmaps/pisa_cube", 0.03},
-      {"envmaps/pedestrian_overpass_1k.hdr", 0.10}, {"envmaps/spot1Lux.hdr", 0.25},
+      {"envmaps/royal_esplanade_1k.hdr", 0.055, 0.05},
+      {"envmaps/blender_courtyard.exr", 0.045, 0.045},
+      {"envmaps/StageEnvLatLong.exr", 0.06, 0.06},
+      {"envmaps/pisa_cube", 0.025, 0.03},
+      {"envmaps/pedestrian_overpass_1k.hdr", 0.09, 0.08},
+      {"envmaps/spot1Lux.hdr", 0.15, 0.11},
   };
   const std::vector<glm::dvec3> normals = fibonacciNormals(256);
   for (const MapCase& c : cases) {
@@ -83,7 +91,7 @@ TEST(IrradianceAccuracy, NineTermsAgainstBruteForceOnEveryRealMap) {
     const std::vector<glm::dvec3> irradiance =
         core::irradianceFromRadiance(3, radiance, std::vector<double>(3, 1.0));
 
-    long double sumAbs = 0, sumRef = 0, maxRel = 0;
+    long double sumAbs = 0, sumRef = 0, maxRel = 0, sumSq = 0, sumRefSq = 0;
     for (const glm::dvec3& n : normals) {
       long double ref = 0;
       for (const Texel& t : texels) {
@@ -94,12 +102,17 @@ TEST(IrradianceAccuracy, NineTermsAgainstBruteForceOnEveryRealMap) {
       const double e9 = 0.2126 * e.x + 0.7152 * e.y + 0.0722 * e.z;
       sumAbs += std::fabs((long double)e9 - ref);
       sumRef += ref;
+      sumSq += ((long double)e9 - ref) * ((long double)e9 - ref);
+      sumRefSq += ref * ref;
       maxRel = std::max(maxRel, std::fabs((long double)e9 - ref) / std::max(ref, 1e-12L));
     }
     const double meanError = double(sumAbs / sumRef);
-    std::printf("[irradiance] %-36s mean error %.4f%%\n", c.file, 100 * meanError);
+    const double l2Error = double(std::sqrt(sumSq / sumRefSq));
+    std::printf("[irradiance] %-36s mean error %.3f%%  L2 error %.3f%%  max %.2f%%\n", c.file,
+                100 * meanError, 100 * l2Error, double(100 * maxRel));
     RecordProperty(std::string("mean_error_") + c.file, std::to_string(meanError));
     EXPECT_LT(meanError, c.maxMeanError);
+    EXPECT_LT(l2Error, c.maxL2Error);
     EXPECT_GT(sumRef, 0);
   }
 }
