@@ -161,6 +161,24 @@ struct Fixture {
     relighter = std::make_unique<runtime::WaveletRelighter>(transport, 0);
     relighter->setLighting(lightingCube(n));
     buildSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    {
+      std::vector<float> prio;
+      const std::vector<float> area = core::cubeSupportTexels(n);
+      core::waveletPriorities(relighter->lightingWavelets(), core::WaveletPriority::kArea,
+                              area.data(), prio);
+      for (std::size_t k : {30u, 200u, 1000u}) {
+        std::uint64_t all = 0, full = 0;
+        for (std::uint32_t j : core::selectWaveletTerms(prio, k))
+          for (std::uint64_t h = transport.lightRunBegin[j]; h < transport.lightRunBegin[j + 1];
+               ++h) {
+            const std::uint64_t c = transport.runNnzBegin[h + 1] - transport.runNnzBegin[h];
+            all += c;
+            full += c == 256 ? c : 0;
+          }
+        std::printf("  %zu terms: %.1f%% of the non-zeros read are in full 256-row runs\n", k,
+                    100.0 * full / all);
+      }
+    }
     std::printf("6x%dx%d: %u vertices, drop |T~| <= %.3g, ", n, n, transport.rows,
                 double(threshold));
     std::printf(

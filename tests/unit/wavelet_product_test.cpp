@@ -141,13 +141,39 @@ std::vector<float> relightAll(const WaveletTransport& t, const core::Environment
   return out;
 }
 
-// Relative to the dense Σ|L||T| (the scale of the rounding errors).
-void expectMatchesDense(const std::vector<float>& got, const std::vector<double>& ref, double tol) {
+// ρ_c Σ_j |L̃_jc|·|T̃_j| per value: the scale of float rounding in a product summed in the Haar
+// domain, where terms cancel (transforms in double).
+std::vector<double> roundingScale(const Problem& p) {
+  const std::size_t face = std::size_t(p.n) * p.n, lights = 6 * face;
+  std::vector<double> l[3];
+  for (int c = 0; c < 3; ++c) {
+    l[c].resize(lights);
+    for (std::size_t x = 0; x < lights; ++x)
+      l[c][x] = p.light.faces[x / face].rgb[(x % face) * 3 + c];
+    core::cubeHaarForward(l[c].data(), p.n);
+  }
+  std::vector<double> out(p.rows * 3), row(lights);
+  for (std::size_t r = 0; r < p.rows; ++r) {
+    std::copy(p.t.begin() + std::ptrdiff_t(r * lights),
+              p.t.begin() + std::ptrdiff_t((r + 1) * lights), row.begin());
+    core::cubeHaarForward(row.data(), p.n);
+    for (int c = 0; c < 3; ++c) {
+      double acc = 0;
+      for (std::size_t j = 0; j < lights; ++j) acc += std::fabs(l[c][j] * row[j]);
+      out[3 * r + c] = acc * p.albedo[3 * r + c];
+    }
+  }
+  return out;
+}
+
+// |got − ref| <= tol·|ref| + 1e-6·(rounding scale): float sums of a few hundred terms each up to
+// the size of the scale.
+void expectMatchesDense(const std::vector<float>& got, const std::vector<double>& ref,
+                        const std::vector<double>& scale, double tol) {
   ASSERT_EQ(got.size(), ref.size());
-  double maxRef = 0;
-  for (double v : ref) maxRef = std::max(maxRef, std::fabs(v));
   for (std::size_t i = 0; i < got.size(); ++i)
-    ASSERT_NEAR(got[i], ref[i], tol * std::max(std::fabs(ref[i]), 1e-3 * maxRef)) << "value " << i;
+    ASSERT_NEAR(got[i], ref[i], tol * std::fabs(ref[i]) + 1e-6 * scale[i])
+        << "value " << i << ", rounding scale " << scale[i];
 }
 
 TEST(WaveletProduct, AllTermsFloatEqualsDenseRandomSparse) {
@@ -157,13 +183,13 @@ TEST(WaveletProduct, AllTermsFloatEqualsDenseRandomSparse) {
   EXPECT_EQ(t.rows, 600u);
   EXPECT_EQ(t.blocks(), 3u);
   const std::vector<double> ref = denseProduct(p);
-  expectMatchesDense(relightAll(t, p.light, 1), ref, 2e-5);
+  expectMatchesDense(relightAll(t, p.light, 1), ref, roundingScale(p), 2e-5);
 }
 
 TEST(WaveletProduct, AllTermsFloatEqualsDenseUnshadowed) {
   const Problem p = cosineRows(16, 300, 2, 0);
   const WaveletTransport t = build(p, false);
-  expectMatchesDense(relightAll(t, p.light, 2), denseProduct(p), 2e-5);
+  expectMatchesDense(relightAll(t, p.light, 2), denseProduct(p), roundingScale(p), 2e-5);
   // Constant unit radiance: B = ρ·E/π = ρ up to the cube's discretisation of the cosine.
   core::EnvironmentMap one = p.light;
   for (auto& f : one.faces) std::fill(f.rgb.begin(), f.rgb.end(), 1.0f);
@@ -265,22 +291,26 @@ TEST(WaveletProduct, ErrorFallsAsTermsGrow) {
 }
 
 TEST(WaveletProduct, StatsCountWhatIsRead) {
-  const Problem p = randomSparse(4, 300, 7);
-  const WaveletTransport t = build(p, true);
-  runtime::WaveletRelighter r(t, 1);
-  ASSERT_TRUE(r.setLighting(p.light));
-  std::vector<float> out(p.rows * 3);
-  const std::vector<std::uint32_t> terms = {0, 5, 17, 95};
-  const runtime::WaveletFrameStats s = r.relightTerms(terms, out.data());
-  std::uint64_t nnz = 0, runs = 0;
-  for (std::uint32_t j : terms) {
-    runs += t.lightRunBegin[j + 1] - t.lightRunBegin[j];
-    nnz += t.runNnzBegin[t.lightRunBegin[j + 1]] - t.runNnzBegin[t.lightRunBegin[j]];
+  // Sparse runs read index + value bytes; full 256-row runs skip their indices.
+  for (const Problem& p : {randomSparse(4, 300, 7), cosineRows(4, 300, 7, 0)}) {
+    const WaveletTransport t = build(p, true);
+    runtime::WaveletRelighter r(t, 1);
+    ASSERT_TRUE(r.setLighting(p.light));
+    std::vector<float> out(p.rows * 3);
+    const std::vector<std::uint32_t> terms = {0, 5, 17, 95};
+    const runtime::WaveletFrameStats s = r.relightTerms(terms, out.data());
+    std::uint64_t nnz = 0, bytes = 0;
+    for (std::uint32_t j : terms)
+      for (std::uint64_t h = t.lightRunBegin[j]; h < t.lightRunBegin[j + 1]; ++h) {
+        const std::uint64_t c = t.runNnzBegin[h + 1] - t.runNnzBegin[h];
+        nnz += c;
+        bytes += (c == 256 ? c : 2 * c) + 16;
+      }
+    EXPECT_EQ(s.nonZerosTouched, nnz);
+    EXPECT_EQ(s.bytesRead, bytes + 300 * 12);
+    EXPECT_EQ(s.bytesWritten, 300u * 12);
+    EXPECT_GE(s.productMilliseconds, 0.0);
   }
-  EXPECT_EQ(s.nonZerosTouched, nnz);
-  EXPECT_EQ(s.bytesRead, 2 * nnz + 16 * runs + 300 * 12);
-  EXPECT_EQ(s.bytesWritten, 300u * 12);
-  EXPECT_GE(s.productMilliseconds, 0.0);
 }
 
 TEST(WaveletProduct, BadInput) {

@@ -7,6 +7,7 @@
 
 #if defined(__SSE2__)
 #include <emmintrin.h>
+#include <xmmintrin.h>
 #endif
 
 #include <algorithm>
@@ -18,7 +19,7 @@
 namespace penumbra::runtime {
 
 namespace {
-constexpr std::uint32_t kTileBlocks = 64;  // 16,384 rows: a 256 KiB RGBx accumulator stays in L2
+constexpr std::size_t kRows = core::kWaveletBlockRows;
 constexpr std::size_t kRunHeaderBytes =
     sizeof(std::uint32_t) + sizeof(float) + sizeof(std::uint64_t);
 
@@ -26,31 +27,82 @@ double msSince(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
-// acc (RGBx per row) += value · c over one run. Four lanes per row (the fourth is padding) make
-// the body one 4-wide multiply-add, which SSE2 issues as mulps/addps on an unaligned load/store;
-// the scatter through the row index is inherent to the sparse layout.
-constexpr std::size_t kMaxRun = 256;
-
+// Sparse runs: acc (RGBx per row) += value · c. The values are first widened to float in a pass
+// over the run's bytes that GCC vectorises at SSE2 (cvtdq2ps); then each non-zero is one broadcast
+// and a 4-wide multiply-add on its row (the fourth lane is padding). Intrinsics because GCC's SLP
+// pass otherwise packs four scalar products.
 template <typename V>
-inline void accumulateRun(float* __restrict acc, const std::uint8_t* __restrict rows,
-                          const V* __restrict values, std::size_t count, const float c[4]) {
-#if defined(__SSE2__)
-  // Written with SSE2 intrinsics because GCC's SLP pass packs four scalar products for the int8
-  // path instead of one broadcast and mulps. The values are first widened to float in a
-  // vectorised pass over the run's bytes (runs hold at most 256 values).
-  float f[kMaxRun];
+inline void accumulateSparse(float* __restrict acc, const std::uint8_t* __restrict rows,
+                             const V* __restrict values, std::size_t count, const float c[4]) {
+  float f[kRows];
   for (std::size_t e = 0; e < count; ++e) f[e] = float(values[e]);
+#if defined(__SSE2__)
   const __m128 cv = _mm_loadu_ps(c);
   for (std::size_t e = 0; e < count; ++e) {
     float* o = acc + std::size_t(rows[e]) * 4;
-    const __m128 v = _mm_set1_ps(f[e]);
-    _mm_storeu_ps(o, _mm_add_ps(_mm_loadu_ps(o), _mm_mul_ps(v, cv)));
+    _mm_storeu_ps(o, _mm_add_ps(_mm_loadu_ps(o), _mm_mul_ps(_mm_set1_ps(f[e]), cv)));
   }
 #else
   for (std::size_t e = 0; e < count; ++e) {
     float* o = acc + std::size_t(rows[e]) * 4;
-    const float v = float(values[e]);
-    for (int k = 0; k < 4; ++k) o[k] += v * c[k];
+    for (int k = 0; k < 4; ++k) o[k] += f[e] * c[k];
+  }
+#endif
+}
+
+// A full run (all 256 rows of a block non-zero, the common case for the coarse wavelets that
+// area-weighting picks): its row indices are 0..255 and are not read. All full runs of a block are
+// summed together, 8 rows at a time with the 8×3 partial sums in registers, terms in index order.
+struct FullRun {
+  const void* values;
+  float c[3];
+};
+
+#if defined(__SSE2__)
+inline void load8(const std::int8_t* q, __m128* lo, __m128* hi) {
+  // Sign-extend 8 bytes to int32 by unpacking each byte into the top of a lane and shifting.
+  const __m128i b = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(q));
+  const __m128i w = _mm_unpacklo_epi8(b, b);
+  *lo = _mm_cvtepi32_ps(_mm_srai_epi32(_mm_unpacklo_epi16(w, w), 24));
+  *hi = _mm_cvtepi32_ps(_mm_srai_epi32(_mm_unpackhi_epi16(w, w), 24));
+}
+inline void load8(const float* f, __m128* lo, __m128* hi) {
+  *lo = _mm_loadu_ps(f);
+  *hi = _mm_loadu_ps(f + 4);
+}
+#endif
+
+// dense[c·256 + r] = Σ_runs c_c · value[r], channel-planar.
+template <typename V>
+void accumulateFull(const std::vector<FullRun>& runs, float* __restrict dense) {
+#if defined(__SSE2__)
+  for (std::size_t e = 0; e < kRows; e += 8) {
+    __m128 r0 = _mm_setzero_ps(), r1 = r0, g0 = r0, g1 = r0, b0 = r0, b1 = r0;
+    for (const FullRun& run : runs) {
+      __m128 lo, hi;
+      load8(static_cast<const V*>(run.values) + e, &lo, &hi);
+      const __m128 cr = _mm_set1_ps(run.c[0]), cg = _mm_set1_ps(run.c[1]),
+                   cb = _mm_set1_ps(run.c[2]);
+      r0 = _mm_add_ps(r0, _mm_mul_ps(lo, cr));
+      r1 = _mm_add_ps(r1, _mm_mul_ps(hi, cr));
+      g0 = _mm_add_ps(g0, _mm_mul_ps(lo, cg));
+      g1 = _mm_add_ps(g1, _mm_mul_ps(hi, cg));
+      b0 = _mm_add_ps(b0, _mm_mul_ps(lo, cb));
+      b1 = _mm_add_ps(b1, _mm_mul_ps(hi, cb));
+    }
+    _mm_storeu_ps(dense + e, r0);
+    _mm_storeu_ps(dense + e + 4, r1);
+    _mm_storeu_ps(dense + kRows + e, g0);
+    _mm_storeu_ps(dense + kRows + e + 4, g1);
+    _mm_storeu_ps(dense + 2 * kRows + e, b0);
+    _mm_storeu_ps(dense + 2 * kRows + e + 4, b1);
+  }
+#else
+  std::fill(dense, dense + 3 * kRows, 0.0f);
+  for (const FullRun& run : runs) {
+    const V* v = static_cast<const V*>(run.values);
+    for (std::size_t r = 0; r < kRows; ++r)
+      for (int c = 0; c < 3; ++c) dense[c * kRows + r] += run.c[c] * float(v[r]);
   }
 #endif
 }
@@ -63,18 +115,19 @@ struct WaveletRelighter::Impl {
   std::vector<float> supportTexels;
   std::vector<float> priority;
   std::vector<std::uint32_t> selection;
-  std::vector<std::vector<float>> acc;  // per thread: kTileBlocks · 256 · 4
-  struct Counts {
-    std::uint64_t nnz = 0, runs = 0;
-    char pad[48];  // keep threads' counters on separate cache lines
+  struct Scratch {
+    std::vector<float> sparse = std::vector<float>(kRows * 4);  // RGBx per row
+    std::vector<float> dense = std::vector<float>(kRows * 3);   // channel-planar
+    std::vector<FullRun> full;
+    std::vector<std::uint64_t> cursor, end;
+    std::vector<float> coef;
+    std::uint64_t nnz = 0, runs = 0, fullNnz = 0;
   };
-  std::vector<Counts> counts;
+  std::vector<Scratch> scratch;  // one per thread: nothing shared while the product runs
 
   Impl(const core::WaveletTransport& transport, int threads)
       : t(transport), pool(threads), supportTexels(core::cubeSupportTexels(transport.faceSize)) {
-    acc.resize(std::size_t(pool.size()));
-    for (auto& a : acc) a.resize(std::size_t(kTileBlocks) * core::kWaveletBlockRows * 4);
-    counts.resize(std::size_t(pool.size()));
+    scratch.resize(std::size_t(pool.size()));
   }
 
   void productPart(int part, const std::vector<std::uint32_t>& terms, float* out) {
@@ -82,55 +135,83 @@ struct WaveletRelighter::Impl {
     const std::uint32_t parts = std::uint32_t(pool.size());
     const std::uint32_t first = std::uint32_t(std::uint64_t(blocks) * part / parts);
     const std::uint32_t last = std::uint32_t(std::uint64_t(blocks) * (part + 1) / parts);
-    Counts& cnt = counts[std::size_t(part)];
-    cnt.nnz = cnt.runs = 0;
+    Scratch& s = scratch[std::size_t(part)];
+    s.nnz = s.runs = s.fullNnz = 0;
     if (first == last) return;
 
     // Per term, a cursor on its first run at or after this part's first block.
-    std::vector<std::uint64_t> cursor(terms.size()), end(terms.size());
-    std::vector<float> coef(terms.size() * 3);
-    for (std::size_t i = 0; i < terms.size(); ++i) {
+    const std::size_t k = terms.size();
+    s.cursor.resize(k);
+    s.end.resize(k);
+    s.coef.resize(3 * k);
+    for (std::size_t i = 0; i < k; ++i) {
       const std::uint32_t j = terms[i];
       const auto b = t.runBlock.begin() + std::ptrdiff_t(t.lightRunBegin[j]);
       const auto e = t.runBlock.begin() + std::ptrdiff_t(t.lightRunBegin[j + 1]);
-      cursor[i] = std::uint64_t(std::lower_bound(b, e, first) - t.runBlock.begin());
-      end[i] = t.lightRunBegin[j + 1];
-      coef[3 * i] = lighting.r[j];
-      coef[3 * i + 1] = lighting.g[j];
-      coef[3 * i + 2] = lighting.b[j];
+      s.cursor[i] = std::uint64_t(std::lower_bound(b, e, first) - t.runBlock.begin());
+      s.end[i] = t.lightRunBegin[j + 1];
+      s.coef[3 * i] = lighting.r[j];
+      s.coef[3 * i + 1] = lighting.g[j];
+      s.coef[3 * i + 2] = lighting.b[j];
     }
-    float* a = acc[std::size_t(part)].data();
+    float* sparse = s.sparse.data();
+    float* dense = s.dense.data();
     const std::uint8_t* rows = t.rowInBlock.data();
-    for (std::uint32_t blockBegin = first; blockBegin < last; blockBegin += kTileBlocks) {
-      const std::uint32_t blockEnd = std::min(last, blockBegin + kTileBlocks);
-      std::fill(a, a + std::size_t(blockEnd - blockBegin) * core::kWaveletBlockRows * 4, 0.0f);
-      for (std::size_t i = 0; i < terms.size(); ++i) {
-        std::uint64_t h = cursor[i];
-        for (; h < end[i] && t.runBlock[h] < blockEnd; ++h) {
-          const std::uint64_t e0 = t.runNnzBegin[h], e1 = t.runNnzBegin[h + 1];
-          float* base = a + std::size_t(t.runBlock[h] - blockBegin) * core::kWaveletBlockRows * 4;
-          if (t.quantized) {
-            const float s = t.runScale[h];
-            const float c[4] = {coef[3 * i] * s, coef[3 * i + 1] * s, coef[3 * i + 2] * s, 0.0f};
-            accumulateRun(base, rows + e0, t.qvalue.data() + e0, e1 - e0, c);
-          } else {
-            const float c[4] = {coef[3 * i], coef[3 * i + 1], coef[3 * i + 2], 0.0f};
-            accumulateRun(base, rows + e0, t.fvalue.data() + e0, e1 - e0, c);
+    const float* alb = t.albedo.data();
+    for (std::uint32_t block = first; block < last; ++block) {
+      std::fill(sparse, sparse + kRows * 4, 0.0f);
+      s.full.clear();
+      for (std::size_t i = 0; i < k; ++i) {
+        const std::uint64_t h = s.cursor[i];
+        if (h == s.end[i] || t.runBlock[h] != block) continue;
+        s.cursor[i] = h + 1;
+        ++s.runs;
+        const std::uint64_t e0 = t.runNnzBegin[h], e1 = t.runNnzBegin[h + 1];
+        const float scale = t.quantized ? t.runScale[h] : 1.0f;
+        const float c[4] = {s.coef[3 * i] * scale, s.coef[3 * i + 1] * scale,
+                            s.coef[3 * i + 2] * scale, 0.0f};
+        s.nnz += e1 - e0;
+#if defined(__SSE2__)
+        // The term's next run follows this one in memory; with a couple of hundred terms there
+        // are too many streams for the hardware prefetchers, so ask for the next block's bytes.
+        {
+          const char* nv = t.quantized ? reinterpret_cast<const char*>(t.qvalue.data() + e1)
+                                       : reinterpret_cast<const char*>(t.fvalue.data() + e1);
+          const char* ni = reinterpret_cast<const char*>(rows + e1);
+          for (int line = 0; line < 4; ++line) {
+            _mm_prefetch(nv + 64 * line, _MM_HINT_T0);
+            _mm_prefetch(ni + 64 * line, _MM_HINT_T0);
           }
-          cnt.nnz += e1 - e0;
         }
-        cnt.runs += h - cursor[i];
-        cursor[i] = h;
+#endif
+        if (e1 - e0 == kRows) {
+          s.fullNnz += kRows;
+          s.full.push_back({t.quantized ? static_cast<const void*>(t.qvalue.data() + e0)
+                                        : static_cast<const void*>(t.fvalue.data() + e0),
+                            {c[0], c[1], c[2]}});
+        } else {
+          if (t.quantized)
+            accumulateSparse(sparse, rows + e0, t.qvalue.data() + e0, e1 - e0, c);
+          else
+            accumulateSparse(sparse, rows + e0, t.fvalue.data() + e0, e1 - e0, c);
+        }
       }
-      const std::size_t row0 = std::size_t(blockBegin) * core::kWaveletBlockRows;
-      const std::size_t row1 =
-          std::min<std::size_t>(t.rows, std::size_t(blockEnd) * core::kWaveletBlockRows);
-      const float* alb = t.albedo.data();
-      for (std::size_t r = row0; r < row1; ++r) {
-        const float* s = a + (r - row0) * 4;
-        out[3 * r] = s[0] * alb[3 * r];
-        out[3 * r + 1] = s[1] * alb[3 * r + 1];
-        out[3 * r + 2] = s[2] * alb[3 * r + 2];
+      const std::size_t row0 = std::size_t(block) * kRows;
+      const std::size_t count = std::min<std::size_t>(kRows, t.rows - row0);
+      if (!s.full.empty()) {
+        if (t.quantized)
+          accumulateFull<std::int8_t>(s.full, dense);
+        else
+          accumulateFull<float>(s.full, dense);
+      } else {
+        std::fill(dense, dense + 3 * kRows, 0.0f);
+      }
+      // Each vertex: (its full-run sum + its sparse-run sum) · albedo — a fixed order per vertex.
+      for (std::size_t r = 0; r < count; ++r) {
+        const std::size_t v = row0 + r;
+        out[3 * v] = (dense[r] + sparse[4 * r]) * alb[3 * v];
+        out[3 * v + 1] = (dense[kRows + r] + sparse[4 * r + 1]) * alb[3 * v + 1];
+        out[3 * v + 2] = (dense[2 * kRows + r] + sparse[4 * r + 2]) * alb[3 * v + 2];
       }
     }
   }
@@ -138,8 +219,8 @@ struct WaveletRelighter::Impl {
 
 WaveletRelighter::WaveletRelighter(const core::WaveletTransport& transport, int threads) {
   int n = threads > 0 ? threads : int(std::thread::hardware_concurrency());
-  n = std::max(1, std::min<int>(n, int(std::max<std::uint32_t>(
-                                       1, (transport.blocks() + kTileBlocks - 1) / kTileBlocks))));
+  // Each thread owns at least one block.
+  n = std::max(1, std::min<int>(n, int(std::max<std::uint32_t>(1, transport.blocks()))));
   impl_ = std::make_unique<Impl>(transport, n);
   impl_->lighting.n = transport.faceSize;
   const std::size_t lights = core::cubeWaveletCount(transport.faceSize);
@@ -196,12 +277,14 @@ WaveletFrameStats WaveletRelighter::relightTerms(const std::vector<std::uint32_t
   m.pool.run(job);
   WaveletFrameStats s;
   s.terms = terms.size();
-  std::uint64_t runs = 0;
-  for (const auto& c : m.counts) {
+  std::uint64_t runs = 0, fullNnz = 0;
+  for (const auto& c : m.scratch) {
     s.nonZerosTouched += c.nnz;
     runs += c.runs;
+    fullNnz += c.fullNnz;
   }
-  s.bytesRead = s.nonZerosTouched * m.t.bytesPerNonZero() + runs * kRunHeaderBytes +
+  // Full runs skip their row indices.
+  s.bytesRead = s.nonZerosTouched * m.t.bytesPerNonZero() - fullNnz + runs * kRunHeaderBytes +
                 std::uint64_t(m.t.rows) * 3 * sizeof(float);
   s.bytesWritten = std::uint64_t(m.t.rows) * 3 * sizeof(float);
   s.productMilliseconds = msSince(t0);

@@ -7,10 +7,11 @@
 // in the lighting's units, out as diffuse exit radiance in the same units.
 //
 // Threads: a small std::thread pool owned by the relighter; each thread owns a contiguous range of
-// 256-row blocks (walked in tiles of up to 64 blocks, whose RGBx accumulator stays in L2), so
-// nothing is shared or atomic.
-// Each vertex adds its terms in increasing light order whatever the partition, so the output is
-// byte-identical at any thread count. A relighter is used from one thread at a time.
+// 256-row blocks, so nothing is shared or atomic. Per block, terms are taken in increasing light
+// order; full runs (all 256 rows non-zero) are summed together in registers, partial runs are
+// scattered through their row indices, and each vertex gets (full sum + partial sum)·albedo — an
+// order fixed by the data, never by the partition, so the output is byte-identical at any thread
+// count. A relighter is used from one thread at a time.
 #pragma once
 
 #include <penumbra/core/environment.h>
