@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
-# The demo: bakes the irradiance of real environment maps and renders a real mesh under each.
-# Uses only files that Debian packages install (blender-data, assimp-testmodels).
-# Usage: run_demo.sh BUILD_DIR OUT_DIR
+# The demo: every feature of Penumbra on real assets that Debian packages install
+# (blender-data's CC0 HDR worlds, assimp-testmodels' meshes). Nothing outside the repository and
+# those packages is read. Usage: run_demo.sh BUILD_DIR OUT_DIR
 set -euo pipefail
 build=$1
 out=$2
@@ -9,20 +9,40 @@ bake="$build/bake/cli/penumbra-bake"
 render="$build/tools/render/penumbra-render"
 worlds=/usr/share/blender/datafiles/studiolights/world
 models=/usr/share/assimp/models
-mkdir -p "$out/irradiance" "$out/render"
+for f in "$worlds/courtyard.exr" "$models/PLY/Wuson.ply" "$models/glTF2/draco/2CylinderEngine.gltf"; do
+  [ -f "$f" ] || { echo "demo: missing $f (install blender-data and assimp-testmodels)" >&2; exit 2; }
+done
+rm -rf "$out"
+mkdir -p "$out/irradiance" "$out/render" "$out/prt"
 
 maps=(courtyard forest sunset interior)
 mesh="$models/PLY/Wuson.ply"
+engine="$models/glTF2/draco/2CylinderEngine.gltf"
 
-echo "== Irradiance (9 SH coefficients, Ramamoorthi & Hanrahan 2001) =="
+echo "== 1. Irradiance: 9 SH coefficients per map (Ramamoorthi & Hanrahan 2001) =="
 for m in "${maps[@]}"; do
   "$bake" irradiance "$worlds/$m.exr" --window auto -o "$out/irradiance/$m.json"
   echo "  $out/irradiance/$m.json"
 done
 
-echo "== Renders: $(basename "$mesh") under each map (per-fragment SH irradiance) =="
+echo "== 2. A real mesh ($(basename "$mesh")) under each map, per-fragment SH irradiance =="
 for m in "${maps[@]}"; do
-  "$render" --mesh "$mesh" --env "$worlds/$m.exr" --window auto --shading fragment \
-    -o "$out/render/wuson_$m.png"
+  "$render" --mesh "$mesh" --env "$worlds/$m.exr" --window auto --shading fragment --exposure -0.5 \
+    -o "$out/render/wuson_$m.png" >/dev/null
   echo "  $out/render/wuson_$m.png"
+done
+
+echo "== 3. SH PRT (Sloan, Kautz & Snyder 2002) of the 2CylinderEngine glTF-Draco scene =="
+"$bake" prt "$engine" --mode shadowed --order 4 --rays 256 --quiet \
+  -o "$out/prt/engine_shadowed.pnb" --report "$out/prt/engine_shadowed.report.json"
+echo "  $out/prt/engine_shadowed.pnb (report: $out/prt/engine_shadowed.report.json)"
+"$bake" prt "$engine" --mode interreflected --bounces 2 --order 4 --rays 256 --quiet \
+  -o "$out/prt/engine_interreflected.pnb" --report "$out/prt/engine_interreflected.report.json"
+echo "  $out/prt/engine_interreflected.pnb (report: $out/prt/engine_interreflected.report.json)"
+for mode in shadowed interreflected; do
+  for m in courtyard sunset interior; do
+    "$render" --pack "$out/prt/engine_$mode.pnb" --env "$worlds/$m.exr" --exposure -0.5 \
+      -o "$out/prt/engine_${mode}_$m.png" >/dev/null
+    echo "  $out/prt/engine_${mode}_$m.png"
+  done
 done

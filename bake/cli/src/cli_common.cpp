@@ -7,6 +7,8 @@
 #include <cstdio>
 #include <iostream>
 
+#include <unistd.h>
+
 namespace penumbra::cli {
 
 int reportFailure(const core::Status& status) {
@@ -29,6 +31,24 @@ nlohmann::json rgbArray(const std::vector<glm::dvec3>& values) {
   nlohmann::json out = nlohmann::json::array();
   for (const glm::dvec3& v : values) out.push_back({v.x, v.y, v.z});
   return out;
+}
+
+ProgressLine::ProgressLine(std::string prefix, bool quiet)
+    : prefix_(std::move(prefix)),
+      quiet_(quiet),
+      tty_(isatty(STDERR_FILENO) != 0),
+      start_(std::chrono::steady_clock::now()) {}
+
+void ProgressLine::update(const char* phase, double fraction) {
+  if (quiet_) return;
+  std::lock_guard<std::mutex> lock(mutex_);
+  const double now = secondsSince(start_);
+  const bool done = fraction >= 1.0;
+  if (!done && now - last_ < (tty_ ? 0.2 : 5.0)) return;
+  last_ = now;
+  std::fprintf(stderr, "%s%s: %-12s %5.1f%%  %7.1f s%s", tty_ ? "\r" : "", prefix_.c_str(), phase,
+               100 * fraction, now, (done || !tty_) ? "\n" : "");
+  std::fflush(stderr);
 }
 
 double secondsSince(const std::chrono::steady_clock::time_point& start) {

@@ -9,6 +9,7 @@
 
 #include <chrono>
 #include <functional>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -35,6 +36,22 @@ core::Status writeJson(const nlohmann::json& doc, const std::string& path);
 
 // JSON array of n² [r, g, b] triples.
 nlohmann::json rgbArray(const std::vector<glm::dvec3>& values);
+
+// The progress line of long bakes on stderr: rewritten in place on a terminal (at most every
+// 0.2 s), one line every 5 s otherwise, so logs stay readable. Thread-safe.
+class ProgressLine {
+ public:
+  ProgressLine(std::string prefix, bool quiet);
+  void update(const char* phase, double fraction);
+
+ private:
+  std::string prefix_;
+  bool quiet_;
+  bool tty_;
+  std::chrono::steady_clock::time_point start_;
+  double last_ = -1e9;
+  std::mutex mutex_;
+};
 
 // Seconds since `start` on the steady clock.
 double secondsSince(const std::chrono::steady_clock::time_point& start);

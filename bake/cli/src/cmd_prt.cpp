@@ -12,7 +12,6 @@
 #include <chrono>
 #include <cstdio>
 #include <memory>
-#include <mutex>
 #include <sstream>
 
 namespace penumbra::cli {
@@ -72,18 +71,8 @@ int runPrt(const PrtArgs& args) {
   if (!scene) return reportFailure(scene.status());
   const double importSeconds = secondsSince(start);
 
-  std::mutex progressMutex;
-  double lastPrint = -1;
-  auto progress = [&](const char* phase, double fraction) {
-    if (args.quiet) return;
-    std::lock_guard<std::mutex> lock(progressMutex);
-    const double now = secondsSince(start);
-    if (fraction < 1.0 && now - lastPrint < 0.5) return;
-    lastPrint = now;
-    std::fprintf(stderr, "\rpenumbra-bake prt: %-12s %5.1f%%  %6.1f s", phase, 100 * fraction, now);
-    if (fraction >= 1.0) std::fprintf(stderr, "\n");
-    std::fflush(stderr);
-  };
+  ProgressLine progressLine("penumbra-bake prt", args.quiet);
+  auto progress = [&](const char* phase, double fraction) { progressLine.update(phase, fraction); };
   bake::PrtStats stats;
   core::Expected<bake::PrtResult> result =
       bake::bakePrt(scene->objects, settings, &stats, progress);

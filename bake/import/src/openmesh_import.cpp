@@ -6,6 +6,7 @@
 // MeshIO must come before the kernel headers (OpenMesh's documented include order).
 #include <OpenMesh/Core/IO/MeshIO.hh>
 #include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
+#include <OpenMesh/Core/System/omstream.hh>
 
 #include <cstring>
 #include <filesystem>
@@ -132,6 +133,12 @@ Status importOpenMesh(const std::string& path, const std::vector<unsigned char>&
   OpenMesh::IO::Options opt = format == MeshFormat::kStl ? OpenMesh::IO::Options::Default
                                                          : OpenMesh::IO::Options::VertexNormal;
   bool ok = false;
+  // OpenMesh's readers chat on stderr ("Unsupported keyword" for every PLY comment word); a build
+  // tool prints one line per failure and nothing else, so its streams are muted and the importer
+  // reports what matters itself.
+  omlog().disable();
+  omout().disable();
+  omerr().disable();
   try {
     const std::string ext = std::filesystem::path(path).extension().string();
     std::string lower = ext;
