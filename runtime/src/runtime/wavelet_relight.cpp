@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <cassert>
 #include <chrono>
+#include <cstdint>
 #include <functional>
 #include <string>
 
@@ -174,13 +175,15 @@ struct WaveletRelighter::Impl {
 #if defined(__SSE2__)
         // The term's next run follows this one in memory; with a couple of hundred terms there
         // are too many streams for the hardware prefetchers, so ask for the next block's bytes.
-        {
-          const char* nv = t.quantized ? reinterpret_cast<const char*>(t.qvalue.data() + e1)
-                                       : reinterpret_cast<const char*>(t.fvalue.data() + e1);
-          const char* ni = reinterpret_cast<const char*>(rows + e1);
-          for (int line = 0; line < 4; ++line) {
-            _mm_prefetch(nv + 64 * line, _MM_HINT_T0);
-            _mm_prefetch(ni + 64 * line, _MM_HINT_T0);
+        // (Integer addresses: a prefetch hint never faults, and no pointer leaves its array.)
+        if (h + 1 < s.end[i]) {
+          const std::uintptr_t nv =
+              t.quantized ? reinterpret_cast<std::uintptr_t>(t.qvalue.data()) + e1
+                          : reinterpret_cast<std::uintptr_t>(t.fvalue.data()) + e1 * sizeof(float);
+          const std::uintptr_t ni = reinterpret_cast<std::uintptr_t>(rows) + e1;
+          for (std::uintptr_t line = 0; line < 4; ++line) {
+            _mm_prefetch(reinterpret_cast<const char*>(nv + 64 * line), _MM_HINT_T0);
+            _mm_prefetch(reinterpret_cast<const char*>(ni + 64 * line), _MM_HINT_T0);
           }
         }
 #endif
