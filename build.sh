@@ -76,7 +76,7 @@ case "$cmd" in
   bench)
     install_deps
     configure_and_build Release build/release
-    for b in build/release/tests/bench/penumbra-benchmark-*; do
+    for b in build/release/tests/penumbra-benchmark-*; do
       [ -x "$b" ] && "$b" --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
     done
     ;;
