@@ -313,6 +313,46 @@ TEST(WaveletProduct, StatsCountWhatIsRead) {
   }
 }
 
+TEST(WaveletProduct, HysteresisHoldsTheSelectionUnderSmallChanges) {
+  // Lighting perturbed by ±5% per coefficient: with a 25% margin no selected term can be displaced
+  // (a newcomer gains at most 5%; a kept term loses at most 5% and has a 25% bonus: 0.95·1.25
+  // > 1.05).
+  const Problem p = cosineRows(8, 300, 9, 2);
+  const WaveletTransport t = build(p, true);
+  runtime::WaveletRelighter r(t, 1);
+  ASSERT_TRUE(r.setLighting(p.light));
+  core::CubeWaveletsRgb base = r.lightingWavelets();
+  std::vector<float> out(p.rows * 3);
+  runtime::WaveletRelightOptions o;
+  o.terms = 100;
+  o.priority = core::WaveletPriority::kArea;
+  r.relight(o, out.data());
+  const std::vector<std::uint32_t> first = r.selection();
+  std::mt19937 rng(4);
+  std::uniform_real_distribution<float> u(0.95f, 1.05f);
+  std::size_t changedWithout = 0;
+  for (int frame = 0; frame < 20; ++frame) {
+    core::CubeWaveletsRgb w = base;
+    for (std::size_t j = 0; j < w.count(); ++j) {
+      const float f = u(rng);
+      w.r[j] *= f;
+      w.g[j] *= f;
+      w.b[j] *= f;
+    }
+    ASSERT_TRUE(r.setLightingWavelets(w));
+    o.hysteresis = 0.25f;
+    r.relight(o, out.data());
+    EXPECT_EQ(r.selection(), first) << "frame " << frame;
+    o.hysteresis = 0.0f;
+    runtime::WaveletRelighter fresh(t, 1);
+    ASSERT_TRUE(fresh.setLightingWavelets(w));
+    fresh.relight(o, out.data());
+    changedWithout += fresh.selection() != first;
+  }
+  std::printf("frames whose top-100 changed without hysteresis: %zu of 20\n", changedWithout);
+  EXPECT_GT(changedWithout, 0u);  // the perturbation is large enough to pop terms
+}
+
 TEST(WaveletProduct, BadInput) {
   Problem p = randomSparse(2, 10, 8);
   p.t[5 * 24 + 3] = std::nanf("");
