@@ -1,11 +1,16 @@
 // `penumbra-bake relight`: per-vertex exit radiance of a baked pack under an environment map,
 // evaluated on the CPU (B = Σ L_i T_i, Sloan, Kautz & Snyder 2002) — the reference the GL path is
 // tested against, and a tool for pipelines. CSV rows: object,index,x,y,z,r,g,b (linear radiance;
-// x, y, z the stored object-space position).
+// x, y, z the stored object-space position). Wavelet packs (Ng, Ramamoorthi & Hanrahan 2003): the
+// map resampled to the pack's cube, Haar-transformed, top-K terms, sparse product; pixel rows give
+// x, y the pixel and z 0, or an EXR image with -o *.exr.
 #include "cli_common.h"
 
 #include <penumbra/bake/atomic_file.h>
 #include <penumbra/bake/env_loader.h>
+#include <penumbra/bake/exr_writer.h>
+#include <penumbra/core/wavelet_cube.h>
+#include <penumbra/runtime/wavelet_relight.h>
 #include <penumbra/core/sh_projection.h>
 #include <penumbra/runtime/lighting.h>
 #include <penumbra/runtime/pack.h>
@@ -13,6 +18,8 @@
 
 #include <glm/gtc/constants.hpp>
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -27,7 +34,21 @@ struct RelightArgs {
   std::string layout = "auto";
   double rotateYDeg = 0;
   std::string output;
+  std::size_t terms = 0;
+  std::string select = "area";
+  CLI::Option* termsOption = nullptr;
+  CLI::Option* selectOption = nullptr;
+  int threads = 0;
 };
+
+bool endsWith(const std::string& s, const std::string& suffix) {
+  if (s.size() < suffix.size()) return false;
+  for (std::size_t i = 0; i < suffix.size(); ++i) {
+    const char c = s[s.size() - suffix.size() + i];
+    if (std::tolower(static_cast<unsigned char>(c)) != suffix[i]) return false;
+  }
+  return true;
+}
 
 glm::dmat3 rotationY(double deg) {
   const double a = deg * glm::pi<double>() / 180.0;
@@ -41,12 +62,116 @@ void appendNumber(std::string* out, double v) {
   *out += buf;
 }
 
+core::Status writeText(const std::string& path, const std::string& text) {
+  if (path.empty()) {
+    std::cout << text;
+    std::cout.flush();
+    return std::cout ? core::Status::ok() : core::Status::io("cannot write to standard output");
+  }
+  return bake::writeFileAtomic(path, text);
+}
+
+// The lighting cube at the pack's resolution: a cube of that size as is, an equirect map through
+// core::equirectToCube (supersampled so every source texel under a cube texel is seen), another
+// cube through an equirect in between.
+core::EnvironmentMap lightingCube(const core::EnvironmentMap& env, int n) {
+  if (env.kind == core::EnvironmentMap::Kind::kCube && env.cubeSize() == n) return env;
+  core::EnvironmentMap equirect = env;
+  if (env.kind == core::EnvironmentMap::Kind::kCube)
+    equirect = core::cubeToEquirect(env, 4 * env.cubeSize(), 2 * env.cubeSize(), 2);
+  const int ss = std::max(2, std::min(16, equirect.equirect.width / (4 * n) + 1));
+  return core::equirectToCube(equirect, n, ss);
+}
+
+int runWaveletRelight(const RelightArgs& args, const runtime::PackView& view,
+                      const core::EnvironmentMap& env) {
+  core::WaveletPriority priority = core::WaveletPriority::kArea;
+  if (args.select == "unweighted")
+    priority = core::WaveletPriority::kUnweighted;
+  else if (args.select == "transport")
+    priority = core::WaveletPriority::kTransport;
+  else if (args.select != "area")
+    return reportFailure(core::Status::usage("--select '" + args.select +
+                                             "': expected unweighted, transport or area"));
+  if (args.termsOption->count() && args.terms == 0)
+    return reportFailure(core::Status::usage("--terms must be at least 1"));
+  if (args.rotateYDeg != 0)
+    return reportFailure(core::Status::usage("--rotate-y is not supported for wavelet packs "
+                                             "(rotate the map before baking the cube)"));
+  const bool exr = endsWith(args.output, ".exr");
+  std::string csv = "object,index,x,y,z,r,g,b\n";
+  bool wroteImage = false;
+  for (std::size_t i = 0; i < view.objectCount(); ++i) {
+    const runtime::PackWaveletInfo* w = view.wavelet(i);
+    if (!w) continue;
+    const runtime::PackObjectInfo& info = view.object(i);
+    const core::WaveletTransport t = view.copyWaveletTransport(i);
+    runtime::WaveletRelighter relighter(t, args.threads);
+    if (core::Status s = relighter.setLighting(lightingCube(env, int(w->faceSize))); !s)
+      return reportFailure(s);
+    runtime::WaveletRelightOptions options;
+    options.priority = priority;
+    options.terms = args.termsOption->count() ? args.terms : std::size_t(w->lights);
+    std::vector<float> rgb(std::size_t(w->rows) * 3);
+    relighter.relight(options, rgb.data());
+    const bool pixels = w->rowKind == runtime::WaveletRows::kPixels;
+    if (exr) {
+      if (!pixels)
+        return reportFailure(core::Status::usage(
+            "-o " + args.output + ": an EXR image needs a per-pixel (--view) pack; object '" +
+            std::string(info.name) + "' has vertex rows (write CSV instead)"));
+      if (wroteImage)
+        return reportFailure(core::Status::usage("the pack holds several views; write CSV"));
+      core::ImageRgb image(int(w->width), int(w->height));
+      std::copy(rgb.begin(), rgb.end(), image.rgb.begin());
+      if (core::Status s = bake::writeExrRgb(args.output, image); !s) return reportFailure(s);
+      wroteImage = true;
+      continue;
+    }
+    const runtime::Span<float> pos = view.positions(i);
+    for (std::size_t r = 0; r < w->rows; ++r) {
+      csv += info.name;
+      csv += ',';
+      csv += std::to_string(r);
+      float xyz[3] = {0, 0, 0};
+      if (pixels) {
+        xyz[0] = float(r % w->width);
+        xyz[1] = float(r / w->width);
+      } else {
+        for (int c = 0; c < 3; ++c) xyz[c] = pos[3 * r + c];
+      }
+      for (float x : {xyz[0], xyz[1], xyz[2], rgb[3 * r], rgb[3 * r + 1], rgb[3 * r + 2]}) {
+        csv += ',';
+        appendNumber(&csv, x);
+      }
+      csv += '\n';
+    }
+  }
+  if (exr) return 0;
+  if (core::Status s = writeText(args.output, csv); !s) return reportFailure(s);
+  return 0;
+}
+
 int runRelight(const RelightArgs& args) {
   bake::EnvLoadOptions envOptions;
   if (!bake::parseEnvLayout(args.layout, &envOptions.layout))
     return reportFailure(core::Status::usage("unknown --layout '" + args.layout + "'"));
   core::Expected<runtime::PackFile> file = runtime::PackFile::open(args.pack);
   if (!file) return reportFailure(file.status());
+  bool wavelet = false;
+  for (std::size_t i = 0; i < file->view().objectCount(); ++i)
+    wavelet = wavelet || file->view().object(i).hasWavelet;
+  if (wavelet) {
+    core::Expected<core::EnvironmentMap> env = bake::loadEnvironment(args.env, envOptions, nullptr);
+    if (!env) return reportFailure(env.status());
+    return runWaveletRelight(args, file->view(), *env);
+  }
+  if (args.termsOption->count() || args.selectOption->count())
+    return reportFailure(core::Status::usage(
+        args.pack + " is an SH PRT pack: --terms and --select apply to wavelet packs only"));
+  if (endsWith(args.output, ".exr"))
+    return reportFailure(core::Status::usage(
+        "-o " + args.output + ": EXR output needs a per-pixel wavelet pack; write CSV"));
   core::Expected<runtime::PrtScene> scene = runtime::PrtScene::fromPack(file->view());
   if (!scene)
     return reportFailure(core::Status::invalid(args.pack + ": " + scene.status().message()));
@@ -99,7 +224,14 @@ Command registerRelight(CLI::App& root) {
   app->add_option("--layout", args->layout, "auto|equirect|hcross|vcross|probe|faces")
       ->capture_default_str();
   app->add_option("--rotate-y", args->rotateYDeg, "rotate the map about +Y by DEG degrees");
-  app->add_option("-o,--output", args->output, "write the CSV here instead of stdout");
+  app->add_option("-o,--output", args->output,
+                  "write the CSV here instead of stdout (*.exr: image of a per-pixel wavelet pack)");
+  args->termsOption =
+      app->add_option("--terms", args->terms, "wavelet packs: lighting terms K (default: all)");
+  args->selectOption = app->add_option("--select", args->select,
+                                       "wavelet packs: unweighted|transport|area (default area)");
+  app->add_option("--threads", args->threads, "wavelet packs: product threads (0: all cores)")
+      ->check(CLI::Range(0, 1024));
   return {app, [args] { return runRelight(*args); }};
 }
 

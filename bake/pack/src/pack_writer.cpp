@@ -54,6 +54,69 @@ std::uint64_t alignUp(std::uint64_t v) {
 
 using Emit = std::function<core::Status(const void*, std::size_t)>;
 
+// The writer refuses what the reader would reject, so a bake never produces an unreadable pack.
+core::Status checkWavelet(const PackObject& o, const std::string& who) {
+  const core::WaveletTransport& t = o.wavelet;
+  const auto bad = [&](const std::string& what) {
+    return core::Status::invalid(who + ": wavelet transport " + what);
+  };
+  const int n = t.faceSize;
+  if (n < 1 || n > 1024 || (n & (n - 1)) != 0)
+    return bad("face size " + std::to_string(n) + " is not a power of two in 1..1024");
+  const std::uint64_t lights = 6ull * std::uint64_t(n) * std::uint64_t(n);
+  if (o.waveletRows == WaveletRows::kVertices) {
+    if (t.rows != o.positions.size() || o.imageWidth != 0 || o.imageHeight != 0)
+      return bad("has " + std::to_string(t.rows) + " rows for " +
+                 std::to_string(o.positions.size()) + " vertices");
+  } else {
+    if (o.imageWidth == 0 || o.imageHeight == 0 ||
+        std::uint64_t{o.imageWidth} * o.imageHeight != t.rows)
+      return bad("has " + std::to_string(t.rows) + " rows for a " + std::to_string(o.imageWidth) +
+                 "x" + std::to_string(o.imageHeight) + " image");
+  }
+  if (t.quantized && (t.bits < 6 || t.bits > 8))
+    return bad("has " + std::to_string(t.bits) + " bits, expected 6..8");
+  const std::uint64_t runs = t.runBlock.size(), nnz = t.rowInBlock.size();
+  if (runs >= 0xFFFFFFFFull || nnz > 0xFFFFFFFFull || lights + 1 > 0xFFFFFFFFull)
+    return bad("has too many runs or non-zeros for the format's 32-bit chunk counts");
+  if (t.lightRunBegin.size() != lights + 1 || t.runNnzBegin.size() != runs + 1 ||
+      (t.quantized ? t.runScale.size() != runs || t.qvalue.size() != nnz || !t.fvalue.empty()
+                   : !t.runScale.empty() || t.fvalue.size() != nnz || !t.qvalue.empty()) ||
+      t.columnNorm.size() != lights || t.albedo.size() != std::size_t{t.rows} * 3)
+    return bad("arrays have inconsistent sizes");
+  if (t.lightRunBegin.front() != 0 || t.lightRunBegin.back() != runs ||
+      t.runNnzBegin.front() != 0 || t.runNnzBegin.back() != nnz)
+    return bad("offset tables do not start at 0 and end at the array sizes");
+  const std::uint64_t blocks = (std::uint64_t{t.rows} + core::kWaveletBlockRows - 1) /
+                               core::kWaveletBlockRows;
+  for (std::uint64_t j = 0; j < lights; ++j) {
+    if (t.lightRunBegin[j + 1] < t.lightRunBegin[j]) return bad("light run table decreases");
+    for (std::uint64_t h = t.lightRunBegin[j]; h < t.lightRunBegin[j + 1]; ++h) {
+      if (t.runBlock[h] >= blocks || (h > t.lightRunBegin[j] && t.runBlock[h] <= t.runBlock[h - 1]))
+        return bad("run " + std::to_string(h) + " has a bad block");
+      const std::uint64_t e0 = t.runNnzBegin[h], e1 = t.runNnzBegin[h + 1];
+      const std::uint64_t rows = std::min<std::uint64_t>(
+          core::kWaveletBlockRows, t.rows - std::uint64_t{t.runBlock[h]} * core::kWaveletBlockRows);
+      if (e1 <= e0 || e1 > nnz || e1 - e0 > rows) return bad("run " + std::to_string(h) + " is empty or too long");
+      for (std::uint64_t e = e0; e < e1; ++e)
+        if (t.rowInBlock[e] >= rows || (e > e0 && t.rowInBlock[e] <= t.rowInBlock[e - 1]))
+          return bad("non-zero " + std::to_string(e) + " has a bad in-block row");
+      if (t.quantized && !(std::isfinite(t.runScale[h]) && t.runScale[h] > 0.0f))
+        return bad("run " + std::to_string(h) + " has a scale that is not finite and > 0");
+    }
+  }
+  const int q = t.quantized ? (1 << (t.bits - 1)) - 1 : 0;
+  for (std::int8_t v : t.qvalue)
+    if (v == 0 || v < -q || v > q) return bad("holds a quantized value outside ±Q or zero");
+  for (float v : t.fvalue)
+    if (!std::isfinite(v)) return bad("holds a non-finite value");
+  for (float v : t.columnNorm)
+    if (!std::isfinite(v) || v < 0.0f) return bad("holds a column norm that is not finite and >= 0");
+  for (float v : t.albedo)
+    if (!std::isfinite(v)) return bad("holds a non-finite row albedo");
+  return core::Status::ok();
+}
+
 }  // namespace
 
 core::Status PackBuilder::addObject(PackObject o) {
@@ -148,6 +211,9 @@ core::Status PackBuilder::addObject(PackObject o) {
       o.transfer.shrink_to_fit();
     }
   }
+  if (o.hasWavelet) {
+    if (core::Status s = checkWavelet(o, who); !s) return s;
+  }
   stored.object = std::move(o);
   objects_.push_back(std::move(stored));
   return core::Status::ok();
@@ -164,7 +230,8 @@ core::Status PackBuilder::setMetadataJson(const std::string& json) {
 
 namespace {
 
-core::Status emitPack(const std::vector<ChunkSpec>& chunksIn, const Emit& emit) {
+core::Status emitPack(const std::vector<ChunkSpec>& chunksIn, std::uint32_t minor,
+                      const Emit& emit) {
   std::vector<ChunkSpec> chunks = chunksIn;
   const std::uint64_t tableSize = chunks.size() * pk::kChunkEntrySize;
   std::uint64_t cursor = alignUp(pk::kHeaderSize + tableSize);
@@ -189,7 +256,7 @@ core::Status emitPack(const std::vector<ChunkSpec>& chunksIn, const Emit& emit) 
   std::string header(pk::kHeaderSize, '\0');
   std::memcpy(&header[0], pk::kMagic, 8);
   put32(header, 8, pk::kVersionMajor);
-  put32(header, 12, pk::kVersionMinor);
+  put32(header, 12, minor);
   put32(header, 16, static_cast<std::uint32_t>(chunks.size()));
   put32(header, 20, 0);  // flags, reserved
   put64(header, 24, pk::kHeaderSize);
@@ -228,6 +295,9 @@ core::Status PackBuilder::stream(
   std::string strings;
   std::string records(objects_.size() * pk::kObjectRecordSize, '\0');
   std::vector<ChunkSpec> chunks;
+  std::vector<std::string> waveletHeaders;
+  waveletHeaders.reserve(objects_.size());
+  bool anyWavelet = false;
   // Fixed first three chunks; object chunks follow in object order.
   chunks.push_back({pk::kChunkMeta, pk::ElementType::kBytes, 0, nullptr, 0});
   chunks.push_back({pk::kChunkStrings, pk::ElementType::kBytes, 0, nullptr, 0});
@@ -280,6 +350,74 @@ core::Status PackBuilder::stream(
                           o.transfer.size() * sizeof(float)});
       }
     }
+    nlohmann::json waveletJson = nullptr;
+    if (o.hasWavelet) {
+      anyWavelet = true;
+      const core::WaveletTransport& t = o.wavelet;
+      const std::uint32_t hIndex = static_cast<std::uint32_t>(chunks.size());
+      put32(records, r + 28, (o.albedoInTransfer ? pk::kObjectAlbedoInTransfer : 0u) |
+                                 pk::kObjectWavelet);
+      put32(records, r + 188, hIndex);
+      waveletHeaders.emplace_back(pk::kWaveletHeaderSize, '\0');
+      std::string& h = waveletHeaders.back();
+      const std::uint64_t lights = t.lightRunBegin.size() - 1;
+      put32(h, 0, pk::kWaveletLayoutVersion);
+      put32(h, 4, static_cast<std::uint32_t>(t.faceSize));
+      put32(h, 8, t.rows);
+      put32(h, 12, static_cast<std::uint32_t>(o.waveletRows));
+      put32(h, 16, o.imageWidth);
+      put32(h, 20, o.imageHeight);
+      put32(h, 24, t.quantized ? 1u : 0u);
+      put32(h, 28, t.quantized ? static_cast<std::uint32_t>(t.bits) : 0u);
+      put32(h, 32, o.waveletDithered ? 1u : 0u);
+      put32(h, 36, static_cast<std::uint32_t>(core::kWaveletBlockRows));
+      put64(h, 40, lights);
+      put64(h, 48, t.runBlock.size());
+      put64(h, 56, t.rowInBlock.size());
+      chunks.push_back({pk::kChunkWavelet, pk::ElementType::kBytes, 1, h.data(), h.size()});
+      std::uint32_t next = hIndex + 1;
+      const auto u32n = [](std::size_t v) { return static_cast<std::uint32_t>(v); };
+      const auto add = [&](int slot, std::uint32_t type, pk::ElementType et, std::size_t count,
+                           const void* data, std::size_t bytes) {
+        put32(h, 64 + 4 * slot, next++);
+        chunks.push_back({type, et, u32n(count), data, bytes});
+      };
+      add(0, pk::kChunkWaveletRuns, pk::ElementType::kUint64, t.lightRunBegin.size(),
+          t.lightRunBegin.data(), t.lightRunBegin.size() * 8);
+      add(1, pk::kChunkWaveletBlocks, pk::ElementType::kUint32, t.runBlock.size(),
+          t.runBlock.data(), t.runBlock.size() * 4);
+      if (t.quantized) {
+        add(2, pk::kChunkWaveletScales, pk::ElementType::kFloat32, t.runScale.size(),
+            t.runScale.data(), t.runScale.size() * 4);
+      } else {
+        put32(h, 64 + 8, pk::kNoChunk);
+      }
+      add(3, pk::kChunkWaveletNnz, pk::ElementType::kUint64, t.runNnzBegin.size(),
+          t.runNnzBegin.data(), t.runNnzBegin.size() * 8);
+      add(4, pk::kChunkWaveletIndices, pk::ElementType::kBytes, t.rowInBlock.size(),
+          t.rowInBlock.data(), t.rowInBlock.size());
+      if (t.quantized) {
+        add(5, pk::kChunkWaveletValues, pk::ElementType::kInt8, t.qvalue.size(), t.qvalue.data(),
+            t.qvalue.size());
+      } else {
+        add(5, pk::kChunkWaveletValues, pk::ElementType::kFloat32, t.fvalue.size(),
+            t.fvalue.data(), t.fvalue.size() * 4);
+      }
+      add(6, pk::kChunkWaveletNorms, pk::ElementType::kFloat32, t.columnNorm.size(),
+          t.columnNorm.data(), t.columnNorm.size() * 4);
+      add(7, pk::kChunkWaveletAlbedo, pk::ElementType::kFloat32, t.albedo.size(), t.albedo.data(),
+          t.albedo.size() * 4);
+      waveletJson = {{"cubeSize", t.faceSize},
+                     {"rows", o.waveletRows == WaveletRows::kPixels ? "pixels" : "vertices"},
+                     {"rowCount", t.rows},
+                     {"values", t.quantized ? "int8" : "float32"},
+                     {"bits", t.quantized ? t.bits : 0},
+                     {"dithered", o.waveletDithered},
+                     {"runs", t.runBlock.size()},
+                     {"nonZeros", t.rowInBlock.size()}};
+      if (o.waveletRows == WaveletRows::kPixels)
+        waveletJson["image"] = {o.imageWidth, o.imageHeight};
+    }
     list.push_back({{"name", o.name},
                     {"vertices", nv},
                     {"triangles", nt},
@@ -289,6 +427,7 @@ core::Status PackBuilder::stream(
                                 : o.transferStorage == TransferStorage::kFloat16 ? "float16"
                                                                                  : "float32"},
                     {"albedoInTransfer", o.albedoInTransfer}});
+    if (o.hasWavelet) list.back()["wavelet"] = waveletJson;
   }
   if (chunks.size() > std::numeric_limits<std::uint32_t>::max() ||
       strings.size() > std::numeric_limits<std::uint32_t>::max()) {
@@ -297,11 +436,18 @@ core::Status PackBuilder::stream(
   }
   meta["pack"] = {
       {"format", "penumbra-pnb"},
-      {"version", std::to_string(pk::kVersionMajor) + "." + std::to_string(pk::kVersionMinor)},
+      {"version", std::to_string(pk::kVersionMajor) + "." +
+                      std::to_string(anyWavelet ? pk::kVersionMinor : pk::kVersionMinorBase)},
       {"transferLayout", "(vertex*order^2 + k)*channels + c, k = l(l+1)+m"},
       {"shBasis", "real orthonormal, Condon-Shortley phase included"},
       {"transferQuantity", "exit radiance B = sum_k L_k T_k, T includes rho/pi"},
       {"objects", list}};
+  if (anyWavelet) {
+    meta["pack"]["waveletLayout"] =
+        "light-major runs of 256-row blocks (core/wavelet_sparse.h); value = qvalue*runScale";
+    meta["pack"]["waveletQuantity"] =
+        "B_c = albedo_c(row) * sum_j Ltilde_{j,c} Ttilde_j, Ttilde = Haar(V max(n.w,0) dOmega/pi)";
+  }
   std::string metaText;
   try {
     metaText = meta.dump(2);
@@ -319,7 +465,7 @@ core::Status PackBuilder::stream(
   chunks[1].size = strings.size();
   chunks[1].count = static_cast<std::uint32_t>(strings.size());
   chunks[2].data = records.data();
-  return emitPack(chunks, emit);
+  return emitPack(chunks, anyWavelet ? pk::kVersionMinor : pk::kVersionMinorBase, emit);
 }
 
 core::Expected<std::string> PackBuilder::serialize() const {

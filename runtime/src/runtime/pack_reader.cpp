@@ -112,6 +112,10 @@ class PackParser {
   core::Status bindChunk(std::uint32_t index, std::uint32_t expectedType, const std::string& owner,
                          std::size_t& chunkOut);
   core::Status checkContents(const PackView& view);
+  core::Status parseWavelet(std::size_t object, std::uint32_t headerChunk, const std::string& owner,
+                            PackView::Object& o);
+  core::Status checkWaveletContents(std::size_t object, const PackView::Object& o,
+                                    const std::string& owner);
 
   const unsigned char* d_;
   std::size_t n_;
@@ -123,6 +127,7 @@ class PackParser {
   std::uint64_t tableOffset_ = 0;
   std::vector<ChunkEntry> chunks_;
   std::vector<std::array<std::size_t, 4>> chunkOf_;  // per object: VPOS VNRM INDX TRSF chunk
+  std::vector<std::array<std::size_t, 9>> waveletChunkOf_;  // per object: WVLT + the 8 arrays
   std::size_t objsChunk_ = 0, strsChunk_ = 0, metaChunk_ = SIZE_MAX;
 };
 
@@ -196,6 +201,11 @@ core::Status PackParser::parseChunkTable() {
                   "-byte file; truncated or corrupt");
     }
     const pack::ElementType et = elementType(c);
+    auto sizeMismatch = [&](int bytesPerElement) {
+      return fail(chunkLabel(i) + " holds " + std::to_string(c.size) + " bytes for " +
+                  std::to_string(c.count) + " elements of " + std::to_string(bytesPerElement) +
+                  " bytes; file corrupt");
+    };
     auto wrongType = [&](const char* expected) {
       return fail(chunkLabel(i) + " has element type " + std::to_string(c.flags & 0xFFu) +
                   ", expected " + expected + "; file corrupt");
@@ -225,6 +235,41 @@ core::Status PackParser::parseChunkTable() {
       case pack::kChunkTransfer:
         if (et != pack::ElementType::kFloat32 && et != pack::ElementType::kFloat16) {
           return wrongType("1 (float32) or 2 (float16)");
+        }
+        break;
+      case pack::kChunkWavelet:
+        if (et != pack::ElementType::kBytes) return wrongType("0 (bytes)");
+        if (c.size != pack::kWaveletHeaderSize || c.count != 1) {
+          return fail(chunkLabel(i) + " holds " + std::to_string(c.size) + " bytes, count " +
+                      std::to_string(c.count) + " (expected one 128-byte header); file corrupt");
+        }
+        break;
+      case pack::kChunkWaveletRuns:
+      case pack::kChunkWaveletNnz:
+        if (et != pack::ElementType::kUint64) return wrongType("4 (uint64)");
+        if (c.size != std::uint64_t{c.count} * 8) return sizeMismatch(8);
+        break;
+      case pack::kChunkWaveletBlocks:
+        if (et != pack::ElementType::kUint32) return wrongType("3 (uint32)");
+        if (c.size != std::uint64_t{c.count} * 4) return sizeMismatch(4);
+        break;
+      case pack::kChunkWaveletScales:
+      case pack::kChunkWaveletNorms:
+      case pack::kChunkWaveletAlbedo:
+        if (et != pack::ElementType::kFloat32) return wrongType("1 (float32)");
+        if (c.size != std::uint64_t{c.count} * 4) return sizeMismatch(4);
+        break;
+      case pack::kChunkWaveletIndices:
+        if (et != pack::ElementType::kBytes) return wrongType("0 (bytes)");
+        if (c.size != c.count) return sizeMismatch(1);
+        break;
+      case pack::kChunkWaveletValues:
+        if (et == pack::ElementType::kInt8) {
+          if (c.size != c.count) return sizeMismatch(1);
+        } else if (et == pack::ElementType::kFloat32) {
+          if (c.size != std::uint64_t{c.count} * 4) return sizeMismatch(4);
+        } else {
+          return wrongType("5 (int8) or 1 (float32)");
         }
         break;
       default:
@@ -340,6 +385,7 @@ core::Status PackParser::parseObjects(PackView& view) {
   const std::uint64_t stride = count == 0 ? pack::kObjectRecordSize : objs.size / count;
   view.objects_.resize(static_cast<std::size_t>(count));
   chunkOf_.assign(static_cast<std::size_t>(count), {0, 0, 0, 0});
+  waveletChunkOf_.assign(static_cast<std::size_t>(count), {});
   for (std::size_t i = 0; i < count; ++i) {
     const std::uint64_t r = objs.offset + i * stride;
     PackView::Object& o = view.objects_[i];
@@ -397,6 +443,10 @@ core::Status PackParser::parseObjects(PackView& view) {
     }
     o.indices = reinterpret_cast<const std::uint32_t*>(d_ + chunks_[ci].offset);
     chunkOf_[i][2] = ci;
+
+    if ((flags & pack::kObjectWavelet) != 0) {
+      if (core::Status s = parseWavelet(i, u32(r + 188), owner, o); !s) return s;
+    }
 
     if (chunkTrs == pack::kNoChunk) {
       if (info.order != 0 || info.channels != 0) {
@@ -496,6 +546,9 @@ core::Status PackParser::checkContents(const PackView& view) {
                   std::to_string(k / 3) + ") is out of range, the object has " +
                   std::to_string(info.vertexCount) + " vertices; file corrupt");
     }
+    if (info.hasWavelet) {
+      if (core::Status s = checkWaveletContents(oi, o, owner); !s) return s;
+    }
     if (!o.transfer) continue;
     ChunkEntry& trs = chunks_[chunkOf_[oi][3]];
     if (trs.contentChecked) continue;
@@ -520,6 +573,219 @@ core::Status PackParser::checkContents(const PackView& view) {
     }
     trs.contentChecked = true;
   }
+  return core::Status::ok();
+}
+
+// 1.1 wavelet transport: the WVLT header and its eight arrays (docs/PACK_FORMAT.md). Sizes are
+// bound here; the run structure is walked in checkWaveletContents.
+core::Status PackParser::parseWavelet(std::size_t object, std::uint32_t headerChunk,
+                                      const std::string& owner, PackView::Object& o) {
+  std::size_t hc = 0;
+  if (core::Status s = bindChunk(headerChunk, pack::kChunkWavelet, owner, hc); !s) return s;
+  const std::uint64_t h = chunks_[hc].offset;
+  PackWaveletInfo& w = o.wavelet;
+  const std::string who = owner + "'s wavelet transport";
+  const std::uint32_t layout = u32(h);
+  if (layout != pack::kWaveletLayoutVersion) {
+    return fail(who + " has layout version " + std::to_string(layout) + ", expected " +
+                std::to_string(pack::kWaveletLayoutVersion) + "; file corrupt");
+  }
+  w.faceSize = u32(h + 4);
+  w.rows = u32(h + 8);
+  const std::uint32_t rowKind = u32(h + 12);
+  w.width = u32(h + 16);
+  w.height = u32(h + 20);
+  const std::uint32_t valueType = u32(h + 24);
+  w.bits = u32(h + 28);
+  const std::uint32_t flags = u32(h + 32);
+  const std::uint32_t blockRows = u32(h + 36);
+  w.lights = u64(h + 40);
+  w.runs = u64(h + 48);
+  w.nonZeros = u64(h + 56);
+  const std::uint32_t n = w.faceSize;
+  if (n < 1 || n > 1024 || (n & (n - 1)) != 0) {
+    return fail(who + " has cube face size " + std::to_string(n) +
+                ", not a power of two in 1..1024; file corrupt");
+  }
+  if (w.lights != 6ull * n * n) {
+    return fail(who + " has " + std::to_string(w.lights) + " lights for face size " +
+                std::to_string(n) + " (expected 6·N²); file corrupt");
+  }
+  if (rowKind == 0) {
+    w.rowKind = WaveletRows::kVertices;
+    if (w.rows != o.info.vertexCount || w.width != 0 || w.height != 0) {
+      return fail(who + " has " + std::to_string(w.rows) + " vertex rows but the object has " +
+                  std::to_string(o.info.vertexCount) + " vertices; file corrupt");
+    }
+  } else if (rowKind == 1) {
+    w.rowKind = WaveletRows::kPixels;
+    if (w.width == 0 || w.height == 0 || std::uint64_t{w.width} * w.height != w.rows) {
+      return fail(who + " has " + std::to_string(w.rows) + " pixel rows for a " +
+                  std::to_string(w.width) + "x" + std::to_string(w.height) +
+                  " image; file corrupt");
+    }
+  } else {
+    return fail(who + " has row kind " + std::to_string(rowKind) +
+                ", expected 0 (vertices) or 1 (pixels); file corrupt");
+  }
+  if (valueType > 1) {
+    return fail(who + " has value type " + std::to_string(valueType) +
+                ", expected 0 (float32) or 1 (int8); file corrupt");
+  }
+  w.quantized = valueType == 1;
+  if (w.quantized ? (w.bits < 6 || w.bits > 8) : w.bits != 0) {
+    return fail(who + " has " + std::to_string(w.bits) + " bits for " +
+                (w.quantized ? "int8 values (expected 6..8)" : "float values (expected 0)") +
+                "; file corrupt");
+  }
+  w.dithered = (flags & 1u) != 0;
+  if (blockRows != static_cast<std::uint32_t>(core::kWaveletBlockRows)) {
+    return fail(who + " has blocks of " + std::to_string(blockRows) + " rows, expected 256" +
+                "; file corrupt");
+  }
+  const std::uint32_t kTypes[8] = {pack::kChunkWaveletRuns,    pack::kChunkWaveletBlocks,
+                                   pack::kChunkWaveletScales,  pack::kChunkWaveletNnz,
+                                   pack::kChunkWaveletIndices, pack::kChunkWaveletValues,
+                                   pack::kChunkWaveletNorms,   pack::kChunkWaveletAlbedo};
+  const std::uint64_t kCounts[8] = {w.lights + 1, w.runs,     w.quantized ? w.runs : 0,
+                                    w.runs + 1,   w.nonZeros, w.nonZeros,
+                                    w.lights,     std::uint64_t{w.rows} * 3};
+  waveletChunkOf_[object][0] = hc;
+  for (int k = 0; k < 8; ++k) {
+    const std::uint32_t index = u32(h + 64 + 4 * std::uint64_t(k));
+    if (k == 2 && !w.quantized) {
+      if (index != pack::kNoChunk) {
+        return fail(who + " has float values but names a WSCL chunk; file corrupt");
+      }
+      waveletChunkOf_[object][k + 1] = SIZE_MAX;
+      continue;
+    }
+    std::size_t ci = 0;
+    if (core::Status s = bindChunk(index, kTypes[k], owner, ci); !s) return s;
+    if (chunks_[ci].count != kCounts[k]) {
+      return fail(who + ": its " + typeName(kTypes[k]) + " chunk holds " +
+                  std::to_string(chunks_[ci].count) + " elements, expected " +
+                  std::to_string(kCounts[k]) + "; file corrupt");
+    }
+    if (k == 5 && elementType(chunks_[ci]) !=
+                      (w.quantized ? pack::ElementType::kInt8 : pack::ElementType::kFloat32)) {
+      return fail(who + ": its WVAL chunk's element type does not match the header's value type" +
+                  "; file corrupt");
+    }
+    o.wv[k] = d_ + chunks_[ci].offset;
+    waveletChunkOf_[object][k + 1] = ci;
+  }
+  for (int k = 0; k < 32; ++k) {
+    if (d_[h + 96 + k] != 0) {
+      return fail(who + " has non-zero reserved header bytes; file corrupt");
+    }
+  }
+  o.info.hasWavelet = true;
+  return core::Status::ok();
+}
+
+core::Status PackParser::checkWaveletContents(std::size_t object, const PackView::Object& o,
+                                              const std::string& ownerName) {
+  ChunkEntry& header = chunks_[waveletChunkOf_[object][0]];
+  if (header.contentChecked) return core::Status::ok();
+  const PackWaveletInfo& w = o.wavelet;
+  const std::string who = ownerName + "'s wavelet transport";
+  auto rd64 = [](const unsigned char* p, std::uint64_t k) {
+    std::uint64_t v;
+    std::memcpy(&v, p + 8 * k, 8);
+    return v;
+  };
+  auto rd32 = [](const unsigned char* p, std::uint64_t k) {
+    std::uint32_t v;
+    std::memcpy(&v, p + 4 * k, 4);
+    return v;
+  };
+  auto rdf = [](const unsigned char* p, std::uint64_t k) {
+    float v;
+    std::memcpy(&v, p + 4 * k, 4);
+    return v;
+  };
+  const unsigned char *lrb = o.wv[0], *blk = o.wv[1], *scl = o.wv[2], *nzb = o.wv[3],
+                      *idx = o.wv[4], *val = o.wv[5], *nrm = o.wv[6], *alb = o.wv[7];
+  const std::uint64_t blocks =
+      (std::uint64_t{w.rows} + core::kWaveletBlockRows - 1) / core::kWaveletBlockRows;
+  if (rd64(lrb, 0) != 0 || rd64(lrb, w.lights) != w.runs) {
+    return fail(who + ": light run table starts at " + std::to_string(rd64(lrb, 0)) +
+                " and ends at " + std::to_string(rd64(lrb, w.lights)) + ", expected 0 and " +
+                std::to_string(w.runs) + " runs; file corrupt");
+  }
+  if (rd64(nzb, 0) != 0 || rd64(nzb, w.runs) != w.nonZeros) {
+    return fail(who + ": run offsets start at " + std::to_string(rd64(nzb, 0)) + " and end at " +
+                std::to_string(rd64(nzb, w.runs)) + ", expected 0 and " +
+                std::to_string(w.nonZeros) + " non-zeros; file corrupt");
+  }
+  const int q = w.quantized ? (1 << (w.bits - 1)) - 1 : 0;
+  for (std::uint64_t j = 0; j < w.lights; ++j) {
+    const std::uint64_t h0 = rd64(lrb, j), h1 = rd64(lrb, j + 1);
+    if (h1 < h0 || h1 > w.runs) {
+      return fail(who + ": light " + std::to_string(j) + " has runs " + std::to_string(h0) + ".." +
+                  std::to_string(h1) + ", not increasing within " + std::to_string(w.runs) +
+                  "; file corrupt");
+    }
+    std::uint64_t prevBlock = 0;
+    for (std::uint64_t h = h0; h < h1; ++h) {
+      const std::uint32_t b = rd32(blk, h);
+      if (b >= blocks || (h > h0 && b <= prevBlock)) {
+        return fail(who + ": run " + std::to_string(h) + " of light " + std::to_string(j) +
+                    " is for block " + std::to_string(b) + " (" + std::to_string(blocks) +
+                    " blocks, increasing per light); file corrupt");
+      }
+      prevBlock = b;
+      const std::uint64_t e0 = rd64(nzb, h), e1 = rd64(nzb, h + 1);
+      const std::uint64_t blockRows =
+          std::min<std::uint64_t>(core::kWaveletBlockRows,
+                                  std::uint64_t{w.rows} - std::uint64_t{b} * core::kWaveletBlockRows);
+      if (e1 <= e0 || e1 > w.nonZeros || e1 - e0 > blockRows) {
+        return fail(who + ": run " + std::to_string(h) + " spans non-zeros " + std::to_string(e0) +
+                    ".." + std::to_string(e1) + " (1.." + std::to_string(blockRows) +
+                    " expected, within " + std::to_string(w.nonZeros) + "); file corrupt");
+      }
+      for (std::uint64_t e = e0; e < e1; ++e) {
+        if (idx[e] >= blockRows || (e > e0 && idx[e] <= idx[e - 1])) {
+          return fail(who + ": non-zero " + std::to_string(e) + " has in-block row " +
+                      std::to_string(idx[e]) + " (block of " + std::to_string(blockRows) +
+                      " rows, increasing within a run); file corrupt");
+        }
+      }
+      if (w.quantized) {
+        const float s = rdf(scl, h);
+        if (!std::isfinite(s) || !(s > 0.0f)) {
+          return fail(who + ": run " + std::to_string(h) + " has scale " + std::to_string(s) +
+                      ", expected finite and > 0; file corrupt");
+        }
+      }
+    }
+  }
+  for (std::uint64_t e = 0; e < w.nonZeros; ++e) {
+    if (w.quantized) {
+      const int v = static_cast<std::int8_t>(val[e]);
+      if (v == 0 || v < -q || v > q) {
+        return fail(who + ": value " + std::to_string(e) + " is " + std::to_string(v) +
+                    ", outside ±" + std::to_string(q) + " or zero; file corrupt");
+      }
+    } else if (!std::isfinite(rdf(val, e))) {
+      return fail(who + ": value " + std::to_string(e) + " is not finite; file corrupt");
+    }
+  }
+  for (std::uint64_t j = 0; j < w.lights; ++j) {
+    const float v = rdf(nrm, j);
+    if (!std::isfinite(v) || v < 0.0f) {
+      return fail(who + ": column norm " + std::to_string(j) + " is " + std::to_string(v) +
+                  ", expected finite and >= 0; file corrupt");
+    }
+  }
+  for (std::uint64_t k = 0; k < std::uint64_t{w.rows} * 3; ++k) {
+    if (!std::isfinite(rdf(alb, k))) {
+      return fail(who + ": albedo of row " + std::to_string(k / 3) + " is not finite" +
+                  "; file corrupt");
+    }
+  }
+  header.contentChecked = true;
   return core::Status::ok();
 }
 
@@ -604,6 +870,50 @@ void PackView::copyTransferFloat32(std::size_t i, float* out, std::size_t outCou
     const std::uint16_t* h = static_cast<const std::uint16_t*>(o.transfer);
     for (std::size_t k = 0; k < n; ++k) out[k] = pack::halfToFloat(h[k]);
   }
+}
+
+
+
+PackView::WaveletArrays PackView::waveletArrays(std::size_t i) const {
+  const Object& o = at(i);
+  WaveletArrays a;
+  if (!o.info.hasWavelet) return a;
+  const PackWaveletInfo& w = o.wavelet;
+  const auto n = [](std::uint64_t v) { return static_cast<std::size_t>(v); };
+  a.lightRunBegin = {reinterpret_cast<const std::uint64_t*>(o.wv[0]), n(w.lights + 1)};
+  a.runBlock = {reinterpret_cast<const std::uint32_t*>(o.wv[1]), n(w.runs)};
+  if (w.quantized) a.runScale = {reinterpret_cast<const float*>(o.wv[2]), n(w.runs)};
+  a.runNnzBegin = {reinterpret_cast<const std::uint64_t*>(o.wv[3]), n(w.runs + 1)};
+  a.rowInBlock = {o.wv[4], n(w.nonZeros)};
+  if (w.quantized) {
+    a.qvalue = {reinterpret_cast<const std::int8_t*>(o.wv[5]), n(w.nonZeros)};
+  } else {
+    a.fvalue = {reinterpret_cast<const float*>(o.wv[5]), n(w.nonZeros)};
+  }
+  a.columnNorm = {reinterpret_cast<const float*>(o.wv[6]), n(w.lights)};
+  a.albedo = {reinterpret_cast<const float*>(o.wv[7]), n(std::uint64_t{w.rows} * 3)};
+  return a;
+}
+
+core::WaveletTransport PackView::copyWaveletTransport(std::size_t i) const {
+  core::WaveletTransport t;
+  const Object& o = at(i);
+  if (!o.info.hasWavelet) return t;
+  const WaveletArrays a = waveletArrays(i);
+  t.faceSize = static_cast<int>(o.wavelet.faceSize);
+  t.rows = o.wavelet.rows;
+  t.quantized = o.wavelet.quantized;
+  t.bits = o.wavelet.quantized ? static_cast<int>(o.wavelet.bits) : 8;
+  t.lightRunBegin.assign(a.lightRunBegin.begin(), a.lightRunBegin.end());
+  t.runBlock.assign(a.runBlock.begin(), a.runBlock.end());
+  t.runScale.assign(a.runScale.begin(), a.runScale.end());
+  t.runNnzBegin.assign(a.runNnzBegin.begin(), a.runNnzBegin.end());
+  t.rowInBlock.assign(a.rowInBlock.begin(), a.rowInBlock.end());
+  t.qvalue.assign(a.qvalue.begin(), a.qvalue.end());
+  t.fvalue.assign(a.fvalue.begin(), a.fvalue.end());
+  t.columnNorm.assign(a.columnNorm.begin(), a.columnNorm.end());
+  t.albedo.assign(a.albedo.begin(), a.albedo.end());
+  return t;
 }
 
 }  // namespace penumbra::runtime

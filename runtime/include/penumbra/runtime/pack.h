@@ -23,6 +23,7 @@
 #pragma once
 
 #include <penumbra/core/status.h>
+#include <penumbra/core/wavelet_sparse.h>
 
 #include <cassert>
 #include <cstddef>
@@ -39,7 +40,10 @@ namespace penumbra::runtime {
 namespace pack {
 inline constexpr char kMagic[8] = {'P', 'N', 'M', 'B', 'R', 'P', 'A', 'K'};
 inline constexpr std::uint32_t kVersionMajor = 1;
-inline constexpr std::uint32_t kVersionMinor = 0;
+// The newest minor this code reads and writes. 1.1 adds the wavelet chunks; the writer stamps 1.0 on
+// packs without wavelet transport (they are exactly 1.0 files) and 1.1 on packs with it.
+inline constexpr std::uint32_t kVersionMinor = 1;
+inline constexpr std::uint32_t kVersionMinorBase = 0;
 inline constexpr std::size_t kHeaderSize = 64;
 inline constexpr std::size_t kChunkEntrySize = 32;
 inline constexpr std::size_t kObjectRecordSize = 256;  // minimum; the stride is OBJS size / count
@@ -58,14 +62,35 @@ inline constexpr std::uint32_t kChunkPositions = fourcc("VPOS");
 inline constexpr std::uint32_t kChunkNormals = fourcc("VNRM");
 inline constexpr std::uint32_t kChunkIndices = fourcc("INDX");
 inline constexpr std::uint32_t kChunkTransfer = fourcc("TRSF");
+// 1.1: all-frequency wavelet transport of one object (docs/PACK_FORMAT.md, core/wavelet_sparse.h).
+inline constexpr std::uint32_t kChunkWavelet = fourcc("WVLT");         // 128-byte header
+inline constexpr std::uint32_t kChunkWaveletRuns = fourcc("WRUN");     // u64 lightRunBegin
+inline constexpr std::uint32_t kChunkWaveletBlocks = fourcc("WBLK");   // u32 runBlock
+inline constexpr std::uint32_t kChunkWaveletScales = fourcc("WSCL");   // f32 runScale
+inline constexpr std::uint32_t kChunkWaveletNnz = fourcc("WNZB");      // u64 runNnzBegin
+inline constexpr std::uint32_t kChunkWaveletIndices = fourcc("WIDX");  // u8 rowInBlock
+inline constexpr std::uint32_t kChunkWaveletValues = fourcc("WVAL");   // i8 qvalue or f32 fvalue
+inline constexpr std::uint32_t kChunkWaveletNorms = fourcc("WNRM");    // f32 columnNorm
+inline constexpr std::uint32_t kChunkWaveletAlbedo = fourcc("WALB");   // f32 rows × 3
+inline constexpr std::size_t kWaveletHeaderSize = 128;
+inline constexpr std::uint32_t kWaveletLayoutVersion = 1;
 
 // Chunk flags, low 8 bits: the element type of the payload. Bits 8..31 are reserved (written 0,
 // ignored on read so a newer minor version can use them).
-enum class ElementType : std::uint32_t { kBytes = 0, kFloat32 = 1, kFloat16 = 2, kUint32 = 3 };
+enum class ElementType : std::uint32_t {
+  kBytes = 0,
+  kFloat32 = 1,
+  kFloat16 = 2,
+  kUint32 = 3,
+  kUint64 = 4,  // 1.1
+  kInt8 = 5,    // 1.1
+};
 inline constexpr std::uint32_t kElementTypeMask = 0xFFu;
 
 // Object record flags.
 inline constexpr std::uint32_t kObjectAlbedoInTransfer = 1u << 0;
+// 1.1: the record's u32 at offset 188 is the chunk index of the object's WVLT header.
+inline constexpr std::uint32_t kObjectWavelet = 1u << 1;
 
 // CRC-32 (IEEE 802.3, reflected polynomial 0xEDB88320, as zlib's crc32()). Pass the previous
 // result as `crc` to continue over several pieces.
@@ -76,6 +101,22 @@ float halfToFloat(std::uint16_t bits);
 }  // namespace pack
 
 enum class TransferStorage : std::uint32_t { kFloat32 = 0, kFloat16 = 1 };
+
+// What the rows of a wavelet transport are: the object's vertices (geometry relighting) or the
+// pixels of a fixed view, row y·width + x, row 0 at the top (image relighting, Ng 2003).
+enum class WaveletRows : std::uint32_t { kVertices = 0, kPixels = 1 };
+
+// The WVLT header of an object (validated). The matrix is core::WaveletTransport's layout.
+struct PackWaveletInfo {
+  std::uint32_t faceSize = 0;  // N: lights = 6·N²
+  std::uint32_t rows = 0;      // = vertexCount (kVertices) or width·height (kPixels)
+  WaveletRows rowKind = WaveletRows::kVertices;
+  std::uint32_t width = 0, height = 0;  // kPixels only
+  bool quantized = true;                // int8 values × per-run scale; false: float32 values
+  std::uint32_t bits = 8;               // 6..8 when quantized, 0 otherwise
+  bool dithered = false;
+  std::uint64_t lights = 0, runs = 0, nonZeros = 0;
+};
 
 // A read-only view of `size()` elements owned by someone else (the pack's buffer).
 template <typename T>
@@ -109,6 +150,8 @@ struct PackObjectInfo {
   double worldFromObject[16] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};  // column-major
                                                                                   // (glm::dmat4)
   float albedo[3] = {0, 0, 0};  // linear diffuse reflectance ρ per channel
+
+  bool hasWavelet = false;  // 1.1: see PackView::wavelet()
 
   bool hasTransfer() const { return order != 0; }
   // order² × channels: the values per vertex.
@@ -155,6 +198,30 @@ class PackView {
   // object(i).transferValueCount() floats.
   void copyTransferFloat32(std::size_t i, float* out, std::size_t outCount) const;
 
+  // The object's wavelet transport header, or null when it has none.
+  const PackWaveletInfo* wavelet(std::size_t i) const {
+    return at(i).info.hasWavelet ? &at(i).wavelet : nullptr;
+  }
+  // Zero-copy views of its arrays in the pack's buffer (64-byte aligned), in the meaning of
+  // core::WaveletTransport's members: every index, offset and count was validated on parse (runs
+  // of a light in increasing block order, in-block rows increasing and inside the block, offsets
+  // monotone and ending at the array sizes). All empty when the object has no wavelet transport.
+  struct WaveletArrays {
+    Span<std::uint64_t> lightRunBegin;  // lights + 1
+    Span<std::uint32_t> runBlock;       // runs
+    Span<float> runScale;               // runs (quantized), else empty
+    Span<std::uint64_t> runNnzBegin;    // runs + 1
+    Span<std::uint8_t> rowInBlock;      // non-zeros
+    Span<std::int8_t> qvalue;           // non-zeros (quantized), else empty
+    Span<float> fvalue;                 // non-zeros (float), else empty
+    Span<float> columnNorm;             // lights
+    Span<float> albedo;                 // rows × 3
+  };
+  WaveletArrays waveletArrays(std::size_t i) const;
+  // The transport as core::WaveletTransport (a copy of the arrays: runtime::WaveletRelighter
+  // takes that type), ready for the relighter. Empty transport when the object has none.
+  core::WaveletTransport copyWaveletTransport(std::size_t i) const;
+
   // The META chunk: UTF-8 JSON written by the bake (settings, versions, counts, timings). Empty
   // when the pack has none. Not parsed here.
   std::string_view metadataJson() const { return metadata_; }
@@ -166,6 +233,8 @@ class PackView {
     const float* normals = nullptr;
     const std::uint32_t* indices = nullptr;
     const void* transfer = nullptr;
+    PackWaveletInfo wavelet;
+    const unsigned char* wv[8] = {};  // WRUN WBLK WSCL WNZB WIDX WVAL WNRM WALB payloads
   };
   const Object& at(std::size_t i) const {
     assert(i < objects_.size() && "PackView: object index out of range");

@@ -1,13 +1,15 @@
 // Writing .pnb packs (layout: docs/PACK_FORMAT.md; reader: penumbra/runtime/pack.h).
 //
 // Collect objects and a metadata JSON document, then write(): the file is assembled in a fixed
-// order (header, chunk table, META, STRS, OBJS, then per object VPOS VNRM INDX TRSF), every chunk
+// order (header, chunk table, META, STRS, OBJS, then per object VPOS VNRM INDX TRSF and the wavelet
+// chunks WVLT WRUN WBLK WSCL WNZB WIDX WVAL WNRM WALB when present), every chunk
 // 64-byte aligned with zeroed padding, no timestamps in the binary part, so identical input gives
 // a byte-identical file. The output goes through writeFileAtomic: a failed write leaves the old
 // pack in place.
 #pragma once
 
 #include <penumbra/core/status.h>
+#include <penumbra/core/wavelet_sparse.h>
 #include <penumbra/runtime/pack.h>
 
 #include <glm/mat4x4.hpp>
@@ -21,6 +23,7 @@
 namespace penumbra::bake {
 
 using runtime::TransferStorage;
+using runtime::WaveletRows;
 
 // One baked object. Conventions as in penumbra/runtime/pack.h and bake/scene_mesh.h.
 struct PackObject {
@@ -38,6 +41,17 @@ struct PackObject {
   TransferStorage transferStorage = TransferStorage::kFloat32;  // kFloat16: rounded to nearest even
   bool albedoInTransfer = true;  // T already includes ρ/π (DESIGN.md); false: baked for ρ = 1
   std::vector<float> transfer;
+
+  // All-frequency wavelet transport (optional, format 1.1): the light-major matrix as built by
+  // core::WaveletTransportBuilder, written as WVLT + WRUN WBLK WSCL WNZB WIDX WVAL WNRM WALB.
+  // Rows are the object's vertices (wavelet.rows = positions.size()) or the pixels of a fixed view
+  // (waveletRows = kPixels, wavelet.rows = imageWidth·imageHeight; the object may then have no
+  // vertices). Runs and non-zeros must each be below 2^32 (the chunk table's 32-bit counts).
+  bool hasWavelet = false;
+  core::WaveletTransport wavelet;
+  WaveletRows waveletRows = WaveletRows::kVertices;
+  std::uint32_t imageWidth = 0, imageHeight = 0;
+  bool waveletDithered = false;
 };
 
 class PackBuilder {

@@ -1,0 +1,256 @@
+// `penumbra-bake wavelet`: all-frequency wavelet transport (Ng, Ramamoorthi & Hanrahan 2003) of the
+// hero objects of a mesh file (or of the pixels of a fixed view), written as a .pnb 1.1 pack.
+#include "cli_common.h"
+
+#include <penumbra/bake/import.h>
+#include <penumbra/bake/pack_writer.h>
+#include <penumbra/bake/wavelet_bake.h>
+#include <penumbra/core/wavelet_cube.h>
+
+#include <cstdio>
+#include <memory>
+#include <mutex>
+
+namespace penumbra::cli {
+namespace {
+
+struct WaveletArgs {
+  std::string mesh;
+  int cube = 0;
+  int bits = 8;
+  bool dither = false;
+  int raysPerTexel = 1;
+  std::string view;
+  std::vector<std::string> objects;
+  std::vector<double> albedo;
+  std::size_t subdivideTo = 0;
+  int threads = 0;
+  std::uint64_t seed = 1;
+  float kd = 0.8f, ks = 0.2f, exponent = 32.0f;
+  std::string output;
+  std::string report;
+  bool quiet = false;
+};
+
+nlohmann::json transportJson(const std::string& name, const core::WaveletTransport& t,
+                             std::size_t skipped) {
+  const std::size_t lights = t.lights();
+  const double dense = double(t.rows) * double(lights);
+  return {{"name", name},
+          {"rows", t.rows},
+          {"lights", lights},
+          {"non_zeros", t.nonZeros()},
+          {"runs", t.runs()},
+          {"sparsity", dense > 0 ? 1.0 - double(t.nonZeros()) / dense : 0.0},
+          {"density", t.density()},
+          {"matrix_bytes", t.matrixBytes()},
+          {"bytes_per_row", t.rows ? double(t.matrixBytes()) / t.rows : 0.0},
+          {"dense_float_bytes", dense * 4},
+          {"skipped_rows", skipped}};
+}
+
+int runWavelet(const WaveletArgs& args) {
+  const auto start = std::chrono::steady_clock::now();
+  if (args.cube < bake::kWaveletMinCube || args.cube > bake::kWaveletMaxCube ||
+      (args.cube & (args.cube - 1)) != 0)
+    return reportFailure(core::Status::usage("--cube " + std::to_string(args.cube) +
+                                             " must be a power of two in 8..64"));
+  if (args.bits != 0 && (args.bits < 6 || args.bits > 8))
+    return reportFailure(core::Status::usage("--bits " + std::to_string(args.bits) +
+                                             " must be 6, 7 or 8 (0: float values)"));
+  bake::WaveletBakeSettings settings;
+  settings.cubeSize = args.cube;
+  settings.bits = args.bits;
+  settings.dither = args.dither;
+  settings.raysPerTexel = args.raysPerTexel;
+  settings.seed = args.seed;
+  settings.threads = args.threads;
+  settings.heroObjects = args.objects;
+
+  bake::WaveletCamera camera;
+  const bool image = !args.view.empty();
+  if (image) {
+    core::Expected<bake::WaveletCamera> c = bake::parseWaveletCamera(args.view);
+    if (!c) return reportFailure(c.status());
+    camera = *c;
+    if (!args.objects.empty())
+      return reportFailure(core::Status::usage("--object and --view cannot be combined: a view "
+                                               "shades every visible surface"));
+  }
+
+  bake::ImportOptions importOptions;
+  importOptions.prep.subdivideToVertices = args.subdivideTo;
+  if (!args.albedo.empty()) {
+    if (args.albedo.size() != 3) return reportFailure(core::Status::usage("--albedo takes R,G,B"));
+    for (double a : args.albedo)
+      if (!(a >= 0 && a <= 1))
+        return reportFailure(core::Status::usage("--albedo components must lie in [0, 1]"));
+    importOptions.albedoOverride = glm::vec3(args.albedo[0], args.albedo[1], args.albedo[2]);
+  }
+  core::Expected<bake::ImportedScene> scene = bake::importScene(args.mesh, importOptions);
+  if (!scene) return reportFailure(scene.status());
+  const double importSeconds = secondsSince(start);
+
+  std::mutex progressMutex;
+  double lastPrint = -1;
+  auto progress = [&](const char* phase, double fraction) {
+    if (args.quiet) return;
+    std::lock_guard<std::mutex> lock(progressMutex);
+    const double now = secondsSince(start);
+    if (fraction < 1.0 && now - lastPrint < 0.5) return;
+    lastPrint = now;
+    std::fprintf(stderr, "\rpenumbra-bake wavelet: %-6s %5.1f%%  %6.1f s", phase, 100 * fraction,
+                 now);
+    if (fraction >= 1.0) std::fprintf(stderr, "\n");
+    std::fflush(stderr);
+  };
+
+  bake::WaveletBakeStats stats;
+  bake::PackBuilder pack;
+  nlohmann::json objects = nlohmann::json::array();
+  if (image) {
+    bake::WaveletMaterial material;
+    material.kd = args.kd;
+    material.ks = args.ks;
+    material.exponent = args.exponent;
+    core::Expected<bake::WaveletObjectTransport> r =
+        bake::bakeWaveletImage(scene->objects, camera, material, settings, &stats, progress);
+    if (!r) return reportFailure(r.status());
+    objects.push_back(transportJson(r->name, r->transport, r->skippedRows.size()));
+    bake::PackObject o;
+    o.name = r->name;
+    o.albedo = glm::vec3(1.0f);
+    o.albedoInTransfer = false;
+    o.hasWavelet = true;
+    o.wavelet = std::move(r->transport);
+    o.waveletRows = bake::WaveletRows::kPixels;
+    o.imageWidth = std::uint32_t(camera.width);
+    o.imageHeight = std::uint32_t(camera.height);
+    o.waveletDithered = args.dither && args.bits != 0;
+    if (core::Status s = pack.addObject(std::move(o)); !s) return reportFailure(s);
+  } else {
+    core::Expected<std::vector<bake::WaveletObjectTransport>> r =
+        bake::bakeWaveletTransport(scene->objects, settings, &stats, progress);
+    if (!r) return reportFailure(r.status());
+    for (bake::WaveletObjectTransport& t : *r) {
+      const bake::MeshObject& m = scene->objects[t.objectIndex];
+      objects.push_back(transportJson(t.name, t.transport, t.skippedRows.size()));
+      objects.back()["vertices"] = m.vertexCount();
+      objects.back()["triangles"] = m.triangleCount();
+      objects.back()["albedo"] = {m.albedo.x, m.albedo.y, m.albedo.z};
+      bake::PackObject o;
+      o.name = m.name;
+      o.worldFromObject = m.worldFromObject;
+      o.albedo = m.albedo;
+      o.positions = m.positions;
+      o.normals = m.normals;
+      o.indices = m.indices;
+      o.albedoInTransfer = false;  // mono transport (ρ = 1) × the row albedo
+      o.hasWavelet = true;
+      o.wavelet = std::move(t.transport);
+      o.waveletDithered = args.dither && args.bits != 0;
+      if (core::Status s = pack.addObject(std::move(o)); !s) return reportFailure(s);
+    }
+  }
+
+  nlohmann::json settingsJson = {
+      {"cube", args.cube},
+      {"lights", core::cubeWaveletCount(args.cube)},
+      {"bits", args.bits},
+      {"values", args.bits == 0 ? "float32" : "int8"},
+      {"dithered", args.dither && args.bits != 0},
+      {"rays_per_texel", args.raysPerTexel},
+      {"seed", args.seed},
+      {"rows", image ? "pixels" : "vertices"},
+      {"hero_objects", args.objects},
+      {"subdivide_to", args.subdivideTo}};
+  if (image) {
+    settingsJson["view"] = camera.text;
+    settingsJson["material"] = {{"kd", args.kd}, {"ks", args.ks}, {"exponent", args.exponent},
+                                {"brdf", "kd/pi + ks (e+8)/(8 pi) max(n.h,0)^e"}};
+  }
+  nlohmann::json meta = {
+      {"tool", "penumbra-bake " PENUMBRA_VERSION},
+      {"kind", image ? "wavelet-image" : "wavelet-prt"},
+      {"source", args.mesh},
+      {"settings", settingsJson},
+      {"convention",
+       {{"basis", "orthonormal non-standard Haar per cube face (core/haar2d.h), j = face*N^2+k"},
+        {"frame", "world directions, glTF frame (right-handed, +Y up); cube faces of "
+                  "core/environment.h"},
+        {"quantity", image ? "T = V f_BlinnPhong max(n.w,0) dOmega; B = sum_j Ltilde_j Ttilde_j"
+                           : "T = V max(n.w,0) dOmega/pi (rho = 1); B_c = rho_c sum_j Ltilde_j "
+                             "Ttilde_j, Ltilde = Haar of raw texel radiance"}}},
+      {"objects", objects}};
+  if (core::Status s = pack.setMetadataJson(meta.dump()); !s) return reportFailure(s);
+  if (core::Status s = pack.write(args.output); !s) return reportFailure(s);
+
+  if (!args.report.empty()) {
+    const double rows = double(stats.rows);
+    nlohmann::json report = {
+        {"output", args.output},
+        {"source", args.mesh},
+        {"settings", settingsJson},
+        {"objects", objects},
+        {"rows", stats.rows},
+        {"skipped_rows", stats.skippedRows},
+        {"non_zeros", stats.nonZeros},
+        {"matrix_bytes", stats.matrixBytes},
+        {"rays_cast", stats.raysCast},
+        {"rays_occluded", stats.raysOccluded},
+        {"texels_traced", stats.texelsTraced},
+        {"texels_below_horizon", stats.texelsSkipped},
+        {"faces_below_horizon", stats.facesSkipped},
+        {"rays_per_second", stats.secondsTrace > 0 ? double(stats.raysCast) / stats.secondsTrace : 0},
+        {"bake_seconds_per_row", rows > 0 ? (stats.secondsTrace + stats.secondsCompress) / rows : 0},
+        {"seconds",
+         {{"import", importSeconds},
+          {"setup", stats.secondsSetup},
+          {"trace", stats.secondsTrace},
+          {"compress", stats.secondsCompress},
+          {"total", secondsSince(start)}}}};
+    if (core::Status s = writeJson(report, args.report); !s) return reportFailure(s);
+  }
+  return 0;
+}
+
+}  // namespace
+
+Command registerWavelet(CLI::App& root) {
+  auto args = std::make_shared<WaveletArgs>();
+  CLI::App* app = root.add_subcommand(
+      "wavelet", "Bake all-frequency Haar wavelet transport (Ng 2003) into a .pnb pack");
+  app->add_option("MESH", args->mesh, "glTF/GLB (Draco too), PLY, OBJ, OFF or STL")->required();
+  app->add_option("--cube", args->cube, "cube face size N, a power of two in 8..64")->required();
+  app->add_option("--bits", args->bits, "quantization bits 6, 7 or 8; 0 stores float values")
+      ->capture_default_str();
+  app->add_flag("--dither", args->dither, "dithered quantization (default: round to nearest)");
+  app->add_option("--rays-per-texel", args->raysPerTexel, "jittered rays per cube texel")
+      ->check(CLI::Range(1, 64))
+      ->capture_default_str();
+  app->add_option("--view", args->view,
+                  "image relighting: \"eye=x,y,z;target=x,y,z;fov=deg;size=WxH\" (rows = pixels)");
+  app->add_option("--object", args->objects, "hero object (repeatable; default: all objects)");
+  app->add_option("--albedo", args->albedo, "override every object's albedo: R,G,B in [0, 1]")
+      ->delimiter(',');
+  app->add_option("--kd", args->kd, "--view: Blinn-Phong diffuse reflectance")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
+  app->add_option("--ks", args->ks, "--view: Blinn-Phong specular reflectance")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
+  app->add_option("--exponent", args->exponent, "--view: Blinn-Phong exponent")
+      ->check(CLI::Range(0.0, 1.0e6))
+      ->capture_default_str();
+  app->add_option("--subdivide-to", args->subdivideTo,
+                  "subdivide each object until it has at least V vertices");
+  app->add_option("--threads", args->threads, "worker threads (0: all cores)")
+      ->check(CLI::Range(0, 1024));
+  app->add_option("--seed", args->seed, "seed of the texel jitter")->capture_default_str();
+  app->add_option("-o,--output", args->output, "the .pnb pack to write")->required();
+  app->add_option("--report", args->report, "write a JSON report here");
+  app->add_flag("--quiet", args->quiet, "no progress line");
+  return {app, [args] { return runWavelet(*args); }};
+}
+
+}  // namespace penumbra::cli
