@@ -23,15 +23,6 @@ glm::dmat4 Camera::projection(double aspect) const {
 
 namespace {
 
-void fitClipPlanes(Camera* c, const Bounds& scene) {
-  if (scene.empty()) return;
-  const glm::dvec3 centre = 0.5 * (scene.lo + scene.hi);
-  const double radius = std::max(0.5 * glm::length(scene.hi - scene.lo), 1e-6);
-  const double dist = glm::length(c->eye - centre);
-  c->zFar = dist + 2 * radius;
-  c->zNear = std::max(dist - 2 * radius, c->zFar * 1e-4);
-}
-
 bool parseVec3(const std::string& s, glm::dvec3* out) {
   std::istringstream in(s);
   char c1 = 0, c2 = 0;
@@ -44,6 +35,15 @@ bool parseVec3(const std::string& s, glm::dvec3* out) {
 }
 
 }  // namespace
+
+void fitClipPlanes(Camera* c, const Bounds& scene) {
+  if (scene.empty()) return;
+  const glm::dvec3 centre = 0.5 * (scene.lo + scene.hi);
+  const double radius = std::max(0.5 * glm::length(scene.hi - scene.lo), 1e-6);
+  const double dist = glm::length(c->eye - centre);
+  c->zFar = dist + 2 * radius;
+  c->zNear = std::max(dist - 2 * radius, c->zFar * 1e-4);
+}
 
 core::Expected<Camera> parseCamera(const std::string& spec, const Bounds& scene) {
   Camera c;

@@ -29,6 +29,8 @@ struct Camera {
 // Invalid input (naming the spec) for unknown keys, malformed numbers, eye == target or a field
 // of view outside (0, 179). Near/far are set from `scene` when not empty.
 core::Expected<Camera> parseCamera(const std::string& spec, const Bounds& scene);
+// Near/far planes enclosing `scene` from c's eye (no change for an empty box).
+void fitClipPlanes(Camera* c, const Bounds& scene);
 // Looks at the bounding sphere's centre from the front-right-above (+Z front, glTF's
 // convention), far enough that the sphere fits both fields of view with a 10% margin.
 Camera autoCamera(const Bounds& scene, double aspect, double fovYDeg = 40);

@@ -4,6 +4,7 @@
 
 #include <glm/vec4.hpp>
 
+#include <algorithm>
 #include <cassert>
 #include <utility>
 
@@ -22,14 +23,31 @@ core::Expected<PrtRenderScene> PrtRenderScene::upload(const runtime::PrtScene& s
     for (const glm::vec3& p : o.positions)
       out.bounds_.add(glm::dvec3(o.worldFromObject * glm::dvec4(glm::dvec3(p), 1.0)));
     out.triangles_ += o.indices.size() / 3;
-    out.objects_.push_back({std::move(buffers.value()), o.worldFromObject, {}});
+    out.objects_.push_back({o.name, std::move(buffers.value()), o.worldFromObject, {}, 0});
   }
   return out;
 }
 
 void PrtRenderScene::setLighting(const runtime::Lighting& lighting) {
-  for (Object& o : objects_)
-    lighting.inObjectFrame(glm::dmat3(1.0), o.buffers.order(), &o.lighting);
+  lighting_ = lighting;
+  for (Object& o : objects_) lightObject(o);
+}
+
+void PrtRenderScene::lightObject(Object& o) const {
+  const int n = o.orderLimit > 0 ? std::min(o.orderLimit, o.buffers.order()) : o.buffers.order();
+  // Fewer coefficients than the transfer holds: PrtShading treats the rest as zero.
+  if (lighting_) lighting_->inObjectFrame(glm::dmat3(1.0), n, &o.lighting);
+}
+
+void PrtRenderScene::setOrderLimit(std::size_t object, int order) {
+  assert(object < objects_.size() && order >= 0);
+  objects_[object].orderLimit = order;
+  lightObject(objects_[object]);
+}
+
+int PrtRenderScene::drawnOrder(std::size_t object) const {
+  const Object& o = objects_[object];
+  return o.orderLimit > 0 ? std::min(o.orderLimit, o.buffers.order()) : o.buffers.order();
 }
 
 void PrtRenderScene::setCamera(const glm::dmat4& view, const glm::dmat4& projection) {

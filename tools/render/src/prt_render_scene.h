@@ -11,6 +11,7 @@
 #include <penumbra/runtime/lighting.h>
 #include <penumbra/runtime/prt_scene.h>
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -26,6 +27,11 @@ class PrtRenderScene : public SceneShader {
   // Per object: the lighting in its bake frame. Pack objects are baked in world directions at
   // their pack pose and do not move here, so worldFromBake is the identity.
   void setLighting(const runtime::Lighting& lighting);
+  // Truncates object i's sum to its first n² coefficients (n in 1..its baked order; 0 = all of
+  // them), e.g. to preview a cheaper SH path. Takes effect at once when lighting is set.
+  void setOrderLimit(std::size_t object, int order);
+  // The order object i is drawn with now (its baked order unless limited).
+  int drawnOrder(std::size_t object) const;
 
   void setCamera(const glm::dmat4& view, const glm::dmat4& projection) override;
   void drawScene() override;
@@ -33,15 +39,22 @@ class PrtRenderScene : public SceneShader {
   const Bounds& worldBounds() const { return bounds_; }
   std::size_t objectCount() const { return objects_.size(); }
   std::size_t triangles() const { return triangles_; }
+  const std::string& objectName(std::size_t i) const { return objects_[i].name; }
+  int bakedOrder(std::size_t i) const { return objects_[i].buffers.order(); }
+  std::size_t vertexCount(std::size_t i) const { return objects_[i].buffers.vertexCount(); }
 
  private:
   struct Object {
+    std::string name;
     gl::PrtMeshBuffers buffers;
     glm::dmat4 worldFromObject{1.0};
     std::vector<glm::vec3> lighting;  // order² RGB radiance in the object's bake frame
+    int orderLimit = 0;               // 0: the baked order
   };
+  void lightObject(Object& o) const;
   explicit PrtRenderScene(gl::PrtShading shading) : shading_(std::move(shading)) {}
   gl::PrtShading shading_;
+  std::optional<runtime::Lighting> lighting_;
   std::vector<Object> objects_;
   Bounds bounds_;
   std::size_t triangles_ = 0;

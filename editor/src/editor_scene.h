@@ -1,0 +1,111 @@
+// What penumbra-editor shows: a scene (a .pnb pack's SH PRT objects, or an imported mesh lit by SH
+// irradiance), an environment map and the view settings, rendered exactly as penumbra-render
+// renders the same settings (the same penumbra_render_scene code, the same lighting steps:
+// project to the scene's order, auto window, rotate about +Y).
+#pragma once
+
+#include "camera.h"
+#include "prt_render_scene.h"
+#include "render_scene.h"
+
+#include <penumbra/core/environment.h>
+#include <penumbra/core/sh_irradiance.h>
+#include <penumbra/core/status.h>
+#include <penumbra/gl/environment_background.h>
+#include <penumbra/gl/framebuffer.h>
+#include <penumbra/gl/irradiance_shading.h>
+#include <penumbra/gl/mesh_buffers.h>
+#include <penumbra/gl/tone_map.h>
+#include <penumbra/runtime/prt_scene.h>
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace penumbra::editor {
+
+struct Effects {
+  bool shadows = true;          // off: pack objects drawn with unshadowed SH irradiance instead
+  bool interreflection = true;  // not available: a pack holds one transfer (see available())
+  bool allFrequency = false;    // not available: packs carry no wavelet transport yet
+};
+
+struct ViewSettings {
+  double rotateYDeg = 0;  // environment rotated about +Y (a light at d moves to R·d)
+  gl::ToneMapSettings tone;
+  bool envBackground = true;  // else linear grey 0.18 (penumbra-render --background grey)
+  render::Camera camera;
+  bool autoCamera = true;  // re-framed (render::autoCamera) on open and on resize until moved
+  Effects effects;
+};
+
+// Per object, what the panel shows and the override sets.
+struct ObjectInfo {
+  std::string name;
+  int bakedOrder = 0;
+  int drawnOrder = 0;
+  std::size_t vertices = 0;
+  int overrideOrder = 0;  // 0: auto (the baked order)
+};
+
+class EditorScene {
+ public:
+  // Needs a current GL 3.3 core context. Opens a .pnb pack (by its extension) or any mesh
+  // penumbra-bake imports. Scene manifests (directories / .json) are not available yet.
+  static core::Expected<std::unique_ptr<EditorScene>> open(const std::string& path);
+
+  // Loads an EXR/HDR map (penumbra-render's loader options: auto layout, negatives clamped),
+  // projects it and uploads the background. On failure the previous map stays.
+  core::Status setEnvironment(const std::string& path);
+  bool hasEnvironment() const { return env_.has_value(); }
+  const std::string& environmentPath() const { return envPath_; }
+  const core::EnvironmentMap* environment() const { return env_ ? &*env_ : nullptr; }
+  // Windowed radiance SH actually used for the lighting (the map's own frame), order².
+  const std::vector<glm::dvec3>& lightingRadiance() const { return windowed_; }
+  int lightingOrder() const { return order_; }
+  const core::WindowChoice& window() const { return window_; }
+
+  // Object `name` drawn with its first n² coefficients (0 = auto). Invalid input for an unknown
+  // object or an order outside 1..baked; usage for packs-only features on a mesh scene.
+  core::Status overrideOrder(const std::string& name, int order);
+
+  // Renders the 3D view (no UI) into `target` with `settings`; lighting follows the settings'
+  // rotation and effects.
+  void render(const ViewSettings& settings, const gl::Framebuffer& target);
+
+  bool isPack() const { return pack_.has_value(); }
+  const std::string& path() const { return path_; }
+  const render::Bounds& bounds() const { return bounds_; }
+  std::vector<ObjectInfo> objects() const;
+  std::size_t triangles() const { return triangles_; }
+  const std::string& packMetadata() const { return meta_; }
+
+ private:
+  EditorScene() = default;
+  core::Status updateLighting(double rotateYDeg, bool shadows);
+
+  std::string path_, meta_, envPath_;
+  std::optional<runtime::PrtScene> prt_;
+  std::optional<render::PrtRenderScene> pack_;
+  std::optional<render::RenderScene> meshes_;
+  std::vector<gl::MeshBuffers> packMeshes_;  // pack objects as plain meshes for "shadows off"
+  std::vector<int> overrides_;
+  std::optional<gl::IrradianceShading> irradiance_;
+  std::optional<core::EnvironmentMap> env_;
+  std::optional<gl::EnvironmentBackground> background_;
+  std::vector<glm::dvec3> windowed_;  // radiance · window factors, order_²
+  int order_ = 3;
+  core::WindowChoice window_;
+  render::Bounds bounds_;
+  std::size_t triangles_ = 0;
+  // Lighting state last uploaded, to skip work when nothing changed.
+  double litRotation_ = 1e300;
+  bool litShadows_ = true;
+  bool lightingDirty_ = true;
+};
+
+// Right-handed rotation about +Y by `deg` degrees, as penumbra-render's --rotate-y.
+glm::dmat3 rotationY(double deg);
+
+}  // namespace penumbra::editor

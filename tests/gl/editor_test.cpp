@@ -1,0 +1,205 @@
+// penumbra-editor under xvfb-run: a scripted session on a freshly baked teapot pack rotates the
+// environment and saves screenshots of the 3D view; each must match penumbra-render's PNG of the
+// same settings (an independent program: headless EGL, its own CLI and frame setup) and the two
+// rotations must differ. PNG pixels are compared as 8-bit sRGB values.
+#include "run_process.h"
+#include "test_data.h"
+
+#include <gtest/gtest.h>
+#include <stb_image.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <string>
+#include <vector>
+
+namespace penumbra::test {
+namespace {
+
+struct Png {
+  int width = 0, height = 0;
+  std::vector<unsigned char> rgb;
+};
+
+Png loadPng(const std::string& path) {
+  Png p;
+  int channels = 0;
+  unsigned char* data = stbi_load(path.c_str(), &p.width, &p.height, &channels, 3);
+  if (data) {
+    p.rgb.assign(data, data + std::size_t(p.width) * std::size_t(p.height) * 3);
+    stbi_image_free(data);
+  }
+  return p;
+}
+
+struct Difference {
+  double mean = 0;  // mean |a − b| over all channels, in 8-bit steps / 255
+  double max = 0;   // largest |a − b| / 255
+};
+
+// Over all pixels, or with `mask` only over pixels whose mask value differs from the mask's
+// top-left pixel (the grey background): the object's own pixels.
+Difference compare(const Png& a, const Png& b, const Png* mask = nullptr) {
+  Difference d;
+  if (a.rgb.size() != b.rgb.size() || a.rgb.empty()) return {1e9, 1e9};
+  double sum = 0;
+  std::size_t n = 0;
+  for (std::size_t px = 0; px < a.rgb.size() / 3; ++px) {
+    if (mask && std::equal(&mask->rgb[px * 3], &mask->rgb[px * 3 + 3], &mask->rgb[0])) continue;
+    for (std::size_t i = px * 3; i < px * 3 + 3; ++i) {
+      const double e = std::abs(int(a.rgb[i]) - int(b.rgb[i])) / 255.0;
+      sum += e;
+      d.max = std::max(d.max, e);
+      ++n;
+    }
+  }
+  d.mean = n ? sum / double(n) : 1e9;
+  return d;
+}
+
+void writeText(const std::string& path, const std::string& text) {
+  std::ofstream(path, std::ios::binary) << text;
+}
+
+std::string editorCommand(const std::string& args) {
+  return shellQuote(PENUMBRA_XVFB_WRAPPER) + " " + shellQuote(PENUMBRA_EDITOR_EXE) + " " + args;
+}
+
+class EditorTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new TempDir();
+    const std::string mesh = dataPath("meshes/teapot.obj");
+    pack_ = dir_->file("teapot.pnb");
+    bakeResult_ = runCommand(shellQuote(PENUMBRA_BAKE_EXE) + " prt " + shellQuote(mesh) +
+                             " --order 4 --rays 64 --quiet -o " + shellQuote(pack_));
+  }
+  static void TearDownTestSuite() {
+    delete dir_;
+    dir_ = nullptr;
+  }
+  void SetUp() override {
+    PENUMBRA_REQUIRE_DATA(mesh, "meshes/teapot.obj");
+    ASSERT_EQ(bakeResult_.exitCode, 0) << bakeResult_.err;
+  }
+  static TempDir* dir_;
+  static std::string pack_;
+  static ProcessResult bakeResult_;
+};
+TempDir* EditorTest::dir_ = nullptr;
+std::string EditorTest::pack_;
+ProcessResult EditorTest::bakeResult_;
+
+TEST_F(EditorTest, ScriptedRotationMatchesPenumbraRender) {
+  PENUMBRA_REQUIRE_DATA(env, "envmaps/royal_esplanade_1k.hdr");
+  const TempDir& d = *dir_;
+  const std::string script = d.file("rotate.txt");
+  writeText(script,
+            "# rotation sequence for gl_editor_test\n"
+            "size 320 240\n"
+            "rotate-y 0\n"
+            "frames 3\n"
+            "screenshot " +
+                d.file("e_env_0.png") +
+                "\n"
+                "background grey\n"
+                "screenshot " +
+                d.file("e_grey_0.png") +
+                "\n"
+                "rotate-y 90\n"
+                "frames 30\n"
+                "screenshot " +
+                d.file("e_grey_90.png") +
+                "\n"
+                "background env\n"
+                "screenshot " +
+                d.file("e_env_90.png") +
+                "\n"
+                "quit\n");
+  const ProcessResult editor = runCommand(editorCommand(
+      shellQuote(pack_) + " --env " + shellQuote(env) + " --script " + shellQuote(script)));
+  if (editor.exitCode == 77) GTEST_SKIP() << editor.err;
+  ASSERT_EQ(editor.exitCode, 0) << editor.out << editor.err;
+  std::printf("%s", editor.out.c_str());  // frame time on this machine's GL
+
+  for (const char* bg : {"env", "grey"}) {
+    for (int deg : {0, 90}) {
+      const std::string out = d.file(std::string("r_") + bg + "_" + std::to_string(deg) + ".png");
+      const ProcessResult r =
+          runCommand(shellQuote(PENUMBRA_RENDER_EXE) + " --pack " + shellQuote(pack_) + " --env " +
+                     shellQuote(env) + " --width 320 --height 240 --rotate-y " +
+                     std::to_string(deg) + " --background " + bg + " -o " + shellQuote(out));
+      ASSERT_EQ(r.exitCode, 0) << r.err;
+    }
+  }
+  for (const char* bg : {"env", "grey"}) {
+    const std::string b = bg;
+    const Png e0 = loadPng(d.file("e_" + b + "_0.png")),
+              e90 = loadPng(d.file("e_" + b + "_90.png"));
+    const Png r0 = loadPng(d.file("r_" + b + "_0.png")),
+              r90 = loadPng(d.file("r_" + b + "_90.png"));
+    ASSERT_EQ(e0.width, 320);
+    ASSERT_EQ(e0.height, 240);
+    const Difference same0 = compare(e0, r0), same90 = compare(e90, r90);
+    // With the grey background only the teapot changes: compare its pixels.
+    const Png* mask = b == "grey" ? &r0 : nullptr;
+    const Difference turned = compare(e0, e90, mask), wrong = compare(e90, r0, mask);
+    std::printf(
+        "background %s: editor vs render at 0 deg mean %.5f max %.5f; at 90 deg mean %.5f "
+        "max %.5f; editor 0 vs 90 mean %.5f; editor 90 vs render 0 mean %.5f\n",
+        bg, same0.mean, same0.max, same90.mean, same90.max, turned.mean, wrong.mean);
+    // Same settings, same GL programs: within one 8-bit step on average, a few steps at worst
+    // (GLX vs EGL contexts may round differently).
+    EXPECT_LT(same0.mean, 1.0 / 255) << bg;
+    EXPECT_LT(same0.max, 8.0 / 255) << bg;
+    EXPECT_LT(same90.mean, 1.0 / 255) << bg;
+    EXPECT_LT(same90.max, 8.0 / 255) << bg;
+    // The rotation changes the picture (the map behind, the teapot's shading) far beyond that
+    // tolerance, and to penumbra-render's rotated image, not to its unrotated one.
+    const double changed = b == "env" ? 10.0 / 255 : 4.0 / 255;  // measured 42 and 8.7
+    EXPECT_GT(turned.mean, changed) << bg;
+    EXPECT_GT(wrong.mean, changed) << bg;
+  }
+}
+
+TEST_F(EditorTest, BadCommandFailsBeforeAnyWindowWithItsLine) {
+  const TempDir& d = *dir_;
+  const std::string script = d.file("bad.txt");
+  writeText(script, "size 320 240\nrotate-y ninety\n");
+  // No xvfb: scripts are checked before a window opens.
+  const ProcessResult r = runCommand(shellQuote(PENUMBRA_EDITOR_EXE) + " " + shellQuote(pack_) +
+                                     " --script " + shellQuote(script));
+  EXPECT_EQ(r.exitCode, 1) << r.err;
+  EXPECT_NE(r.err.find("bad.txt:2"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("rotate-y"), std::string::npos) << r.err;
+
+  writeText(script, "frobnicate 3\n");
+  const ProcessResult u =
+      runCommand(shellQuote(PENUMBRA_EDITOR_EXE) + " --script " + shellQuote(script));
+  EXPECT_EQ(u.exitCode, 1);
+  EXPECT_NE(u.err.find("unknown command"), std::string::npos) << u.err;
+}
+
+TEST_F(EditorTest, RuntimeErrorsNameTheLineAndExitNonZero) {
+  PENUMBRA_REQUIRE_DATA(env, "envmaps/royal_esplanade_1k.hdr");
+  const TempDir& d = *dir_;
+  const std::string script = d.file("override.txt");
+  writeText(script, "size 160 120\noverride no-such-object sh 2\n");
+  const ProcessResult r = runCommand(editorCommand(shellQuote(pack_) + " --env " + shellQuote(env) +
+                                                   " --script " + shellQuote(script)));
+  if (r.exitCode == 77) GTEST_SKIP() << r.err;
+  EXPECT_EQ(r.exitCode, 3) << r.err;  // invalid input
+  EXPECT_NE(r.err.find("line 2"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("no-such-object"), std::string::npos) << r.err;
+
+  writeText(script, "env " + d.file("missing.hdr") + "\n");
+  const ProcessResult m =
+      runCommand(editorCommand(shellQuote(pack_) + " --script " + shellQuote(script)));
+  EXPECT_EQ(m.exitCode, 2) << m.err;  // I/O
+  EXPECT_NE(m.err.find("missing.hdr"), std::string::npos) << m.err;
+}
+
+}  // namespace
+}  // namespace penumbra::test
