@@ -231,7 +231,9 @@ core::Status EditorApp::execute(const ScriptCommand& c, int* waitFrames, bool* q
     if (a[1] == "sh") parseInt(a[2], &order);
     return atLine(c, scene_->overrideOrder(a[0], order));
   } else if (c.name == "budget") {
-    parseDouble(a[0], &budget_);  // shown; path choice (runtime/path_choice.h) is not wired yet
+    parseDouble(a[0], &d);
+    if (!scene_) return atLine(c, core::Status::usage("open a scene first"));
+    return atLine(c, scene_->setErrorBudget(d));
   } else if (c.name == "background") {
     settings_.envBackground = a[0] == "env";
   } else if (c.name == "tone") {

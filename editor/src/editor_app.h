@@ -70,7 +70,6 @@ class EditorApp {
   std::optional<gl::Framebuffer> view_;
   int windowW_ = 1280, windowH_ = 720;
   int fixedW_ = 0, fixedH_ = 0;
-  double budget_ = 0.01;
   // UI state.
   char scenePath_[1024] = {}, envPath_[1024] = {}, shotPath_[1024] = "penumbra-editor.png";
   std::vector<std::string> envChoices_;

@@ -11,6 +11,8 @@
 #include <penumbra/runtime/pack.h>
 
 #include <glm/ext/scalar_constants.hpp>
+#include <glm/geometric.hpp>
+#include <glm/trigonometric.hpp>
 #include <glm/vec4.hpp>
 
 #include <algorithm>
@@ -74,7 +76,14 @@ core::Expected<std::unique_ptr<EditorScene>> EditorScene::open(const std::string
       auto mesh = gl::MeshBuffers::create(o.positions, o.normals, o.indices);
       if (!mesh) return prefixed(mesh.status(), path + ": object '" + o.name + "'");
       s->packMeshes_.push_back(std::move(mesh.value()));
+      render::Bounds b;
+      for (const glm::vec3& p : o.positions)
+        b.add(glm::dvec3(o.worldFromObject * glm::dvec4(glm::dvec3(p), 1.0)));
+      s->objectBounds_.push_back(b);
     }
+    s->pathStates_.assign(s->prt_->objectCount(), runtime::PathState());
+    auto chooser = runtime::PathChooser::Builder().config(s->chooserConfig_).build();
+    if (chooser) s->chooser_.emplace(std::move(chooser.value()));
     s->overrides_.assign(s->prt_->objectCount(), 0);
   } else {
     auto imported = bake::importScene(path, bake::ImportOptions());
@@ -109,6 +118,14 @@ core::Status EditorScene::setEnvironment(const std::string& path) {
   background_.emplace(std::move(bg.value()));
   envPath_ = path;
   lightingDirty_ = true;
+  // SH band energies do not change with rotation: one spectrum per map. Without it the panel
+  // shows no estimates (the lighting itself does not depend on it).
+  runtime::LightingSpectrumOptions so;
+  so.maxShOrder = std::max(order_, 1);
+  auto spectrum = runtime::LightingSpectrum::compute(*env_, so);
+  spectrum_.reset();
+  if (spectrum) spectrum_.emplace(std::move(spectrum.value()));
+  pathStates_.assign(pathStates_.size(), runtime::PathState());
   return core::Status::ok();
 }
 
@@ -133,16 +150,58 @@ core::Status EditorScene::overrideOrder(const std::string& name, int order) {
                                " (objects: " + names + ")");
 }
 
+core::Status EditorScene::setErrorBudget(double budget) {
+  runtime::PathChooserConfig c = chooserConfig_;
+  c.errorBudget = budget;
+  auto chooser = runtime::PathChooser::Builder().config(c).build();
+  if (!chooser) return chooser.status();
+  chooserConfig_ = c;
+  chooser_.emplace(std::move(chooser.value()));
+  return core::Status::ok();
+}
+
+std::vector<ObjectInfo> EditorScene::objects(const ViewSettings& settings, int viewHeight) {
+  std::vector<ObjectInfo> out = objects();
+  if (!pack_ || !spectrum_ || !chooser_) return out;
+  const double tanHalf = std::tan(glm::radians(settings.camera.fovYDeg) / 2);
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    ObjectInfo& o = out[i];
+    const render::Bounds& b = objectBounds_[i];
+    const glm::dvec3 centre = 0.5 * (b.lo + b.hi);
+    const double radius = 0.5 * glm::length(b.hi - b.lo);
+    const double dist = std::max(glm::length(settings.camera.eye - centre), 1e-9);
+    o.screenPixels = radius / (dist * tanHalf) * viewHeight;  // projected diameter
+    runtime::ObjectCapabilities caps;
+    caps.maxShOrder = o.bakedOrder;
+    caps.vertices = o.vertices;
+    o.choice = chooser_->choose(caps, o.screenPixels, *spectrum_, &pathStates_[i]);
+    o.drawnError = spectrum_->shDiffuseError(o.drawnOrder);
+    o.drawnCostMs = chooserConfig_.shMsPerMillionVertexCoefficients * double(o.vertices) *
+                    o.drawnOrder * o.drawnOrder * 1e-6;
+    o.haveEstimate = true;
+  }
+  return out;
+}
+
 std::vector<ObjectInfo> EditorScene::objects() const {
   std::vector<ObjectInfo> out;
   if (pack_) {
     for (std::size_t i = 0; i < prt_->objectCount(); ++i) {
-      out.push_back({pack_->objectName(i), pack_->bakedOrder(i), pack_->drawnOrder(i),
-                     pack_->vertexCount(i), overrides_[i]});
+      ObjectInfo o;
+      o.name = pack_->objectName(i);
+      o.bakedOrder = pack_->bakedOrder(i);
+      o.drawnOrder = pack_->drawnOrder(i);
+      o.vertices = pack_->vertexCount(i);
+      o.overrideOrder = overrides_[i];
+      out.push_back(std::move(o));
     }
   } else if (meshes_) {
-    for (const render::SceneObject& o : meshes_->objects())
-      out.push_back({o.name, 0, order_, 0, 0});
+    for (const render::SceneObject& o : meshes_->objects()) {
+      ObjectInfo info;
+      info.name = o.name;
+      info.drawnOrder = order_;
+      out.push_back(std::move(info));
+    }
   }
   return out;
 }

@@ -16,6 +16,8 @@
 #include <penumbra/gl/irradiance_shading.h>
 #include <penumbra/gl/mesh_buffers.h>
 #include <penumbra/gl/tone_map.h>
+#include <penumbra/runtime/lighting_spectrum.h>
+#include <penumbra/runtime/path_choice.h>
 #include <penumbra/runtime/prt_scene.h>
 
 #include <memory>
@@ -47,6 +49,12 @@ struct ObjectInfo {
   int drawnOrder = 0;
   std::size_t vertices = 0;
   int overrideOrder = 0;  // 0: auto (the baked order)
+  // runtime::PathChooser's view (docs/PATH_CHOICE.md), when a map is loaded and the scene is a
+  // pack: the drawn order's modelled error and cost, and what the chooser would pick now.
+  bool haveEstimate = false;
+  double drawnError = 0, drawnCostMs = 0;
+  runtime::Decision choice;
+  double screenPixels = 0;
 };
 
 class EditorScene {
@@ -77,7 +85,13 @@ class EditorScene {
   bool isPack() const { return pack_.has_value(); }
   const std::string& path() const { return path_; }
   const render::Bounds& bounds() const { return bounds_; }
+  // Runs the path chooser once (its hysteresis advances a frame) for the view `settings` of
+  // height viewHeight pixels, and reports every object.
+  std::vector<ObjectInfo> objects(const ViewSettings& settings, int viewHeight);
   std::vector<ObjectInfo> objects() const;
+  // The chooser's global error budget (relative L2 of exit radiance); invalid input if <= 0.
+  core::Status setErrorBudget(double budget);
+  double errorBudget() const { return chooserConfig_.errorBudget; }
   std::size_t triangles() const { return triangles_; }
   const std::string& packMetadata() const { return meta_; }
 
@@ -91,6 +105,11 @@ class EditorScene {
   std::optional<render::RenderScene> meshes_;
   std::vector<gl::MeshBuffers> packMeshes_;  // pack objects as plain meshes for "shadows off"
   std::vector<int> overrides_;
+  std::vector<render::Bounds> objectBounds_;  // world space, per pack object
+  std::optional<runtime::LightingSpectrum> spectrum_;
+  runtime::PathChooserConfig chooserConfig_;
+  std::optional<runtime::PathChooser> chooser_;
+  std::vector<runtime::PathState> pathStates_;
   std::optional<gl::IrradianceShading> irradiance_;
   std::optional<core::EnvironmentMap> env_;
   std::optional<gl::EnvironmentBackground> background_;

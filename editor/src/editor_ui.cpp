@@ -86,17 +86,17 @@ void EditorApp::drawUi() {
   }
 
   if (ImGui::CollapsingHeader("Objects", ImGuiTreeNodeFlags_DefaultOpen) && scene_) {
-    float budget = float(budget_);
-    ImGui::BeginDisabled(true);
-    ImGui::DragFloat("error budget", &budget, 0.001f, 0, 1, "%.4f");
-    ImGui::EndDisabled();
-    notAvailable("path choice, error estimate (runtime/path_choice.h)");
-    const std::vector<ObjectInfo> objects = scene_->objects();
-    if (ImGui::BeginTable("objects", 5, ImGuiTableFlags_Borders | ImGuiTableFlags_RowBg)) {
+    float budget = float(scene_->errorBudget());
+    if (ImGui::DragFloat("error budget", &budget, 0.0005f, 0.0001f, 1, "%.4f") && budget > 0)
+      note(scene_->setErrorBudget(budget));
+    ImGui::TextDisabled("error: relative L2 of exit radiance, unshadowed model (PATH_CHOICE.md)");
+    const std::vector<ObjectInfo> objects = scene_->objects(settings_, viewHeight());
+    if (ImGui::BeginTable("objects", 6, ImGuiTableFlags_Borders | ImGuiTableFlags_RowBg)) {
       ImGui::TableSetupColumn("object");
       ImGui::TableSetupColumn("path");
       ImGui::TableSetupColumn("cost");
       ImGui::TableSetupColumn("error");
+      ImGui::TableSetupColumn("chooser");
       ImGui::TableSetupColumn("override");
       ImGui::TableHeadersRow();
       for (std::size_t i = 0; i < objects.size(); ++i) {
@@ -113,9 +113,35 @@ void EditorApp::drawUi() {
         }
         ImGui::TableNextColumn();
         // Multiply-adds per frame per channel of the per-vertex dot product.
-        ImGui::Text("%.2f M", double(o.vertices) * o.drawnOrder * o.drawnOrder * 1e-6);
+        if (o.haveEstimate) {
+          ImGui::Text("%.4f ms", o.drawnCostMs);
+        } else {
+          ImGui::TextDisabled("n/a");
+        }
         ImGui::TableNextColumn();
-        ImGui::TextDisabled("n/a");
+        if (o.haveEstimate) {
+          ImGui::Text("%.4f", o.drawnError);
+          if (ImGui::IsItemHovered()) {
+            ImGui::SetTooltip("chooser: %s %d%s, error %.4f, %.4f ms, %.0f px%s\n%s",
+                              runtime::lightingPathName(o.choice.path),
+                              o.choice.path == runtime::LightingPath::kSh ? o.choice.shOrder
+                                                                          : int(o.choice.terms),
+                              o.choice.path == runtime::LightingPath::kSh ? "" : " terms",
+                              o.choice.estimatedError, o.choice.estimatedCostMs, o.screenPixels,
+                              o.choice.withinBudget ? "" : " (over budget)",
+                              o.choice.reason.c_str());
+          }
+        } else {
+          ImGui::TextDisabled("n/a");
+        }
+        ImGui::TableNextColumn();
+        if (o.haveEstimate) {
+          ImGui::Text(
+              "%s %d", runtime::lightingPathName(o.choice.path),
+              o.choice.path == runtime::LightingPath::kSh ? o.choice.shOrder : int(o.choice.terms));
+        } else {
+          ImGui::TextDisabled("n/a");
+        }
         ImGui::TableNextColumn();
         if (scene_->isPack()) {
           std::vector<std::string> names{"auto"};
