@@ -1,0 +1,216 @@
+// penumbra-bench accuracy: CSV columns and units, its references against analytic cases (constant
+// sky irradiance π, convex-mesh shadowed transfer = the unshadowed closed form of Sloan et al.
+// 2002, a white furnace for wavelet rows), and monotone error where theory demands it.
+#include "accuracy.h"
+#include "test_data.h"
+
+#include <penumbra/bake/env_loader.h>
+#include <penumbra/bake/mesh_prep.h>
+#include <penumbra/core/sh.h>
+
+#include <glm/geometric.hpp>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <sstream>
+
+namespace {
+
+using namespace penumbra;
+
+std::vector<std::string> split(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream ss(s);
+  std::string f;
+  while (std::getline(ss, f, ',')) out.push_back(f);
+  return out;
+}
+
+core::EnvironmentMap constantCube(int n, float value) {
+  core::EnvironmentMap m;
+  m.kind = core::EnvironmentMap::Kind::kCube;
+  for (auto& f : m.faces) {
+    f = core::ImageRgb(n, n);
+    std::fill(f.rgb.begin(), f.rgb.end(), value);
+  }
+  return m;
+}
+
+// A unit sphere: an octahedron subdivided 1-to-4 and pushed onto the sphere; normals radial.
+bake::MeshObject sphereMesh(std::size_t vertices) {
+  bake::MeshObject m;
+  m.name = "sphere";
+  m.positions = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+  m.indices = {0, 2, 4, 2, 1, 4, 1, 3, 4, 3, 0, 4, 2, 0, 5, 1, 2, 5, 3, 1, 5, 0, 3, 5};
+  bake::PrepOptions prep;
+  prep.subdivideToVertices = vertices;
+  EXPECT_TRUE(bake::prepareMesh(m, prep, nullptr).isOk());
+  for (std::size_t v = 0; v < m.positions.size(); ++v) {
+    m.positions[v] = glm::normalize(m.positions[v]);
+    m.normals[v] = m.positions[v];
+  }
+  return m;
+}
+
+TEST(AccuracyCsv, ColumnsAndUnits) {
+  const auto header = split(bench::accuracyCsvHeader());
+  const std::vector<std::string> expected = {"knob",
+                                             "value",
+                                             "error_vertex_rel_l2",
+                                             "error_image_rel_l2",
+                                             "bake_s",
+                                             "frame_ms",
+                                             "negative_vertex_frac",
+                                             "vertices",
+                                             "map",
+                                             "mesh",
+                                             "reference"};
+  EXPECT_EQ(header, expected);
+  bench::AccuracyRow r;
+  r.knob = "prt_rays";
+  r.value = "256";
+  r.errorVertex = 0.0123;
+  r.errorImage = 0.01;
+  r.bakeSeconds = 1.5;
+  r.frameMs = 0.25;
+  r.vertices = 800;
+  r.map = "courtyard";
+  r.mesh = "Wuson";
+  r.reference = "MC";
+  const auto f = split(bench::accuracyCsvLine(r));
+  ASSERT_EQ(f.size(), header.size());
+  EXPECT_DOUBLE_EQ(std::stod(f[2]), 0.0123);
+  EXPECT_DOUBLE_EQ(std::stod(f[4]), 1.5);   // seconds, not ms
+  EXPECT_DOUBLE_EQ(std::stod(f[5]), 0.25);  // milliseconds
+  EXPECT_EQ(f[7], "800");
+}
+
+TEST(AccuracyMetrics, RelativeL2AndKnee) {
+  EXPECT_DOUBLE_EQ(bench::relativeL2({1, 2, 2}, {1, 2, 2}), 0.0);
+  EXPECT_NEAR(bench::relativeL2({0, 0, 4}, {0, 0, 2}), 1.0, 1e-15);
+  EXPECT_NEAR(bench::relativeL2({3, 0}, {3, 4}), 0.8, 1e-15);
+  // error ∝ 1/time up to 4, then flat: the knee is the point at time 4.
+  std::vector<bench::AccuracyRow> c(5);
+  const double t[] = {1, 2, 4, 8, 16}, e[] = {1, 0.5, 0.25, 0.24, 0.239};
+  for (int i = 0; i < 5; ++i)
+    c[i].frameMs = t[i], c[i].errorVertex = e[i], c[i].value = std::to_string(i);
+  EXPECT_EQ(bench::kneeIndex(c, true), 2u);
+}
+
+TEST(AccuracyReference, ConstantSkyIrradianceIsPi) {
+  // E(n) = ∫ max(n·ω, 0) dω = π for unit radiance, whatever n.
+  const auto cube = constantCube(32, 1.0f);
+  const std::vector<glm::vec3> normals = {
+      {0, 1, 0}, glm::normalize(glm::vec3(1, 2, 3)), {0, 0, -1}};
+  const auto e = bench::bruteForceIrradiance(cube, normals);
+  for (double x : e) EXPECT_NEAR(x, M_PI, 2e-3 * M_PI);
+}
+
+TEST(AccuracyReference, BinnedCubeKeepsASingleTexelLight) {
+  PENUMBRA_REQUIRE_DATA(path, "envmaps/spot1Lux.hdr");
+  auto map = bake::loadEnvironment(path, {});
+  ASSERT_TRUE(map.hasValue()) << map.status().message();
+  const auto cube = bench::binToCube(*map, 8);
+  double energy = 0;
+  for (int f = 0; f < 6; ++f)
+    for (int j = 0; j < 8; ++j)
+      for (int i = 0; i < 8; ++i)
+        energy += cube.faces[f].at(i, j).x * core::cubeTexelSolidAngle(8, i, j);
+  // The manifest: one texel of 26368 over 3.6377e-5 sr, an integral of 0.959.
+  EXPECT_NEAR(energy, 26368.0 * 3.6377e-5, 2e-3);
+}
+
+TEST(AccuracyReference, ConvexShadowedTransferMatchesUnshadowedClosedForm) {
+  // Nothing on a sphere shadows its own upper hemisphere: shadowed T_i = (ρ/π)·A_l·Y_i(n).
+  auto mesh = sphereMesh(400);
+  mesh.albedo = glm::vec3(0.5f);
+  constexpr int kOrder = 3;
+  auto t = bench::referenceShadowedTransfer(mesh, kOrder, 16384, 3);
+  ASSERT_TRUE(t.hasValue()) << t.status().message();
+  std::vector<double> analytic(t->size());
+  for (std::size_t v = 0; v < mesh.positions.size(); ++v) {
+    double y[9];
+    core::shEvaluate(kOrder, glm::dvec3(mesh.normals[v]), y);
+    for (int i = 0; i < 9; ++i)
+      analytic[v * 9 + i] = 0.5 / M_PI * core::lambertZonal(core::shBand(i)) * y[i];
+  }
+  const double err = bench::relativeL2(*t, analytic);
+  std::printf("convex MC reference vs closed form: rel L2 %.3g\n", err);
+  EXPECT_LT(err, 2e-3);
+}
+
+TEST(AccuracyReference, WaveletRowsPassTheWhiteFurnace) {
+  // Convex mesh, unit sky: B = ρ·(1/π)·∫ max(n·ω,0) dω = ρ at every vertex.
+  auto mesh = sphereMesh(200);
+  mesh.albedo = glm::vec3(0.7f);
+  auto rows = bench::waveletTexelRows(mesh, 16);
+  ASSERT_TRUE(rows.hasValue()) << rows.status().message();
+  const auto b = bench::denseWaveletProduct(*rows, mesh.positions.size(), 16,
+                                            constantCube(16, 1.0f), mesh.albedo);
+  for (double x : b) EXPECT_NEAR(x, 0.7, 0.7 * 5e-3);
+}
+
+class AccuracySmall : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    PENUMBRA_REQUIRE_DATA(meshPath, "meshes/teapot.obj");
+    PENUMBRA_REQUIRE_DATA(mapPath, "envmaps/pedestrian_overpass_1k.hdr");
+    auto m = bench::loadBenchMesh(meshPath);
+    ASSERT_TRUE(m.hasValue()) << m.status().message();
+    mesh_.name = "teapot";
+    mesh_.mesh = bench::decimateMesh(*m, 250);
+    mesh_.mesh.albedo = glm::vec3(0.8f);
+    auto e = bake::loadEnvironment(mapPath, {});
+    ASSERT_TRUE(e.hasValue()) << e.status().message();
+    map_.name = "overpass";
+    map_.map = std::move(*e);
+  }
+  bench::BenchMeshEntry mesh_;
+  bench::BenchMap map_;
+};
+
+// Non-increasing up to timer-free numerical slack: each step may not raise the error.
+void expectNonIncreasing(const std::vector<bench::AccuracyRow>& rows, double slack) {
+  for (std::size_t i = 1; i < rows.size(); ++i)
+    EXPECT_LE(rows[i].errorVertex, rows[i - 1].errorVertex * (1 + slack))
+        << rows[i].knob << " " << rows[i - 1].value << " -> " << rows[i].value;
+}
+
+TEST_F(AccuracySmall, ErrorDoesNotGrowWithTermsOrBits) {
+  ASSERT_GT(mesh_.mesh.positions.size(), 50u);
+  const bench::VertexImage image(mesh_.mesh, 48, 48);
+  bench::WaveletSweep s;
+  s.n = 8;
+  s.terms = {4, 16, 64, 128, 256, 384};  // 384 = 6·8²: every term, the reference itself
+  s.bits = {6, 7, 8, 0};
+  auto tables = bench::sweepWavelet(map_, mesh_, image, s, 1, 1);
+  ASSERT_TRUE(tables.hasValue()) << tables.status().message();
+  ASSERT_EQ(tables->size(), 2u);
+  std::map<std::string, std::vector<bench::AccuracyRow>> curves;
+  for (const auto& r : (*tables)[0].rows) curves[r.knob].push_back(r);
+  ASSERT_EQ(curves.size(), 3u);
+  for (const auto& [knob, rows] : curves) {
+    // Unweighted selection takes the largest |L̃_j| first; the others weigh by transport or area.
+    // Theory bounds the lighting error monotonically; on the vertex error we allow 2%.
+    expectNonIncreasing(rows, 0.02);
+    EXPECT_LT(rows.back().errorVertex, 1e-5) << knob << ": all terms must reproduce T·L";
+    EXPECT_GT(rows.front().errorVertex, 1e-2) << knob;
+  }
+  const auto& bits = (*tables)[1].rows;
+  ASSERT_EQ(bits.size(), 4u);
+  expectNonIncreasing(bits, 0.0);
+  EXPECT_LT(bits.back().errorVertex, 1e-5);
+}
+
+TEST_F(AccuracySmall, ErrorDoesNotGrowWithRays) {
+  const bench::VertexImage image(mesh_.mesh, 48, 48);
+  auto rows = bench::sweepPrtRays(map_, mesh_, image, {16, 64, 256, 1024}, 8192, 1, 1);
+  ASSERT_TRUE(rows.hasValue()) << rows.status().message();
+  for (const auto& r : *rows) std::printf("rays %s: %.4g\n", r.value.c_str(), r.errorVertex);
+  // Monte Carlo error falls as R^-1/2 (Fibonacci sets faster): 4x the rays must not do worse.
+  expectNonIncreasing(*rows, 0.0);
+  EXPECT_LT(rows->back().errorVertex, 0.5 * rows->front().errorVertex);
+}
+
+}  // namespace
