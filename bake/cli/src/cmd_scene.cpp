@@ -1,0 +1,69 @@
+// `penumbra-bake scene`: bake exactly the effects a scene file declares (docs/SCENE.md) into an
+// output directory of packs, per-map SH, a manifest and a report; unchanged units are not re-baked.
+#include "cli_common.h"
+#include "depfile.h"
+
+#include <penumbra/bake/scene_bake.h>
+#include <penumbra/bake/scene_file.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+
+namespace penumbra::cli {
+namespace {
+
+struct SceneArgs {
+  std::string scene;
+  std::string output;
+  bool force = false;
+  int threads = 0;
+  std::string depfile;
+  bool quiet = false;
+};
+
+int runScene(const SceneArgs& args) {
+  const auto start = std::chrono::steady_clock::now();
+  core::Expected<bake::SceneDesc> scene = bake::loadScene(args.scene);
+  if (!scene) return reportFailure(scene.status());
+  bake::SceneBakeOptions options;
+  options.outDir = args.output;
+  options.force = args.force;
+  options.threads = args.threads;
+  options.toolVersion = "penumbra-bake " PENUMBRA_VERSION;
+  options.inputFilesOf = [](const std::string& p) { return inputFilesOf(p); };
+  if (!args.quiet)
+    options.log = [&](const std::string& line) {
+      std::fprintf(stderr, "penumbra-bake scene: %6.1f s  %s\n", secondsSince(start), line.c_str());
+    };
+  core::Expected<bake::SceneBakeOutcome> out = bake::bakeScene(*scene, options);
+  if (!out) return reportFailure(out.status());
+  if (!args.depfile.empty())
+    if (core::Status s = writeDepfile(args.depfile, out->manifestPath, out->inputs); !s)
+      return reportFailure(s);
+  if (!args.quiet)
+    std::fprintf(stderr, "penumbra-bake scene: %zu units baked, %zu up to date, %.1f s -> %s\n",
+                 out->unitsBaked, out->unitsUpToDate, secondsSince(start),
+                 out->manifestPath.c_str());
+  return 0;
+}
+
+}  // namespace
+
+Command registerScene(CLI::App& root) {
+  auto args = std::make_shared<SceneArgs>();
+  CLI::App* app = root.add_subcommand(
+      "scene", "Bake exactly what a scene file declares into a directory (docs/SCENE.md)");
+  app->add_option("SCENE", args->scene, "scene JSON file")->required();
+  app->add_option("-o,--output", args->output, "output directory")->required();
+  app->add_flag("--force", args->force, "re-bake every unit even when up to date");
+  app->add_option("--threads", args->threads, "worker threads (0: all cores)")
+      ->check(CLI::Range(0, 1024));
+  app->add_option("--depfile", args->depfile,
+                  "write a Make-style dependency file (target: the manifest) listing every input");
+  app->add_flag("--quiet", args->quiet, "no progress lines");
+  return {app, [args] { return runScene(*args); }};
+}
+
+}  // namespace penumbra::cli

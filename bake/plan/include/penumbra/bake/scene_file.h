@@ -1,0 +1,91 @@
+// Scene files: the JSON document (docs/SCENE.md, docs/scene.schema.json) that says which meshes
+// make a scene, where they stand, which environment maps light it and which lighting effects each
+// object needs. The planner (scene_plan.h) bakes exactly what a scene declares.
+//
+// Paths in the file are absolute or relative to the scene file's directory; the parsed scene holds
+// them resolved (lexically normalised, not canonicalised: symbolic links are kept).
+// Transforms follow glTF: a column-major 4×4 "matrix", or "translation" [x, y, z], "rotation" a
+// unit quaternion [x, y, z, w] and "scale" [x, y, z] composed as T·R·S; the scene transform is
+// applied on top of the mesh file's own node transforms (world = scene · node).
+#pragma once
+
+#include <penumbra/core/status.h>
+
+#include <glm/mat4x4.hpp>
+#include <glm/vec3.hpp>
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace penumbra::bake {
+
+// Low-frequency SH PRT with visibility (Sloan et al. 2002, "shadowed").
+struct ShadowedEffect {
+  int order = 3;   // SH bands, 2..8
+  int rays = 256;  // directions per vertex over the sphere, 16..65536
+};
+
+// Shadowed transfer plus up to `bounces` interreflection bounces; bouncing stops early once a
+// bounce adds less than stopFraction of the energy gathered so far (scene_plan.h).
+struct InterreflectedEffect {
+  int order = 3;
+  int rays = 256;
+  int bounces = 3;             // 1..16, the most that are gathered
+  double stopFraction = 0.01;  // (0, 1)
+};
+
+// All-frequency Haar wavelet transport (Ng et al. 2003), hero objects only.
+struct AllFrequencyEffect {
+  int cube = 32;  // cube face size N, a power of two in 8..64 (6·N² lights)
+  int bits = 8;   // quantisation bits, 6..8
+};
+
+struct SceneEffects {
+  // An object with none of the three below is lit by SH irradiance only (nothing per-vertex is
+  // baked beyond its mesh).
+  std::optional<ShadowedEffect> shadowed;
+  std::optional<InterreflectedEffect> interreflected;
+  std::optional<AllFrequencyEffect> allFrequency;
+  bool irradianceOnly() const { return !shadowed && !interreflected && !allFrequency; }
+};
+
+struct SceneObject {
+  std::string name;  // unique in the scene, [A-Za-z0-9_.-]+ (it names output files)
+  std::string mesh;  // resolved path of the mesh file
+  std::string meshAsWritten;
+  std::optional<std::string> node;  // glTF node/object name (mesh parts named node or node#p)
+  glm::dmat4 transform{1.0};        // scene transform, applied on top of the file's own
+  std::optional<glm::vec3> albedo;  // linear ρ in [0, 1]; overrides the file's material
+  bool hero = false;
+  std::size_t subdivideTo = 0;  // subdivide until at least this many vertices (0: never)
+  SceneEffects effects;
+};
+
+struct SceneEnvironment {
+  std::string name;  // unique, [A-Za-z0-9_.-]+
+  std::string path;  // resolved
+  std::string pathAsWritten;
+  std::string layout = "auto";  // env_loader.h layout names
+  bool clampNegative = false;   // DWA-compressed maps carry slightly negative texels
+};
+
+struct SceneDesc {
+  std::string file;  // the scene file as given
+  std::string name;
+  std::uint64_t seed = 1;  // seeds every direction set
+  std::vector<SceneObject> objects;
+  std::vector<SceneEnvironment> environments;
+};
+
+// Parses a scene document. `sceneFile` names the document in messages and anchors relative
+// paths. Errors are Status::invalid with "<file>: <JSON pointer>: <problem>", e.g.
+// "scene.json: /objects/2/effects/shadowed/order: must be an integer in 2..8". Unknown keys are
+// errors too (a typo would otherwise silently bake something else). No exception escapes.
+core::Expected<SceneDesc> parseScene(const std::string& text, const std::string& sceneFile);
+
+// Reads and parses `path` (Status::io when it cannot be read).
+core::Expected<SceneDesc> loadScene(const std::string& path);
+
+}  // namespace penumbra::bake
