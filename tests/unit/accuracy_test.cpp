@@ -77,13 +77,14 @@ TEST(AccuracyCsv, ColumnsAndUnits) {
   r.vertices = 800;
   r.map = "courtyard";
   r.mesh = "Wuson";
-  r.reference = "MC";
+  r.reference = "MC, 16384 rays";
   const auto f = split(bench::accuracyCsvLine(r));
   ASSERT_EQ(f.size(), header.size());
   EXPECT_DOUBLE_EQ(std::stod(f[2]), 0.0123);
   EXPECT_DOUBLE_EQ(std::stod(f[4]), 1.5);   // seconds, not ms
   EXPECT_DOUBLE_EQ(std::stod(f[5]), 0.25);  // milliseconds
   EXPECT_EQ(f[7], "800");
+  EXPECT_EQ(f[10], "MC; 16384 rays");  // commas in text would shift the columns
 }
 
 TEST(AccuracyMetrics, RelativeL2AndKnee) {

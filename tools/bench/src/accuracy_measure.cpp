@@ -23,11 +23,21 @@ const char* accuracyCsvHeader() {
          "vertices,map,mesh,reference";
 }
 
+namespace {
+// Text fields carry no commas (no CSV quoting needed by any reader).
+std::string field(std::string s) {
+  for (char& c : s)
+    if (c == ',' || c == '\n') c = ';';
+  return s;
+}
+}  // namespace
+
 std::string accuracyCsvLine(const AccuracyRow& r) {
   char buf[256];
   std::snprintf(buf, sizeof buf, "%.6e,%.6e,%.6e,%.6e,%.4f,%zu", r.errorVertex, r.errorImage,
                 r.bakeSeconds, r.frameMs, r.negativeFraction, r.vertices);
-  return r.knob + "," + r.value + "," + buf + "," + r.map + "," + r.mesh + "," + r.reference;
+  return field(r.knob) + "," + field(r.value) + "," + buf + "," + field(r.map) + "," +
+         field(r.mesh) + "," + field(r.reference);
 }
 
 double relativeL2(const std::vector<double>& a, const std::vector<double>& r) {
