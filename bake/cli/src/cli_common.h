@@ -26,6 +26,7 @@ Command registerIrradiance(CLI::App& root);
 Command registerPrt(CLI::App& root);
 Command registerInfo(CLI::App& root);
 Command registerRelight(CLI::App& root);
+Command registerScene(CLI::App& root);
 Command registerWavelet(CLI::App& root);
 
 // Prints "penumbra-bake: <message>" on stderr and returns the status's exit code.

@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
   commands.push_back(cli::registerPrt(app));
   commands.push_back(cli::registerInfo(app));
   commands.push_back(cli::registerRelight(app));
+  commands.push_back(cli::registerScene(app));
   commands.push_back(cli::registerWavelet(app));
 
   try {
