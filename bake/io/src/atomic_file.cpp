@@ -1,5 +1,7 @@
 // Atomic file replacement: write a same-directory temporary, fsync it, rename(2) it over the
 // target, fsync the directory (the POSIX recipe; see rename(2) and fsync(2) on durability).
+// On Linux the temporary is unnamed (open(2) O_TMPFILE) until just before the rename, so a process
+// killed mid-write (SIGKILL cannot be caught) leaves no stray temporary file behind.
 #include <penumbra/bake/atomic_file.h>
 
 #include <fcntl.h>
@@ -104,6 +106,34 @@ int createTemp(const std::string& dir, const std::string& name, std::string& tem
   return -1;
 }
 
+// An unnamed temporary in `dir` (O_TMPFILE), or -1 where the kernel or file system lacks it or
+// /proc is missing (the name is given later through /proc/self/fd).
+int createUnnamedTemp(const std::string& dir) {
+#ifdef O_TMPFILE
+  if (::access("/proc/self/fd", X_OK) != 0) return -1;
+  return ::open(dir.c_str(), O_TMPFILE | O_WRONLY | O_CLOEXEC, 0666);
+#else
+  (void)dir;
+  return -1;
+#endif
+}
+
+// Links the unnamed temporary `fd` into `dir` under a fresh temporary name; 0 or an errno.
+int nameUnnamedTemp(int fd, const std::string& dir, const std::string& name,
+                    std::string& tempPath) {
+  static std::atomic<unsigned> counter{0};
+  const std::string proc = "/proc/self/fd/" + std::to_string(fd);
+  for (int attempt = 0; attempt < 100; ++attempt) {
+    tempPath = (dir == "/" ? std::string("/") : dir + "/") + "." + name + ".tmp." +
+               std::to_string(static_cast<long>(::getpid())) + ".l" +
+               std::to_string(counter.fetch_add(1));
+    if (::linkat(AT_FDCWD, proc.c_str(), AT_FDCWD, tempPath.c_str(), AT_SYMLINK_FOLLOW) == 0)
+      return 0;
+    if (errno != EEXIST) return errno;
+  }
+  return EEXIST;
+}
+
 core::Status syncDirectory(const std::string& path, const std::string& dir) {
   const int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
   if (dfd < 0) return ioError(path, "cannot open directory '" + dir + "' to sync it", errno);
@@ -132,12 +162,14 @@ core::Status writeFileAtomic(const std::string& path,
 
   std::string tempPath;
   int err = 0;
-  const int fd = createTemp(dir, name, tempPath, err);
+  int fd = createUnnamedTemp(dir);
+  const bool unnamed = fd >= 0;
+  if (!unnamed) fd = createTemp(dir, name, tempPath, err);
   if (fd < 0) return ioError(path, "cannot create a temporary file in '" + dir + "'", err);
 
   auto abandon = [&](core::Status why) {
     ::close(fd);
-    ::unlink(tempPath.c_str());
+    if (!tempPath.empty()) ::unlink(tempPath.c_str());
     return why;
   };
 
@@ -165,6 +197,12 @@ core::Status writeFileAtomic(const std::string& path,
     rc = ::fsync(fd);
   } while (rc != 0 && errno == EINTR);
   if (rc != 0) return abandon(ioError(path, "fsync failed", errno));
+  if (unnamed) {
+    if (const int e = nameUnnamedTemp(fd, dir, name, tempPath); e != 0) {
+      tempPath.clear();
+      return abandon(ioError(path, "cannot link the temporary file into '" + dir + "'", e));
+    }
+  }
   if (::close(fd) != 0) {
     err = errno;
     ::unlink(tempPath.c_str());
