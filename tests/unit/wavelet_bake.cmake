@@ -1,0 +1,9 @@
+# bake/wavelet: all-frequency wavelet transport bake (Ng, Ramamoorthi & Hanrahan 2003) and the 1.1
+# pack chunks that store it.
+if(TARGET penumbra_wavelet_bake AND TARGET penumbra_env AND TARGET penumbra_import)
+  penumbra_add_gtest(wavelet_bake_test SOURCES ${PENUMBRA_TEST_DIR}/wavelet_bake_test.cpp
+    LIBS penumbra_wavelet_bake penumbra_pack_writer penumbra_runtime penumbra_env penumbra_import
+         penumbra_core LABELS unit)
+  penumbra_add_gtest(wavelet_bake_pack_test SOURCES ${PENUMBRA_TEST_DIR}/wavelet_bake_pack_test.cpp
+    LIBS penumbra_pack_writer penumbra_runtime penumbra_core LABELS unit)
+endif()
