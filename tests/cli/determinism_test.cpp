@@ -1,0 +1,79 @@
+// Reproducible bakes: `penumbra-bake prt` packs are byte-identical at --threads 1, 2 and 8
+// (shadowed and interreflected, on the teapot and on Suzanne from a Draco GLB), and
+// `penumbra-bake irradiance` JSON is identical between runs apart from its "seconds" timing (the
+// projection has no thread option: it uses every core, with fixed 8-row blocks reduced in order).
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <string>
+#include <vector>
+
+#include "run_process.h"
+#include "test_data.h"
+
+namespace {
+
+using namespace penumbra::test;
+
+std::string bake(const std::string& args) {
+  const ProcessResult r = runCommand(std::string(PENUMBRA_BAKE) + " " + args);
+  EXPECT_EQ(r.exitCode, 0) << args << "\n" << r.err;
+  return r.out;
+}
+
+void expectPacksIdentical(const std::string& mesh, const std::string& settings) {
+  TempDir dir;
+  std::vector<std::string> packs;
+  for (int threads : {1, 2, 8}) {
+    const std::string out = dir.file("t" + std::to_string(threads) + ".pnb");
+    bake("prt " + shellQuote(mesh) + " " + settings + " --quiet --threads " +
+         std::to_string(threads) + " -o " + shellQuote(out));
+    packs.push_back(readWholeFile(out));
+    ASSERT_GT(packs.back().size(), 1000u);
+  }
+  EXPECT_TRUE(packs[0] == packs[1]) << settings << ": --threads 1 and 2 differ";
+  EXPECT_TRUE(packs[0] == packs[2]) << settings << ": --threads 1 and 8 differ";
+}
+
+TEST(Determinism, TeapotShadowedPackAtAnyThreadCount) {
+  PENUMBRA_REQUIRE_DATA(mesh, "meshes/teapot.obj");
+  expectPacksIdentical(mesh, "--mode shadowed --order 4 --rays 256");
+}
+
+TEST(Determinism, TeapotInterreflectedPackAtAnyThreadCount) {
+  PENUMBRA_REQUIRE_DATA(mesh, "meshes/teapot.obj");
+  expectPacksIdentical(
+      mesh, "--mode interreflected --bounces 2 --order 3 --rays 128 --albedo 0.9,0.5,0.2");
+}
+
+TEST(Determinism, SuzanneDracoInterreflectedHalfPackAtAnyThreadCount) {
+  PENUMBRA_REQUIRE_DATA(mesh, "meshes/suzi_draco.glb");
+  expectPacksIdentical(mesh, "--mode interreflected --bounces 1 --rays 64 --half");
+}
+
+TEST(Determinism, SeedChangesThePack) {
+  // The comparison above can fail: a different seed gives different bytes.
+  PENUMBRA_REQUIRE_DATA(mesh, "meshes/teapot.obj");
+  TempDir dir;
+  bake("prt " + shellQuote(mesh) + " --rays 64 --quiet --seed 1 -o " + shellQuote(dir.file("a")));
+  bake("prt " + shellQuote(mesh) + " --rays 64 --quiet --seed 2 -o " + shellQuote(dir.file("b")));
+  EXPECT_NE(readWholeFile(dir.file("a")), readWholeFile(dir.file("b")));
+}
+
+TEST(Determinism, IrradianceJsonIdenticalBetweenRuns) {
+  for (const char* rel : {"envmaps/pedestrian_overpass_1k.hdr", "envmaps/StageEnvLatLong.exr"}) {
+    PENUMBRA_REQUIRE_DATA(map, rel);
+    std::vector<std::string> docs;
+    for (int run = 0; run < 3; ++run) {
+      nlohmann::json j =
+          nlohmann::json::parse(bake("irradiance " + shellQuote(map) + " --order 5 --window auto"));
+      ASSERT_TRUE(j.contains("seconds"));
+      j.erase("seconds");
+      docs.push_back(j.dump());
+    }
+    EXPECT_EQ(docs[0], docs[1]) << rel;
+    EXPECT_EQ(docs[0], docs[2]) << rel;
+  }
+}
+
+}  // namespace
