@@ -65,7 +65,7 @@ TEST(BenchCli, QuickRunWritesCsvPlotsAndSummary) {
     EXPECT_EQ(readWholeFile(png.string()).substr(1, 3), "PNG");
   }
   const std::string md = readWholeFile((out / "summary.md").string());
-  EXPECT_NE(md.find("knee at"), std::string::npos);
+  EXPECT_NE(md.find("cheapest within 5%"), std::string::npos);
   fs::remove_all(out);
 }
 

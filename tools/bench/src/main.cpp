@@ -106,8 +106,10 @@ void writeSummary(const fs::path& out, const std::vector<bench::KnobTable>& tabl
           cheap = r.value;
           break;
         }
-      md << "- " << key << ": knee at **" << c[k].value << "** (error "
-         << fmt("%.3g", c[k].errorVertex) << "); cheapest within 5%: " << cheap << "\n";
+      const bool none = k + 1 == c.size();
+      md << "- " << key << ": " << (none ? "no knee in range; last" : "knee at") << " **"
+         << c[k].value << "** (error " << fmt("%.3g", c[k].errorVertex)
+         << "); cheapest within 5%: " << cheap << "\n";
     }
     md << "\n";
   }
