@@ -112,6 +112,9 @@ class BadInput : public ::testing::TestWithParam<Case> {
     put("pnb_garbage", "garbage.pnb", std::string(4096, '\x07'));
     put("pnb_empty", "empty.pnb", "");
     put("not_a_dir", "plain_file", "x");
+    put("scene_cut", "cut_scene.json", "{\"name\": \"x\",");
+    put("scene_typo", "typo_scene.json", "{\"name\": \"x\", \"objectz\": []}");
+    put("scene_not_object", "array_scene.json", "[1, 2, 3]");
     fs::create_directories(dir_->file("empty_dir"));
     f["empty_dir"] = dir_->file("empty_dir");
     f["dir_as_mesh"] = dir_->file("empty_dir");
@@ -267,6 +270,26 @@ const Case kCases[] = {
   {"relight_truncated_env", "relight {pack} --env {hdr_third}", 3, "truncated"},
   {"relight_nan_env", "relight {pack} --env {exr_nan}", 3, "non-finite"},
   {"relight_output_in_missing_dir", "relight {pack} --env {hdr} -o {nodir}", 2, "no/such/dir"},
+  // ---- wavelet ----
+  {"wavelet_missing_cube", "wavelet {teapot} -o {out}", 1, "--cube"},
+  {"wavelet_cube_not_power_of_two", "wavelet {teapot} --cube 12 -o {out}", 1, "--cube 12"},
+  {"wavelet_cube_too_large", "wavelet {teapot} --cube 128 -o {out}", 1, "--cube 128"},
+  {"wavelet_bits_out_of_range", "wavelet {teapot} --cube 8 --bits 5 -o {out}", 1, "--bits 5"},
+  {"wavelet_zero_rays_per_texel", "wavelet {teapot} --cube 8 --rays-per-texel 0 -o {out}", 1,
+   "--rays-per-texel"},
+  {"wavelet_bad_view", "wavelet {teapot} --cube 8 --view 1,2 -o {out}", 1, "--view"},
+  {"wavelet_unknown_object", "wavelet {teapot} --cube 8 --object kettle -o {out}", 1, "kettle"},
+  {"wavelet_missing_mesh", "wavelet {missing} --cube 8 -o {out}", 2, "missing-file"},
+  {"wavelet_truncated_glb", "wavelet {glb_third} --cube 8 -o {out}", 3, "suzi_third.glb"},
+  {"wavelet_degenerate_mesh", "wavelet {obj_degenerate} --cube 8 -o {out}", 3, "flat.obj"},
+  {"wavelet_output_in_missing_dir", "wavelet {teapot} --cube 8 --quiet -o {nodir}", 2,
+   "no/such/dir"},
+  // ---- scene ----
+  {"scene_missing_file", "scene {missing} -o {out}", 2, "missing-file"},
+  {"scene_truncated_json", "scene {scene_cut} -o {out}", 3, "not valid JSON"},
+  {"scene_unknown_key", "scene {scene_typo} -o {out}", 3, "/objectz"},
+  {"scene_not_an_object", "scene {scene_not_object} -o {out}", 3, "array_scene.json"},
+  {"scene_hdr_instead_of_json", "scene {hdr} -o {out}", 3, "royal_esplanade"},
   // ---- penumbra-render (all rejected before a GL context exists) ----
   {"render_no_mesh_or_pack", "--env {hdr} -o {out}", 1, "--mesh", true},
   {"render_mesh_and_pack", "--mesh {teapot} --pack {pack} --env {hdr} -o {out}", 1, "--mesh", true},

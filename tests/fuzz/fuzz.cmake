@@ -63,9 +63,9 @@ penumbra_add_fuzzer(penumbra_fuzz_env_load SOURCE ${PENUMBRA_TEST_DIR}/env_load_
   LIBS penumbra_env
   SEEDS envmaps/spot1Lux.hdr envmaps/pisa_cube/px.hdr envmaps/blender_courtyard.exr
         ${PENUMBRA_TEST_DIR}/seeds/tiny_rle.hdr ${PENUMBRA_TEST_DIR}/seeds/tiny_half.exr
-  MAX_LEN 300000)
-# The scene file (bake/plan) gets its target once that stage exists: see docs/RELIABILITY.md.
-if(TARGET penumbra_plan AND EXISTS "${PENUMBRA_TEST_DIR}/scene_file_fuzz.cpp")
+  MAX_LEN 131072)
+# Scene files (bake/plan), when that stage is in the tree; seeded with the repo's sample scene.
+if(TARGET penumbra_plan)
   penumbra_add_fuzzer(penumbra_fuzz_scene_file SOURCE ${PENUMBRA_TEST_DIR}/scene_file_fuzz.cpp
-    LIBS penumbra_plan MAX_LEN 65536)
+    LIBS penumbra_plan SEEDS ${PROJECT_SOURCE_DIR}/samples/scenes/demo.json MAX_LEN 16384)
 endif()

@@ -18,7 +18,7 @@ build="${BUILD_DIR:-$root/build/fuzz}"
 jobs="${JOBS:-2}"
 data="${DATA_DIR:-$root/../shared/data}"
 all_targets=(penumbra_fuzz_pack_reader penumbra_fuzz_gltf_import penumbra_fuzz_env_load)
-if [ -f "$root/tests/fuzz/scene_file_fuzz.cpp" ] && [ -d "$root/bake/plan" ]; then
+if [ -d "$root/bake/plan" ]; then
   all_targets+=(penumbra_fuzz_scene_file)
 fi
 targets=("${@:-${all_targets[@]}}")

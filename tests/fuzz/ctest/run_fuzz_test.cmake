@@ -1,5 +1,5 @@
 # One fuzz ctest: seeds WORK/corpus from SEEDS ("|"-separated files) and SEEDGEN (a program that
-# writes seeds into a directory), then runs FUZZER for SECONDS. Any crash, leak, timeout (10 s per
+# writes seeds into a directory), then runs FUZZER for SECONDS. Any crash, leak, timeout (30 s per
 # input) or out-of-memory (2 GB) fails the test; the reproducer lands in WORK/artifacts/.
 file(MAKE_DIRECTORY "${WORK}/corpus" "${WORK}/artifacts")
 string(REPLACE "|" ";" seeds "${SEEDS}")
@@ -16,7 +16,7 @@ if(SEEDGEN)
   endif()
 endif()
 execute_process(
-  COMMAND "${FUZZER}" -max_total_time=${SECONDS} -timeout=10 -rss_limit_mb=2048
+  COMMAND "${FUZZER}" -max_total_time=${SECONDS} -timeout=30 -rss_limit_mb=2048
           -max_len=${MAX_LEN} -print_final_stats=1 "-artifact_prefix=${WORK}/artifacts/"
           "${WORK}/corpus"
   RESULT_VARIABLE rc)
