@@ -1,5 +1,6 @@
 // Reproducible bakes: `penumbra-bake prt` packs are byte-identical at --threads 1, 2 and 8
-// (shadowed and interreflected, on the teapot and on Suzanne from a Draco GLB), and
+// (shadowed and interreflected, on the teapot and on Suzanne from a Draco GLB), so are
+// `penumbra-bake wavelet` packs (teapot, 6·8² lights, dithered 8-bit), and
 // `penumbra-bake irradiance` JSON is identical between runs apart from its "seconds" timing (the
 // projection has no thread option: it uses every core, with fixed 8-row blocks reduced in order).
 #include <gtest/gtest.h>
@@ -21,12 +22,13 @@ std::string bake(const std::string& args) {
   return r.out;
 }
 
-void expectPacksIdentical(const std::string& mesh, const std::string& settings) {
+void expectPacksIdentical(const std::string& mesh, const std::string& settings,
+                          const std::string& command = "prt") {
   TempDir dir;
   std::vector<std::string> packs;
   for (int threads : {1, 2, 8}) {
     const std::string out = dir.file("t" + std::to_string(threads) + ".pnb");
-    bake("prt " + shellQuote(mesh) + " " + settings + " --quiet --threads " +
+    bake(command + " " + shellQuote(mesh) + " " + settings + " --quiet --threads " +
          std::to_string(threads) + " -o " + shellQuote(out));
     packs.push_back(readWholeFile(out));
     ASSERT_GT(packs.back().size(), 1000u);
@@ -49,6 +51,11 @@ TEST(Determinism, TeapotInterreflectedPackAtAnyThreadCount) {
 TEST(Determinism, SuzanneDracoInterreflectedHalfPackAtAnyThreadCount) {
   PENUMBRA_REQUIRE_DATA(mesh, "meshes/suzi_draco.glb");
   expectPacksIdentical(mesh, "--mode interreflected --bounces 1 --rays 64 --half");
+}
+
+TEST(Determinism, TeapotWaveletPackAtAnyThreadCount) {
+  PENUMBRA_REQUIRE_DATA(mesh, "meshes/teapot.obj");
+  expectPacksIdentical(mesh, "--cube 8 --bits 8 --dither", "wavelet");
 }
 
 TEST(Determinism, SeedChangesThePack) {
