@@ -46,3 +46,28 @@ for mode in shadowed interreflected; do
     echo "  $out/prt/engine_${mode}_$m.png"
   done
 done
+
+echo "== 4. Scene: bake only what samples/scenes/demo.json declares, and say what was skipped =="
+scene_dir="$out/scene"
+"$bake" scene "$(dirname "$0")/../../samples/scenes/demo.json" -o "$scene_dir" --quiet
+python3 - "$scene_dir/scene_report.json" <<'PY'
+import json, sys
+report = json.load(open(sys.argv[1]))
+for obj in report.get("objects", []):
+    done = []
+    for c in obj.get("computed", []):
+        text = f"{c['effect']} ({c.get('mode', c.get('status'))}, {c.get('rays_cast', 0):,} rays)"
+        if "instance_of" in c:
+            text += f" shared with {c['instance_of']}"
+        done.append(text)
+    print(f"  {obj['name']}: computed " + "; ".join(done))
+    for s in obj.get("skipped", []):
+        print(f"      skipped {s['what']}: {s['why']}")
+PY
+echo "  $scene_dir/scene_report.json"
+
+echo "== 5. What accuracy costs in time: penumbra-bench accuracy --quick =="
+"$build/tools/bench/penumbra-bench" accuracy --quick --out "$out/accuracy" >/dev/null
+echo "  knob / map / mesh: knee of the error-against-time curve; cheapest setting within 5%"
+grep -E '^- .*(knee|cheapest)' "$out/accuracy/summary.md" | sed 's/^- /  /; s/\*\*//g'
+echo "  plots: $out/accuracy/*.png, summary: $out/accuracy/summary.md"
