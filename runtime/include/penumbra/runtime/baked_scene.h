@@ -1,0 +1,138 @@
+// A scene baked by `penumbra-bake scene` (docs/SCENE.md), opened for the runtime: the manifest
+// (scene_manifest.json), every pack it names (runtime/pack.h) and every environment's radiance SH
+// (env.<name>.json). Everything is validated once in open(); afterwards the scene is immutable and
+// may be read from any thread. No exceptions cross this API.
+//
+// Per object: its world transform per part, the pack objects that carry its SH PRT transfer
+// (unit "shadowed" or "interreflected"), its wavelet transport (unit "wavelet", heroes only) and/or
+// its mesh alone (unit "mesh": irradiance only), the hero flag and the lighting rotation.
+//
+// Lighting rotation: an instance shares its prototype's bake (same pack object), baked in the
+// prototype's orientation. bakedFromWorld (the manifest's `baked_from_world`, a proper rotation)
+// takes world directions to the bake's: light the instance with radiance SH rotated by it, i.e.
+// pass worldFromBake() (its transpose) to Lighting::inObjectFrame. Identity for objects with their
+// own bake.
+//
+// Transforms: worldFromObject maps the pack object's object-space vertices to this object's world
+// (glTF frame: right-handed, +Y up, metres); for an instance it is the instance's own transform,
+// not the prototype's that the pack records.
+#pragma once
+
+#include <penumbra/core/status.h>
+#include <penumbra/runtime/pack.h>
+
+#include <glm/mat3x3.hpp>
+#include <glm/mat4x4.hpp>
+#include <glm/vec3.hpp>
+
+#include <cstddef>
+#include <limits>
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace penumbra::runtime {
+
+inline constexpr std::size_t kNoPackObject = std::numeric_limits<std::size_t>::max();
+
+// One environment of the scene: the radiance SH the bake projected from its map.
+struct BakedEnvironment {
+  std::string name;
+  std::string source;  // the map file it was baked from (as the manifest records it)
+  std::string file;    // the env.<name>.json read, a path inside the scene directory
+  int order = 0;       // 1..8
+  // order² RGB radiance coefficients L_i (runtime/lighting.h basis and units: radiance, no 1/π),
+  // world directions, glTF frame. Feed Lighting::Builder::radiance(order, radiance).
+  std::vector<glm::dvec3> radiance;
+};
+
+enum class ShEffect { kNone, kShadowed, kInterreflected };
+const char* shEffectName(ShEffect e);  // "none", "shadowed", "interreflected"
+
+// One of an object's bake units: the unit id and its opened pack (null when the object has none).
+struct BakedUnit {
+  std::string id;  // e.g. "wuson.interreflected"
+  const PackFile* pack = nullptr;
+  explicit operator bool() const { return pack != nullptr; }
+};
+
+// A mesh part of an object (a glTF node with several primitives has several).
+struct BakedPart {
+  std::string name;
+  std::string packObject;  // its name in the object's packs
+  glm::dmat4 worldFromObject{1.0};
+  // Index of the pack object in each unit's pack, or kNoPackObject when the object lacks that unit.
+  std::size_t sh = kNoPackObject;       // has SH transfer (PackObjectInfo::hasTransfer)
+  std::size_t wavelet = kNoPackObject;  // has wavelet transport (PackView::wavelet non-null)
+  std::size_t mesh = kNoPackObject;     // mesh only
+};
+
+struct BakedObject {
+  std::string name;
+  bool hero = false;
+  std::string instanceOf;  // the prototype's name, empty unless an instance
+  glm::dmat3 bakedFromWorld{1.0};
+  glm::dmat3 worldFromBake() const { return glm::transpose(bakedFromWorld); }
+  ShEffect shEffect = ShEffect::kNone;
+  BakedUnit sh;                  // SH PRT transfer, shEffect says which
+  BakedUnit wavelet;             // all-frequency wavelet transport (heroes only)
+  BakedUnit mesh;                // irradiance only
+  std::vector<BakedPart> parts;  // >= 1
+
+  bool hasSh() const { return bool(sh); }
+  bool hasWavelet() const { return bool(wavelet); }
+  bool meshOnly() const { return !sh && !wavelet; }
+};
+
+struct BakedSceneOptions {
+  PackOptions pack;  // passed to PackFile::open
+  // Compare each pack's and env file's FNV-1a (bake/plan content_hash.h) with the manifest's
+  // output_hash: a pack from another bake is then an error instead of silently wrong lighting.
+  bool verifyContentHashes = true;
+};
+
+class BakedScene {
+ public:
+  // `path`: the bake's OUT_DIR or its scene_manifest.json. Status::io when the manifest, a pack or
+  // an env file cannot be read; Status::invalid for bad JSON, a missing or wrong-typed key (named
+  // as a JSON pointer), an unknown unit, a pack object missing from its pack or of the wrong kind,
+  // a non-finite transform, a bakedFromWorld that is not a proper rotation, a radiance SH with a
+  // count other than order², or a content hash mismatch. Every message names the file.
+  static core::Expected<BakedScene> open(const std::string& path,
+                                         const BakedSceneOptions& options = {});
+
+  BakedScene(BakedScene&&) noexcept = default;
+  BakedScene& operator=(BakedScene&&) noexcept = default;
+  BakedScene(const BakedScene&) = delete;
+  BakedScene& operator=(const BakedScene&) = delete;
+  ~BakedScene();
+
+  const std::string& name() const { return name_; }            // the scene's name
+  const std::string& directory() const { return directory_; }  // OUT_DIR
+  const std::string& manifestPath() const { return manifest_; }
+
+  std::size_t objectCount() const { return objects_.size(); }
+  const BakedObject& object(std::size_t i) const { return objects_[i]; }
+  std::optional<std::size_t> findObject(std::string_view name) const;
+
+  std::size_t environmentCount() const { return environments_.size(); }
+  const BakedEnvironment& environment(std::size_t i) const { return environments_[i]; }
+  std::optional<std::size_t> findEnvironment(std::string_view name) const;
+
+  // The packs opened, one per PRT / wavelet / mesh unit, in the manifest's unit order.
+  std::size_t packCount() const { return packs_.size(); }
+  const PackFile& pack(std::size_t i) const { return *packs_[i]; }
+
+ private:
+  BakedScene() = default;
+  friend class BakedSceneLoader;
+
+  std::string name_, directory_, manifest_;
+  std::vector<std::unique_ptr<PackFile>> packs_;  // stable addresses for BakedUnit::pack
+  std::vector<BakedObject> objects_;
+  std::vector<BakedEnvironment> environments_;
+};
+
+}  // namespace penumbra::runtime
