@@ -1,10 +1,13 @@
 // penumbra-render: renders an imported scene lit by an environment map's SH irradiance
 // (Ramamoorthi & Hanrahan 2001), or a baked .pnb pack's SH PRT objects (Sloan, Kautz & Snyder
-// 2002), through a headless EGL context, to a tone-mapped PNG and/or EXR.
+// 2002) and all-frequency wavelet objects (Ng, Ramamoorthi & Hanrahan 2003: relit on the CPU,
+// colours streamed to the GPU), through a headless EGL context, to a tone-mapped PNG and/or EXR.
 #include "camera.h"
 #include "image_output.h"
 #include "prt_render_scene.h"
 #include "render_scene.h"
+#include "wavelet_lighting.h"
+#include "wavelet_render_scene.h"
 
 #include <penumbra/bake/env_loader.h>
 #include <penumbra/bake/import.h>
@@ -18,6 +21,7 @@
 #include <penumbra/runtime/lighting.h>
 #include <penumbra/runtime/pack.h>
 #include <penumbra/runtime/prt_scene.h>
+#include <penumbra/runtime/wavelet_relight.h>
 
 #include <CLI/CLI.hpp>
 #include <glm/ext/scalar_constants.hpp>
@@ -38,7 +42,38 @@ struct Args {
   std::string camera = "auto", out, exr, albedo, tone = "aces", background = "env";
   int order = 3, width = 1024, height = 768;
   double rotateYDeg = 0, exposure = 0, fov = 40;
+  int terms = 200;
+  std::string select = "area";
+  int threads = 0;
+  // Options given explicitly (combinations that make no sense are usage errors).
+  CLI::Option *termsOption = nullptr, *selectOption = nullptr, *cameraOption = nullptr,
+              *widthOption = nullptr, *heightOption = nullptr, *fovOption = nullptr;
+  bool given(const CLI::Option* o) const { return o && o->count() > 0; }
 };
+
+// A pack's two paths in one frame: SH PRT objects, then wavelet objects (either may be absent).
+class PackShader : public SceneShader {
+ public:
+  PackShader(SceneShader* sh, SceneShader* wavelet) : sh_(sh), wavelet_(wavelet) {}
+  void setCamera(const glm::dmat4& view, const glm::dmat4& projection) override {
+    for (SceneShader* s : {sh_, wavelet_})
+      if (s) s->setCamera(view, projection);
+  }
+  void drawScene() override {
+    for (SceneShader* s : {sh_, wavelet_})
+      if (s) s->drawScene();
+  }
+
+ private:
+  SceneShader* sh_;
+  SceneShader* wavelet_;
+};
+
+core::WaveletPriority priorityOf(const std::string& select) {
+  return select == "unweighted"  ? core::WaveletPriority::kUnweighted
+         : select == "transport" ? core::WaveletPriority::kTransport
+                                 : core::WaveletPriority::kArea;
+}
 
 int fail(const core::Status& s) {
   std::fprintf(stderr, "penumbra-render: %s\n", s.message().c_str());
@@ -61,6 +96,46 @@ bool parseRgb(const std::string& text, glm::vec3* out) {
   return r >= 0 && r <= 1 && g >= 0 && g <= 1 && b >= 0 && b <= 1;
 }
 
+// A per-pixel wavelet pack (penumbra-bake wavelet --view): its rows are the pixels of the baked
+// view (row y·width + x, row 0 at the top), so the relit rows are the image; no GL is involved.
+int renderPixelPack(const Args& a, const runtime::PackView& view, const core::EnvironmentMap& env,
+                    const gl::ToneMapSettings& tone, const bake::EnvLoadStats& envStats) {
+  for (std::size_t i = 0; i < view.objectCount(); ++i) {
+    const runtime::PackWaveletInfo* w = view.wavelet(i);
+    if (!w) continue;
+    const core::WaveletTransport t = view.copyWaveletTransport(i);
+    runtime::WaveletRelighter relighter(t, a.threads);
+    const core::EnvironmentMap cube =
+        waveletLightingCube(env, int(w->faceSize), rotationY(a.rotateYDeg));
+    if (core::Status s = relighter.setLighting(cube); !s) return fail(s);
+    runtime::WaveletRelightOptions options;
+    options.priority = priorityOf(a.select);
+    options.terms = std::min(std::size_t(a.terms), std::size_t(w->lights));
+    std::vector<float> rgb(std::size_t(w->rows) * 3);
+    const runtime::WaveletFrameStats stats = relighter.relight(options, rgb.data());
+    gl::RgbaImage image;
+    image.width = int(w->width);
+    image.height = int(w->height);
+    image.rgba.assign(std::size_t(w->rows) * 4, 1.0f);
+    for (std::size_t r = 0; r < w->rows; ++r)
+      for (int c = 0; c < 3; ++c) image.rgba[r * 4 + std::size_t(c)] = rgb[r * 3 + std::size_t(c)];
+    if (!a.out.empty()) {
+      if (auto s = writePng(a.out, image, tone); !s) return fail(s);
+    }
+    if (!a.exr.empty()) {
+      if (auto s = writeLinearExr(a.exr, image); !s) return fail(s);
+    }
+    std::printf(
+        "penumbra-render: per-pixel wavelet view '%s' %ux%u; %s %s (%zu texels); %zu terms (%s) "
+        "of %llu, %.2f ms; CPU image, no GL\n",
+        std::string(view.object(i).name).c_str(), w->width, w->height, a.env.c_str(),
+        envStats.format.c_str(), envStats.texels, stats.terms, a.select.c_str(),
+        static_cast<unsigned long long>(w->lights), stats.milliseconds);
+    return 0;
+  }
+  return fail(core::Status::internal("renderPixelPack(): no wavelet object"));
+}
+
 int run(const Args& a) {
   // ---- options that need no file ----------------------------------------------------------
   bake::EnvLoadOptions envOptions;
@@ -76,6 +151,14 @@ int run(const Args& a) {
   const bool prt = !a.pack.empty();
   if (prt == !a.mesh.empty()) {
     return fail(core::Status::usage("give exactly one of --mesh MESH and --pack PACK.pnb"));
+  }
+  const bool waveletOptions = a.given(a.termsOption) || a.given(a.selectOption);
+  if (!prt && waveletOptions) {
+    return fail(core::Status::usage(
+        "--terms and --select apply to --pack packs with wavelet objects, not to --mesh"));
+  }
+  if (a.given(a.termsOption) && a.terms == 0) {
+    return fail(core::Status::usage("--terms must be at least 1"));
   }
   if (prt && !a.albedo.empty()) {
     return fail(core::Status::usage("--albedo applies to --mesh only (a pack's albedo is baked)"));
@@ -115,14 +198,50 @@ int run(const Args& a) {
 
   bake::ImportedScene imported;
   std::optional<runtime::PrtScene> prtScene;
+  std::optional<runtime::PackFile> packFile;
+  bool anyWavelet = false, anyVertexWavelet = false;
   if (prt) {
     auto pack = runtime::PackFile::open(a.pack);
     if (!pack) return fail(pack.status());
-    auto scene = runtime::PrtScene::fromPack(pack->view());
-    if (!scene)
-      return fail(
-          core::Status(scene.status().errorClass(), a.pack + ": " + scene.status().message()));
-    prtScene.emplace(std::move(scene.value()));  // owns copies: the pack may close
+    packFile.emplace(std::move(pack.value()));
+    const runtime::PackView& view = packFile->view();
+    bool anyTransfer = false;
+    std::size_t pixelObjects = 0;
+    for (std::size_t i = 0; i < view.objectCount(); ++i) {
+      const runtime::PackWaveletInfo* w = view.wavelet(i);
+      anyWavelet = anyWavelet || w;
+      anyVertexWavelet = anyVertexWavelet || (w && w->rowKind == runtime::WaveletRows::kVertices);
+      pixelObjects += w && w->rowKind == runtime::WaveletRows::kPixels;
+      anyTransfer = anyTransfer || view.object(i).hasTransfer();
+    }
+    if (!anyWavelet && waveletOptions) {
+      return fail(core::Status::usage(a.pack +
+                                      " is an SH PRT pack: --terms and --select apply to packs "
+                                      "with wavelet objects only"));
+    }
+    if (pixelObjects > 0) {
+      if (pixelObjects > 1 || anyVertexWavelet || anyTransfer) {
+        return fail(core::Status::usage(
+            a.pack +
+            ": a per-pixel (--view) wavelet pack must hold that one view only to be "
+            "rendered; write its rows with penumbra-bake relight instead"));
+      }
+      if (a.given(a.cameraOption) || a.given(a.widthOption) || a.given(a.heightOption) ||
+          a.given(a.fovOption)) {
+        return fail(core::Status::usage(
+            a.pack +
+            " is a per-pixel (--view) wavelet pack: its camera and size were fixed by "
+            "the bake; drop --camera, --fov, --width and --height"));
+      }
+      return renderPixelPack(a, view, *env, tone, envStats);
+    }
+    if (anyTransfer) {
+      auto scene = runtime::PrtScene::fromPack(view);
+      if (!scene)
+        return fail(
+            core::Status(scene.status().errorClass(), a.pack + ": " + scene.status().message()));
+      prtScene.emplace(std::move(scene.value()));  // owns copies
+    }
   } else if (a.mesh == "builtin:sphere") {
     imported = builtinSphere(96, 192, albedo.value_or(glm::vec3(0.8f)));
   } else {
@@ -134,7 +253,8 @@ int run(const Args& a) {
   }
 
   // ---- lighting (CPU): project (to the pack's highest order for PRT), window -------------
-  const int order = prt ? prtScene->maxOrder() : a.order;
+  // A pack without SH objects still projects (order 1) for the summary line; it lights nothing.
+  const int order = prt ? (prtScene ? prtScene->maxOrder() : 1) : a.order;
   std::vector<glm::dvec3> radiance = core::projectEnvironment(*env, order);
   for (const glm::dvec3& v : radiance) {
     if (!std::isfinite(v.x) || !std::isfinite(v.y) || !std::isfinite(v.z)) {
@@ -145,14 +265,14 @@ int run(const Args& a) {
   const glm::dmat3 rotation = rotationY(a.rotateYDeg);
   std::vector<glm::dvec3> irradiance;
   std::optional<runtime::Lighting> lighting;
-  if (prt) {
+  if (prt && prtScene) {
     // PRT takes radiance: the window multiplies L_lm itself (T already holds the cosine).
     for (std::size_t i = 0; i < radiance.size(); ++i)
       radiance[i] *= choice.factors[std::size_t(core::shBand(int(i)))];
     auto built = runtime::Lighting::Builder().radiance(order, radiance).rotation(rotation).build();
     if (!built) return fail(built.status());
     lighting.emplace(std::move(built.value()));
-  } else {
+  } else if (!prt) {
     irradiance = core::irradianceFromRadiance(order, radiance, choice.factors);
   }
 
@@ -161,17 +281,49 @@ int run(const Args& a) {
   if (!context) return fail(core::Status::internal(context.status().message()));
   std::optional<RenderScene> meshScene;
   std::optional<PrtRenderScene> packScene;
+  std::optional<WaveletRenderScene> waveletScene;
   std::unique_ptr<SceneShader> shader;
   Bounds bounds;
-  std::size_t objects = 0, triangles = 0;
+  std::size_t objects = 0, triangles = 0, waveletTerms = 0;
   if (prt) {
-    auto scene = PrtRenderScene::upload(*prtScene, a.pack);
-    if (!scene) return fail(scene.status());
-    scene->setLighting(*lighting);
-    packScene.emplace(std::move(scene.value()));
-    bounds = packScene->worldBounds();
-    objects = packScene->objectCount();
-    triangles = packScene->triangles();
+    if (anyVertexWavelet) {
+      auto scene = WaveletRenderScene::upload(packFile->view(), a.pack, a.threads);
+      if (!scene) return fail(scene.status());
+      waveletScene.emplace(std::move(scene.value()));
+      runtime::WaveletRelightOptions options;
+      options.priority = priorityOf(a.select);
+      options.terms = std::size_t(a.terms);
+      waveletScene->setOptions(options);
+      if (auto s = waveletScene->setEnvironment(*env, rotation); !s) return fail(s);
+      bounds.add(waveletScene->worldBounds().lo);
+      bounds.add(waveletScene->worldBounds().hi);
+      objects += waveletScene->objectCount();
+      triangles += waveletScene->triangles();
+      for (std::size_t i = 0; i < waveletScene->objectCount(); ++i)
+        waveletTerms = std::max(waveletTerms, waveletScene->termsUsed(i));
+    }
+    if (prtScene) {
+      auto scene = PrtRenderScene::upload(*prtScene, a.pack);
+      if (!scene) return fail(scene.status());
+      scene->setLighting(*lighting);
+      packScene.emplace(std::move(scene.value()));
+      // An object with both kinds of data is drawn on the all-frequency path only.
+      for (std::size_t i = 0; i < packScene->objectCount(); ++i) {
+        const auto found = packFile->view().findObject(packScene->objectName(i));
+        if (found && packFile->view().wavelet(*found)) {
+          packScene->setVisible(i, false);
+          continue;
+        }
+        ++objects;
+      }
+      if (objects > (waveletScene ? waveletScene->objectCount() : 0)) {
+        bounds.add(packScene->worldBounds().lo);
+        bounds.add(packScene->worldBounds().hi);
+      }
+      triangles += packScene->triangles();
+    }
+    shader = std::make_unique<PackShader>(packScene ? &*packScene : nullptr,
+                                          waveletScene ? &*waveletScene : nullptr);
   } else {
     auto scene = RenderScene::upload(imported);
     if (!scene) return fail(scene.status());
@@ -184,7 +336,7 @@ int run(const Args& a) {
     objects = meshScene->objects().size();
     triangles = meshScene->triangles();
   }
-  SceneShader& sceneShader = prt ? static_cast<SceneShader&>(*packScene) : *shader;
+  SceneShader& sceneShader = *shader;
 
   FrameSettings frame;
   frame.width = a.width;
@@ -219,8 +371,12 @@ int run(const Args& a) {
       "%s width %.3g; %s; %s\n",
       objects, triangles, a.env.c_str(), envStats.format.c_str(), envStats.texels, order,
       core::shWindowName(choice.shape), choice.width,
-      prt ? "PRT per-vertex transfer"
-          : (std::string(gl::shadingRateName(rate)) + " irradiance shading").c_str(),
+      !prt           ? (std::string(gl::shadingRateName(rate)) + " irradiance shading").c_str()
+      : waveletScene ? (std::string(prtScene ? "PRT per-vertex transfer + " : "") + "wavelet " +
+                        std::to_string(waveletTerms) + " terms (" + a.select + "), " +
+                        gl::streamModeName(gl::StreamMode::kAuto) + " colour streaming")
+                           .c_str()
+                     : "PRT per-vertex transfer",
       context->describe().c_str());
   return 0;
 }
@@ -238,8 +394,21 @@ int main(int argc, char** argv) {
                  "scene lit by SH irradiance: glTF/GLB (Draco ok), PLY, OBJ, OFF, STL, or "
                  "builtin:sphere");
   app.add_option("--pack", a.pack,
-                 "instead of --mesh: a .pnb pack (penumbra-bake prt) whose PRT objects are drawn "
-                 "with their baked transfer; the map is projected to the pack's highest order");
+                 "instead of --mesh: a .pnb pack (penumbra-bake prt / wavelet); SH PRT objects "
+                 "are drawn with their transfer (the map projected to the pack's highest order), "
+                 "wavelet objects relit on the CPU (the map resampled to the pack's cube); a "
+                 "per-pixel (--view) wavelet pack is written as its relit image");
+  a.termsOption = app.add_option("--terms", a.terms,
+                                 "wavelet objects: lighting terms K (clamped to the cube's lights)")
+                      ->check(CLI::Range(1, 1 << 26))
+                      ->capture_default_str();
+  a.selectOption = app.add_option("--select", a.select,
+                                  "wavelet objects: term priority unweighted, transport, area")
+                       ->check(CLI::IsMember({"unweighted", "transport", "area"}))
+                       ->capture_default_str();
+  app.add_option("--threads", a.threads, "wavelet relighting threads (0: all cores)")
+      ->check(CLI::Range(0, 1024))
+      ->capture_default_str();
   app.add_option("--env", a.env,
                  "environment map: EXR or Radiance .hdr (file, directory or %s "
                  "pattern of cube faces)")
@@ -250,22 +419,25 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--window", a.window, "SH window against ringing: none, hann, lanczos, auto")
       ->capture_default_str();
-  app.add_option("--rotate-y", a.rotateYDeg, "rotate the environment about +Y by DEG degrees");
+  app.add_option("--rotate-y", a.rotateYDeg,
+                 "rotate the environment about +Y by DEG degrees (wavelet objects: the cube "
+                 "texel at direction w looks the map up at R^T w)");
   app.add_option("--shading", a.shading,
                  "irradiance evaluated per vertex or per fragment (--mesh only; PRT is per vertex)")
       ->check(CLI::IsMember({"vertex", "fragment"}))
       ->capture_default_str();
-  app.add_option("--camera", a.camera, "auto, or \"eye=x,y,z;target=x,y,z;fov=deg[;up=x,y,z]\"")
-      ->capture_default_str();
-  app.add_option("--fov", a.fov, "vertical field of view of the auto camera, degrees")
-      ->check(CLI::Range(1.0, 170.0))
-      ->capture_default_str();
-  app.add_option("--width", a.width, "image width")
-      ->check(CLI::Range(1, 16384))
-      ->capture_default_str();
-  app.add_option("--height", a.height, "image height")
-      ->check(CLI::Range(1, 16384))
-      ->capture_default_str();
+  a.cameraOption =
+      app.add_option("--camera", a.camera, "auto, or \"eye=x,y,z;target=x,y,z;fov=deg[;up=x,y,z]\"")
+          ->capture_default_str();
+  a.fovOption = app.add_option("--fov", a.fov, "vertical field of view of the auto camera, degrees")
+                    ->check(CLI::Range(1.0, 170.0))
+                    ->capture_default_str();
+  a.widthOption = app.add_option("--width", a.width, "image width")
+                      ->check(CLI::Range(1, 16384))
+                      ->capture_default_str();
+  a.heightOption = app.add_option("--height", a.height, "image height")
+                       ->check(CLI::Range(1, 16384))
+                       ->capture_default_str();
   app.add_option("--exposure", a.exposure,
                  "exposure in EV (multiplies radiance by 2^EV) for the PNG");
   app.add_option("--tone", a.tone, "PNG tone curve: aces (Narkowicz fit), reinhard, clamp")

@@ -23,7 +23,7 @@ core::Expected<PrtRenderScene> PrtRenderScene::upload(const runtime::PrtScene& s
     for (const glm::vec3& p : o.positions)
       out.bounds_.add(glm::dvec3(o.worldFromObject * glm::dvec4(glm::dvec3(p), 1.0)));
     out.triangles_ += o.indices.size() / 3;
-    out.objects_.push_back({o.name, std::move(buffers.value()), o.worldFromObject, {}, 0});
+    out.objects_.push_back({o.name, std::move(buffers.value()), o.worldFromObject, {}, 0, true});
   }
   return out;
 }
@@ -56,6 +56,7 @@ void PrtRenderScene::setCamera(const glm::dmat4& view, const glm::dmat4& project
 
 void PrtRenderScene::drawScene() {
   for (const Object& o : objects_) {
+    if (!o.visible) continue;
     // Validated shapes (order² ≤ 64, finite: Lighting checked them), so this cannot fail.
     [[maybe_unused]] const core::Status s = shading_.setLighting(o.lighting);
     assert(s && "PrtRenderScene::drawScene(): setLighting() was not called");

@@ -32,6 +32,9 @@ class PrtRenderScene : public SceneShader {
   void setOrderLimit(std::size_t object, int order);
   // The order object i is drawn with now (its baked order unless limited).
   int drawnOrder(std::size_t object) const;
+  // Hidden objects are not drawn (e.g. drawn by another path: the wavelet one).
+  void setVisible(std::size_t object, bool visible) { objects_[object].visible = visible; }
+  bool visible(std::size_t object) const { return objects_[object].visible; }
 
   void setCamera(const glm::dmat4& view, const glm::dmat4& projection) override;
   void drawScene() override;
@@ -50,6 +53,7 @@ class PrtRenderScene : public SceneShader {
     glm::dmat4 worldFromObject{1.0};
     std::vector<glm::vec3> lighting;  // order² RGB radiance in the object's bake frame
     int orderLimit = 0;               // 0: the baked order
+    bool visible = true;
   };
   void lightObject(Object& o) const;
   explicit PrtRenderScene(gl::PrtShading shading) : shading_(std::move(shading)) {}

@@ -1,0 +1,11 @@
+# penumbra-render --pack with wavelet objects against penumbra-bake relight's CPU colours.
+if(PENUMBRA_GL_TESTS AND TARGET penumbra-render AND TARGET penumbra-bake AND TARGET penumbra_env)
+  penumbra_add_gtest(gl_render_wavelet_test
+    SOURCES ${PENUMBRA_TEST_DIR}/render_wavelet_test.cpp
+    LIBS penumbra_env penumbra_runtime penumbra_core penumbra_gl_headless OpenEXR::OpenEXR
+    LABELS gl cli)
+  target_compile_definitions(gl_render_wavelet_test PRIVATE
+    PENUMBRA_RENDER_EXE="$<TARGET_FILE:penumbra-render>"
+    PENUMBRA_BAKE_EXE="$<TARGET_FILE:penumbra-bake>")
+  add_dependencies(gl_render_wavelet_test penumbra-render penumbra-bake)
+endif()
