@@ -209,6 +209,37 @@ TEST_F(BakedSceneTest, CountsUnitsAndTransformsMatchManifestSceneAndPacks) {
   EXPECT_FALSE(scene->findEnvironment("nope"));
   EXPECT_FALSE(scene->findObject("nope"));
 
+  // partData: the instance's mesh and transfer are the prototype's pack object (as PrtScene reads
+  // it) under the instance's own transform; world bounds are those of its transformed vertices.
+  auto prt = runtime::PrtScene::fromPack(box2.sh.pack->view());
+  ASSERT_TRUE(prt);
+  const runtime::PrtObject d = scene->partData(box2, box2.parts[0]);
+  const runtime::PrtObject& ref = prt->object(0);
+  EXPECT_EQ(d.name, "box2");
+  EXPECT_EQ(d.order, 3);
+  EXPECT_EQ(d.transfer, ref.transfer);
+  EXPECT_EQ(d.positions, ref.positions);
+  EXPECT_EQ(d.normals, ref.normals);
+  EXPECT_EQ(d.indices, ref.indices);
+  EXPECT_EQ(d.outputScale(), ref.outputScale());
+  expectNear(d.worldFromObject, want2, 2e-7, "partData world");
+  glm::dvec3 lo(1e300), hi(-1e300);
+  for (const glm::vec3& p : ref.positions) {
+    lo = glm::min(lo, glm::dvec3(want2 * glm::dvec4(glm::dvec3(p), 1.0)));
+    hi = glm::max(hi, glm::dvec3(want2 * glm::dvec4(glm::dvec3(p), 1.0)));
+  }
+  for (int c = 0; c < 3; ++c) {
+    EXPECT_NEAR(box2.parts[0].worldMin[c], lo[c], 1e-6);
+    EXPECT_NEAR(box2.parts[0].worldMax[c], hi[c], 1e-6);
+  }
+  const runtime::PrtObject plainData = scene->partData(plain, plain.parts[0]);
+  EXPECT_EQ(plainData.order, 0);
+  EXPECT_TRUE(plainData.transfer.empty());
+  EXPECT_EQ(plainData.vertexCount(),
+            plain.mesh.pack->view().object(plain.parts[0].mesh).vertexCount);
+  EXPECT_NEAR(plain.parts[0].worldMin.z, 9.5, 1e-6);  // the unit cube at z = 10
+  EXPECT_NEAR(plain.parts[0].worldMax.z, 10.5, 1e-6);
+
   // Opening the manifest path directly gives the same scene.
   auto byFile = BakedScene::open((fs::path(out()) / "scene_manifest.json").string());
   ASSERT_TRUE(byFile) << byFile.status().message();

@@ -4,6 +4,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cassert>
 #include <cerrno>
 #include <cmath>
 #include <cstdint>
@@ -11,6 +12,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <sstream>
 
@@ -294,6 +296,24 @@ void BakedSceneLoader::load(BakedScene* s, const std::string& path,
       part.sh = resolve(o.sh, "sh");
       part.wavelet = resolve(o.wavelet, "wavelet");
       part.mesh = resolve(o.mesh, "mesh");
+      if (o.sh && o.wavelet) {
+        const PackObjectInfo& a = o.sh.pack->view().object(part.sh);
+        const PackObjectInfo& b = o.wavelet.pack->view().object(part.wavelet);
+        if (a.vertexCount != b.vertexCount || a.triangleCount != b.triangleCount)
+          invalid(r.file(), pptr,
+                  "'" + part.packObject + "' has other vertices in " + o.sh.pack->path() +
+                      " than in " + o.wavelet.pack->path());
+      }
+      const PackFile& pf = *(o.sh ? o.sh : o.wavelet ? o.wavelet : o.mesh).pack;
+      const std::size_t idx = o.sh ? part.sh : o.wavelet ? part.wavelet : part.mesh;
+      const Span<float> pos = pf.view().positions(idx);
+      part.worldMin = glm::dvec3(std::numeric_limits<double>::max());
+      part.worldMax = -part.worldMin;
+      for (std::size_t v = 0; v + 2 < pos.size(); v += 3) {
+        const glm::dvec3 w(part.worldFromObject * glm::dvec4(pos[v], pos[v + 1], pos[v + 2], 1.0));
+        part.worldMin = glm::min(part.worldMin, w);
+        part.worldMax = glm::max(part.worldMax, w);
+      }
       o.parts.push_back(std::move(part));
     }
     s->objects_.push_back(std::move(o));
@@ -315,6 +335,32 @@ core::Expected<BakedScene> BakedScene::open(const std::string& path,
 }
 
 BakedScene::~BakedScene() = default;
+
+PrtObject BakedScene::partData(const BakedObject& o, const BakedPart& part) const {
+  const PackView& v = (o.sh ? o.sh : o.wavelet ? o.wavelet : o.mesh).pack->view();
+  const std::size_t i = o.sh ? part.sh : o.wavelet ? part.wavelet : part.mesh;
+  assert(i != kNoPackObject && "BakedScene::partData: a part of another scene?");
+  const PackObjectInfo& info = v.object(i);
+  PrtObject p;
+  p.name = part.name;
+  p.albedo = glm::vec3(info.albedo[0], info.albedo[1], info.albedo[2]);
+  p.worldFromObject = part.worldFromObject;
+  const Span<float> pos = v.positions(i), nrm = v.normals(i);
+  const Span<std::uint32_t> idx = v.indices(i);
+  for (std::size_t k = 0; k + 2 < pos.size(); k += 3) {
+    p.positions.emplace_back(pos[k], pos[k + 1], pos[k + 2]);
+    if (nrm.size() == pos.size()) p.normals.emplace_back(nrm[k], nrm[k + 1], nrm[k + 2]);
+  }
+  p.indices.assign(idx.begin(), idx.end());
+  if (o.sh && info.hasTransfer()) {
+    p.order = int(info.order);
+    p.channels = int(info.channels);
+    p.albedoInTransfer = info.albedoInTransfer;
+    p.transfer.resize(info.transferValueCount());
+    v.copyTransferFloat32(i, p.transfer.data(), p.transfer.size());
+  }
+  return p;
+}
 
 std::optional<std::size_t> BakedScene::findObject(std::string_view name) const {
   for (std::size_t i = 0; i < objects_.size(); ++i)

@@ -20,6 +20,7 @@
 
 #include <penumbra/core/status.h>
 #include <penumbra/runtime/pack.h>
+#include <penumbra/runtime/prt_scene.h>
 
 #include <glm/mat3x3.hpp>
 #include <glm/mat4x4.hpp>
@@ -67,6 +68,8 @@ struct BakedPart {
   std::size_t sh = kNoPackObject;       // has SH transfer (PackObjectInfo::hasTransfer)
   std::size_t wavelet = kNoPackObject;  // has wavelet transport (PackView::wavelet non-null)
   std::size_t mesh = kNoPackObject;     // mesh only
+  // World-space bounding box of its vertices (screen size for PathChooser, culling).
+  glm::dvec3 worldMin{0.0}, worldMax{0.0};
 };
 
 struct BakedObject {
@@ -76,10 +79,12 @@ struct BakedObject {
   glm::dmat3 bakedFromWorld{1.0};
   glm::dmat3 worldFromBake() const { return glm::transpose(bakedFromWorld); }
   ShEffect shEffect = ShEffect::kNone;
-  BakedUnit sh;                  // SH PRT transfer, shEffect says which
-  BakedUnit wavelet;             // all-frequency wavelet transport (heroes only)
-  BakedUnit mesh;                // irradiance only
-  std::vector<BakedPart> parts;  // >= 1
+  BakedUnit sh;       // SH PRT transfer, shEffect says which
+  BakedUnit wavelet;  // all-frequency wavelet transport (heroes only)
+  BakedUnit mesh;     // irradiance only
+  // >= 1. An object with both SH and wavelet units has the same vertices and triangles in both
+  // packs (checked), so one mesh serves both paths.
+  std::vector<BakedPart> parts;
 
   bool hasSh() const { return bool(sh); }
   bool hasWavelet() const { return bool(wavelet); }
@@ -120,6 +125,13 @@ class BakedScene {
   std::size_t environmentCount() const { return environments_.size(); }
   const BakedEnvironment& environment(std::size_t i) const { return environments_[i]; }
   std::optional<std::size_t> findEnvironment(std::string_view name) const;
+
+  // A part's mesh and SH transfer as a PrtObject (prt_scene.h) for gl::PrtMeshBuffers or
+  // gl::StreamedColorMesh: object-space positions, normals and indices from the object's SH pack
+  // (else its wavelet or mesh pack), worldFromObject = part.worldFromObject (the instance's own),
+  // albedo, and the transfer widened to float when the object has SH (order 0 and no transfer
+  // otherwise). A copy: the scene may be closed afterwards.
+  PrtObject partData(const BakedObject& object, const BakedPart& part) const;
 
   // The packs opened, one per PRT / wavelet / mesh unit, in the manifest's unit order.
   std::size_t packCount() const { return packs_.size(); }
