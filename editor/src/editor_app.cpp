@@ -76,6 +76,14 @@ core::Status EditorApp::openEnvironment(const std::string& path) {
   return core::Status::ok();
 }
 
+core::Status EditorApp::openAccuracy(const std::string& dir) {
+  auto curves = loadAccuracyCurves(dir);
+  if (!curves) return curves.status();
+  accuracy_ = std::move(curves.value());
+  accuracyDir_ = dir;
+  return core::Status::ok();
+}
+
 core::Status EditorApp::openDropped(const std::string& path) {
   return isEnvironmentFile(path) ? openEnvironment(path) : openScene(path);
 }
@@ -215,18 +223,22 @@ core::Status EditorApp::execute(const ScriptCommand& c, int* waitFrames, bool* q
     const bool on = a[1] == "on";
     if (a[0] == "shadows") {
       settings_.effects.shadows = on;
-    } else if (on != (a[0] == "interreflection")) {
-      // interreflection on / all-frequency off are what a pack already draws.
-      return atLine(c, core::Status::usage(a[0] + " " + a[1] +
-                                           ": not available yet (packs hold one SH transfer "
-                                           "and no wavelet transport)"));
+    } else if (a[0] == "all-frequency") {
+      settings_.effects.allFrequency = on;
+    } else if (!on) {
+      // Interreflection on is what a pack draws: it holds one transfer.
+      return atLine(c, core::Status::usage("interreflection off: not available yet (a pack "
+                                           "holds one SH transfer; its META says which)"));
     }
   } else if (c.name == "override") {
     if (!scene_) return atLine(c, core::Status::usage("open a scene first"));
+    int value = 0;
     if (a[1] == "wavelet") {
-      return atLine(c, core::Status::usage("wavelet paths are not available yet (no wavelet "
-                                           "transport in packs)"));
+      parseInt(a[2], &value);
+      return atLine(c, scene_->overrideWavelet(a[0], value));
     }
+    if (a[1] == "auto") return atLine(c, scene_->overrideAuto(a[0]));
+    if (a[1] == "none") return atLine(c, scene_->overrideOrder(a[0], 0));
     int order = 0;
     if (a[1] == "sh") parseInt(a[2], &order);
     return atLine(c, scene_->overrideOrder(a[0], order));
@@ -240,6 +252,8 @@ core::Status EditorApp::execute(const ScriptCommand& c, int* waitFrames, bool* q
     settings_.tone.curve = a[0] == "aces"       ? gl::ToneCurve::kAces
                            : a[0] == "reinhard" ? gl::ToneCurve::kReinhard
                                                 : gl::ToneCurve::kClamp;
+  } else if (c.name == "accuracy") {
+    return atLine(c, openAccuracy(a[0]));
   } else if (c.name == "screenshot") {
     return atLine(c, screenshot(a[0]));
   } else if (c.name == "quit") {

@@ -2,6 +2,7 @@
 // view settings, the offscreen 3D view, script commands, camera gestures and the ImGui panels.
 #pragma once
 
+#include "accuracy_curve.h"
 #include "editor_scene.h"
 #include "script.h"
 #include "view_display.h"
@@ -24,6 +25,8 @@ class EditorApp {
 
   core::Status openScene(const std::string& path);
   core::Status openEnvironment(const std::string& path);
+  // penumbra-bench accuracy --out DIR: its curves plotted for the selected object.
+  core::Status openAccuracy(const std::string& dir);
   // A dropped file: an EXR/HDR map becomes the environment, anything else opens as a scene.
   core::Status openDropped(const std::string& path);
 
@@ -74,6 +77,9 @@ class EditorApp {
   char scenePath_[1024] = {}, envPath_[1024] = {}, shotPath_[1024] = "penumbra-editor.png";
   std::vector<std::string> envChoices_;
   std::string status_;
+  std::vector<AccuracyCurve> accuracy_;
+  std::string accuracyDir_;
+  int selected_ = 0;  // selected object row
   // Lat-long previews of the map and of its windowed SH reconstruction (rotated as lit).
   PreviewTexture original_, reconstruction_;
   double previewRotation_ = 1e300, previewExposure_ = 1e300;

@@ -7,6 +7,7 @@
 #include "camera.h"
 #include "prt_render_scene.h"
 #include "render_scene.h"
+#include "wavelet_render_scene.h"
 
 #include <penumbra/core/environment.h>
 #include <penumbra/core/sh_irradiance.h>
@@ -30,7 +31,9 @@ namespace penumbra::editor {
 struct Effects {
   bool shadows = true;          // off: pack objects drawn with unshadowed SH irradiance instead
   bool interreflection = true;  // not available: a pack holds one transfer (see available())
-  bool allFrequency = false;    // not available: packs carry no wavelet transport yet
+  // Objects with wavelet transport drawn on the all-frequency path (as penumbra-render does);
+  // off: their SH transfer when the pack has one, else unshadowed SH irradiance.
+  bool allFrequency = true;
 };
 
 struct ViewSettings {
@@ -48,7 +51,11 @@ struct ObjectInfo {
   int bakedOrder = 0;
   int drawnOrder = 0;
   std::size_t vertices = 0;
-  int overrideOrder = 0;  // 0: auto (the baked order)
+  int overrideOrder = 0;                 // sh override order, 0: none
+  std::string overrideText = "default";  // default | sh N | wavelet K | auto (chooser applied)
+  bool hasSh = false, hasWavelet = false;
+  std::size_t waveletLights = 0, drawnTerms = 0;  // drawnTerms 0: not on the wavelet path
+  std::string drawnPath;                          // "SH n", "wavelet K", "SH irradiance n"
   // runtime::PathChooser's view (docs/PATH_CHOICE.md), when a map is loaded and the scene is a
   // pack: the drawn order's modelled error and cost, and what the chooser would pick now.
   bool haveEstimate = false;
@@ -74,15 +81,21 @@ class EditorScene {
   int lightingOrder() const { return order_; }
   const core::WindowChoice& window() const { return window_; }
 
-  // Object `name` drawn with its first n² coefficients (0 = auto). Invalid input for an unknown
-  // object or an order outside 1..baked; usage for packs-only features on a mesh scene.
+  // Object `name` drawn with its first n² coefficients (0 = no override). Invalid input for an
+  // unknown object or an order outside 1..baked; usage for packs-only features on a mesh scene.
   core::Status overrideOrder(const std::string& name, int order);
+  // Object `name` on the wavelet path with K terms (clamped to its lights); invalid input when it
+  // has no wavelet transport.
+  core::Status overrideWavelet(const std::string& name, int terms);
+  // Object `name` follows runtime::PathChooser's decision every frame (hysteresis included).
+  core::Status overrideAuto(const std::string& name);
 
   // Renders the 3D view (no UI) into `target` with `settings`; lighting follows the settings'
   // rotation and effects.
   void render(const ViewSettings& settings, const gl::Framebuffer& target);
 
-  bool isPack() const { return pack_.has_value(); }
+  bool isPack() const { return pack_.has_value() || wavelet_.has_value(); }
+  bool hasWaveletObjects() const { return wavelet_.has_value() && wavelet_->objectCount() > 0; }
   const std::string& path() const { return path_; }
   const render::Bounds& bounds() const { return bounds_; }
   // Runs the path chooser once (its hysteresis advances a frame) for the view `settings` of
@@ -98,11 +111,35 @@ class EditorScene {
  private:
   EditorScene() = default;
   core::Status updateLighting(double rotateYDeg, bool shadows);
+  core::Status updateWaveletLighting(double rotateYDeg);
+  std::optional<std::size_t> findEntry(const std::string& name, std::string* names) const;
+  void choosePaths(const ViewSettings& settings, int viewHeight);
+  enum class Override { kNone, kSh, kWavelet, kAuto };
+  // Which path entry i takes now (after overrides, effects and the chooser).
+  enum class Drawn { kSh, kWavelet, kIrradiance };
+  Drawn drawnPath(std::size_t i, const ViewSettings& settings, std::size_t* terms) const;
 
   std::string path_, meta_, envPath_;
   std::optional<runtime::PrtScene> prt_;
   std::optional<render::PrtRenderScene> pack_;
   std::optional<render::RenderScene> meshes_;
+  std::optional<render::WaveletRenderScene> wavelet_;
+  // Pack objects ("entries"): the PrtScene's objects first (entry i = PRT object i), then wavelet
+  // objects without SH transfer. Per entry:
+  std::vector<std::string> names_;
+  std::vector<int> entrySh_, entryWavelet_;  // index in prt_/pack_ and in wavelet_, or -1
+  std::vector<std::size_t> entryVertices_;
+  std::vector<glm::vec3> entryAlbedo_;
+  std::vector<glm::dmat4> entryWorld_;
+  std::vector<Override> overrideKind_;
+  std::vector<int> overrideValue_;
+  std::vector<runtime::WaveletObjectInfo> waveletInfo_;
+  std::vector<runtime::Decision> lastChoice_;
+  std::vector<std::size_t> appliedTerms_;  // terms last given to wavelet_ per entry
+  std::vector<double> entryPixels_;
+  bool haveChoices_ = false;
+  double waveletLitRotation_ = 1e300;
+  bool waveletDirty_ = true;
   std::vector<gl::MeshBuffers> packMeshes_;  // pack objects as plain meshes for "shadows off"
   std::vector<int> overrides_;
   std::vector<render::Bounds> objectBounds_;  // world space, per pack object

@@ -5,6 +5,7 @@
 #include <imgui.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <vector>
 
@@ -14,6 +15,57 @@ namespace {
 void notAvailable(const char* what) { ImGui::TextDisabled("%s: not available yet", what); }
 
 ImTextureID textureId(unsigned id) { return reinterpret_cast<ImTextureID>(std::uintptr_t(id)); }
+
+// Log-log plot of relative error against frame time, one colour per knob.
+void accuracyPlot(const std::vector<AccuracyCurve>& curves) {
+  double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
+  for (const AccuracyCurve& c : curves) {
+    for (const AccuracyPoint& p : c.points) {
+      if (p.frameMs <= 0 || p.errorVertex <= 0) continue;
+      x0 = std::min(x0, std::log10(p.frameMs));
+      x1 = std::max(x1, std::log10(p.frameMs));
+      y0 = std::min(y0, std::log10(p.errorVertex));
+      y1 = std::max(y1, std::log10(p.errorVertex));
+    }
+  }
+  if (x0 > x1) {
+    ImGui::TextDisabled("no points with frame_ms > 0 and error > 0");
+    return;
+  }
+  if (x1 - x0 < 1e-6) x1 = x0 + 1, x0 -= 1;
+  if (y1 - y0 < 1e-6) y1 = y0 + 1, y0 -= 1;
+  const ImVec2 size(360, 200), at = ImGui::GetCursorScreenPos();
+  ImDrawList* dl = ImGui::GetWindowDrawList();
+  dl->AddRectFilled(at, ImVec2(at.x + size.x, at.y + size.y), IM_COL32(25, 25, 30, 255));
+  auto map = [&](double lx, double ly) {
+    return ImVec2(float(at.x + 8 + (lx - x0) / (x1 - x0) * (size.x - 16)),
+                  float(at.y + size.y - 8 - (ly - y0) / (y1 - y0) * (size.y - 16)));
+  };
+  const ImU32 colours[] = {IM_COL32(255, 120, 80, 255),  IM_COL32(90, 200, 255, 255),
+                           IM_COL32(140, 230, 120, 255), IM_COL32(240, 210, 80, 255),
+                           IM_COL32(220, 130, 240, 255), IM_COL32(200, 200, 200, 255)};
+  for (std::size_t k = 0; k < curves.size(); ++k) {
+    std::vector<ImVec2> pts;
+    for (const AccuracyPoint& p : curves[k].points)
+      if (p.frameMs > 0 && p.errorVertex > 0)
+        pts.push_back(map(std::log10(p.frameMs), std::log10(p.errorVertex)));
+    std::sort(pts.begin(), pts.end(), [](const ImVec2& a, const ImVec2& b) { return a.x < b.x; });
+    const ImU32 col = colours[k % 6];
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      dl->AddCircleFilled(pts[i], 2.5f, col);
+      if (i) dl->AddLine(pts[i - 1], pts[i], col);
+    }
+  }
+  ImGui::Dummy(size);
+  ImGui::TextDisabled("x: frame ms 10^%.1f..10^%.1f, y: vertex rel. L2 10^%.1f..10^%.1f", x0, x1,
+                      y0, y1);
+  for (std::size_t k = 0; k < curves.size(); ++k) {
+    const ImU32 c = colours[k % 6];
+    ImGui::TextColored(ImColor(c).Value, "%s (%zu)", curves[k].knob.c_str(),
+                       curves[k].points.size());
+    if (k % 3 != 2 && k + 1 < curves.size()) ImGui::SameLine();
+  }
+}
 
 }  // namespace
 
@@ -77,12 +129,13 @@ void EditorApp::drawUi() {
     ImGui::BeginDisabled(!pack);
     ImGui::Checkbox("shadows (off: unshadowed SH irradiance)", &settings_.effects.shadows);
     ImGui::EndDisabled();
+    ImGui::BeginDisabled(!(scene_ && scene_->hasWaveletObjects()));
+    ImGui::Checkbox("all-frequency (wavelets; off: SH fallback)", &settings_.effects.allFrequency);
+    ImGui::EndDisabled();
     ImGui::BeginDisabled(true);
     ImGui::Checkbox("interreflection", &settings_.effects.interreflection);
-    ImGui::Checkbox("all-frequency (wavelets)", &settings_.effects.allFrequency);
     ImGui::EndDisabled();
     notAvailable("interreflection toggle (a pack holds one transfer)");
-    notAvailable("all-frequency (no wavelet transport in packs)");
   }
 
   if (ImGui::CollapsingHeader("Objects", ImGuiTreeNodeFlags_DefaultOpen) && scene_) {
@@ -104,12 +157,12 @@ void EditorApp::drawUi() {
         ImGui::PushID(int(i));
         ImGui::TableNextRow();
         ImGui::TableNextColumn();
-        ImGui::TextUnformatted(o.name.c_str());
+        if (ImGui::Selectable(o.name.c_str(), selected_ == int(i))) selected_ = int(i);
         ImGui::TableNextColumn();
-        if (scene_->isPack()) {
-          ImGui::Text("SH %d (baked %d)", o.drawnOrder, o.bakedOrder);
+        if (o.hasSh) {
+          ImGui::Text("%s (baked SH %d)", o.drawnPath.c_str(), o.bakedOrder);
         } else {
-          ImGui::Text("SH irr. %d", o.drawnOrder);
+          ImGui::TextUnformatted(o.drawnPath.c_str());
         }
         ImGui::TableNextColumn();
         // Multiply-adds per frame per channel of the per-vertex dot product.
@@ -144,14 +197,24 @@ void EditorApp::drawUi() {
         }
         ImGui::TableNextColumn();
         if (scene_->isPack()) {
-          std::vector<std::string> names{"auto"};
-          for (int n = 1; n <= o.bakedOrder; ++n) names.push_back("sh " + std::to_string(n));
-          int current = o.overrideOrder;
-          ImGui::SetNextItemWidth(80);
-          if (ImGui::BeginCombo("##ovr", names[std::size_t(current)].c_str())) {
-            for (int n = 0; n <= o.bakedOrder; ++n) {
-              if (ImGui::Selectable(names[std::size_t(n)].c_str(), n == current))
+          ImGui::SetNextItemWidth(110);
+          if (ImGui::BeginCombo("##ovr", o.overrideText.c_str())) {
+            if (ImGui::Selectable("default", o.overrideText == "default"))
+              note(scene_->overrideOrder(o.name, 0));
+            if (ImGui::Selectable("auto (chooser)", o.overrideText == "auto"))
+              note(scene_->overrideAuto(o.name));
+            for (int n = 1; n <= o.bakedOrder; ++n) {
+              const std::string label = "sh " + std::to_string(n);
+              if (ImGui::Selectable(label.c_str(), o.overrideText == label))
                 note(scene_->overrideOrder(o.name, n));
+            }
+            if (o.hasWavelet) {
+              for (std::size_t k : {10, 30, 100, 200, 500, 1000}) {
+                if (k > o.waveletLights) break;
+                const std::string label = "wavelet " + std::to_string(k);
+                if (ImGui::Selectable(label.c_str(), o.overrideText == label))
+                  note(scene_->overrideWavelet(o.name, int(k)));
+              }
             }
             ImGui::EndCombo();
           }
@@ -183,7 +246,23 @@ void EditorApp::drawUi() {
                      ImVec2(0, 60));
     ImGui::Text("view %dx%d, mean %.2f ms over %zu frames", viewWidth(), viewHeight(),
                 meanFrameMs(), frameCount_);
-    notAvailable("accuracy vs time curve (penumbra-bench accuracy CSVs)");
+    if (accuracy_.empty()) {
+      ImGui::TextDisabled(
+          "accuracy vs time: --accuracy DIR or script 'accuracy DIR' "
+          "(penumbra-bench accuracy --out DIR)");
+    } else {
+      const std::vector<ObjectInfo> objects =
+          scene_ ? scene_->objects() : std::vector<ObjectInfo>();
+      const std::string name = selected_ >= 0 && std::size_t(selected_) < objects.size()
+                                   ? objects[std::size_t(selected_)].name
+                                   : "";
+      bool matched = false;
+      const std::vector<AccuracyCurve> curves = curvesForObject(accuracy_, name, &matched);
+      ImGui::Text("accuracy vs time, %s: %s", accuracyDir_.c_str(),
+                  matched ? ("object '" + name + "'").c_str()
+                          : "no rows name the selected object; all rows");
+      accuracyPlot(curves);
+    }
   }
   ImGui::End();
 }

@@ -23,7 +23,7 @@ namespace {
 using penumbra::core::Status;
 
 struct Args {
-  std::string scene, env, script;
+  std::string scene, env, script, accuracy;
   int width = 1280, height = 720;
 };
 
@@ -71,6 +71,9 @@ int runWindow(const Args& a, const std::vector<penumbra::editor::ScriptCommand>*
     if (app) app->setWindowSize(fbW, fbH);
     if (app && !a.scene.empty()) {
       if (auto s = app->openScene(a.scene); !s) rc = fail(s);
+    }
+    if (app && rc == 0 && !a.accuracy.empty()) {
+      if (auto s = app->openAccuracy(a.accuracy); !s) rc = fail(s);
     }
     if (app && rc == 0 && !a.env.empty()) {
       if (auto s = app->openEnvironment(a.env); !s) rc = fail(s);
@@ -171,8 +174,10 @@ int runWindow(const Args& a, const std::vector<penumbra::editor::ScriptCommand>*
 int main(int argc, char** argv) {
   Args a;
   CLI::App cli{"penumbra-editor: preview and tweak the lighting of a baked pack or a mesh"};
-  cli.add_option("SCENE_OR_PACK", a.scene, "a .pnb pack (penumbra-bake prt) or a mesh");
+  cli.add_option("SCENE_OR_PACK", a.scene, "a .pnb pack (penumbra-bake prt / wavelet) or a mesh");
   cli.add_option("--env", a.env, "environment map (EXR or Radiance .hdr)");
+  cli.add_option("--accuracy", a.accuracy,
+                 "a penumbra-bench accuracy --out DIR: error vs frame time of the selected object");
   cli.add_option("--script", a.script,
                  "run the commands of FILE (docs/EDITOR.md), then exit (0, or non-zero with a "
                  "message on a bad command)");

@@ -33,7 +33,7 @@ std::string checkCommand(const ScriptCommand& c) {
   double d = 0;
   int i = 0;
   auto onOff = [](const std::string& w) { return w == "on" || w == "off"; };
-  if (c.name == "open" || c.name == "env") {
+  if (c.name == "open" || c.name == "env" || c.name == "accuracy") {
     return n == 1 ? "" : "takes one PATH";
   } else if (c.name == "rotate-y" || c.name == "exposure") {
     return n == 1 && parseDouble(c.args[0], &d) ? "" : "takes one number";
@@ -59,11 +59,11 @@ std::string checkCommand(const ScriptCommand& c) {
                                   c.args[0] == "all-frequency");
     return known && onOff(c.args[1]) ? "" : "takes shadows|interreflection|all-frequency on|off";
   } else if (c.name == "override") {
-    if (n == 2 && c.args[1] == "auto") return "";
+    if (n == 2 && (c.args[1] == "auto" || c.args[1] == "none")) return "";
     if (n == 3 && (c.args[1] == "sh" || c.args[1] == "wavelet") && parseInt(c.args[2], &i) &&
         i >= 1)
       return "";
-    return "takes OBJECT sh N | OBJECT wavelet K | OBJECT auto";
+    return "takes OBJECT sh N | OBJECT wavelet K | OBJECT auto | OBJECT none";
   } else if (c.name == "budget") {
     return n == 1 && parseDouble(c.args[0], &d) && d >= 0 ? "" : "takes one error >= 0";
   } else if (c.name == "background") {

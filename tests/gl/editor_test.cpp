@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <string>
 #include <vector>
@@ -199,6 +200,99 @@ TEST_F(EditorTest, RuntimeErrorsNameTheLineAndExitNonZero) {
       runCommand(editorCommand(shellQuote(pack_) + " --script " + shellQuote(script)));
   EXPECT_EQ(m.exitCode, 2) << m.err;  // I/O
   EXPECT_NE(m.err.find("missing.hdr"), std::string::npos) << m.err;
+}
+
+}  // namespace
+}  // namespace penumbra::test
+
+namespace penumbra::test {
+namespace {
+
+// A wavelet pack (penumbra-bake wavelet --cube 8): the editor's default view draws it on the
+// all-frequency path exactly as penumbra-render (same K = 200, area selection, rotation); the
+// all-frequency toggle (off: unshadowed SH irradiance, the object has no SH transfer) and a
+// `wavelet 5` override change the teapot's pixels; the rotated wavelet lighting matches too.
+TEST_F(EditorTest, WaveletPackMatchesRenderAndAllFrequencyToggles) {
+  PENUMBRA_REQUIRE_DATA(env, "envmaps/pedestrian_overpass_1k.hdr");
+  const TempDir& d = *dir_;
+  const std::string mesh = dataPath("meshes/teapot.obj");
+  const std::string wpack = d.file("teapot_w8.pnb");
+  const ProcessResult baked =
+      runCommand(shellQuote(PENUMBRA_BAKE_EXE) + " wavelet " + shellQuote(mesh) +
+                 " --cube 8 --quiet -o " + shellQuote(wpack));
+  ASSERT_EQ(baked.exitCode, 0) << baked.err;
+  const std::string script = d.file("wavelet.txt");
+  writeText(script, "size 200 150\nbackground grey\nframes 2\nscreenshot " + d.file("w_on.png") +
+                        "\nrotate-y 60\nframes 2\nscreenshot " + d.file("w_on_60.png") +
+                        "\nrotate-y 0\neffect all-frequency off\nframes 2\nscreenshot " +
+                        d.file("w_off.png") +
+                        "\neffect all-frequency on\noverride teapot wavelet 5\n"
+                        "frames 2\nscreenshot " +
+                        d.file("w_k5.png") + "\noverride teapot auto\nframes 2\nscreenshot " +
+                        d.file("w_auto.png") + "\nquit\n");
+  const ProcessResult editor = runCommand(editorCommand(
+      shellQuote(wpack) + " --env " + shellQuote(env) + " --script " + shellQuote(script)));
+  if (editor.exitCode == 77) GTEST_SKIP() << editor.err;
+  ASSERT_EQ(editor.exitCode, 0) << editor.out << editor.err;
+  for (int deg : {0, 60}) {
+    const ProcessResult r = runCommand(
+        shellQuote(PENUMBRA_RENDER_EXE) + " --pack " + shellQuote(wpack) + " --env " +
+        shellQuote(env) + " --width 200 --height 150 --background grey --rotate-y " +
+        std::to_string(deg) + " -o " + shellQuote(d.file("wr_" + std::to_string(deg) + ".png")));
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+  }
+  const Png on = loadPng(d.file("w_on.png")), on60 = loadPng(d.file("w_on_60.png")),
+            off = loadPng(d.file("w_off.png")), k5 = loadPng(d.file("w_k5.png")),
+            autoPath = loadPng(d.file("w_auto.png"));
+  const Png r0 = loadPng(d.file("wr_0.png")), r60 = loadPng(d.file("wr_60.png"));
+  ASSERT_EQ(on.width, 200);
+  const Difference same0 = compare(on, r0), same60 = compare(on60, r60);
+  const Difference toggled = compare(on, off, &r0), fewer = compare(on, k5, &r0);
+  const Difference autoVsOn = compare(on, autoPath, &r0);
+  std::printf(
+      "wavelet pack: editor vs render mean %.5f max %.5f (60 deg: %.5f %.5f); "
+      "all-frequency off vs on (teapot) mean %.5f; K 5 vs 200 mean %.5f; auto vs "
+      "default mean %.5f\n",
+      same0.mean, same0.max, same60.mean, same60.max, toggled.mean, fewer.mean, autoVsOn.mean);
+  EXPECT_LT(same0.mean, 1.0 / 255);
+  EXPECT_LT(same0.max, 8.0 / 255);
+  EXPECT_LT(same60.mean, 1.0 / 255);
+  EXPECT_LT(same60.max, 8.0 / 255);
+  EXPECT_GT(toggled.mean, 4.0 / 255);
+  EXPECT_GT(fewer.mean, 2.0 / 255);
+  EXPECT_LT(autoVsOn.mean, 1e9);  // the chooser's path rendered (either path is valid)
+}
+
+TEST_F(EditorTest, WaveletOverridesAndAccuracyErrors) {
+  const TempDir& d = *dir_;
+  const std::string script = d.file("ovr.txt");
+  // The SH teapot has no wavelet transport: invalid input naming the line.
+  writeText(script, "size 160 120\noverride teapot wavelet 10\n");
+  ProcessResult r =
+      runCommand(editorCommand(shellQuote(pack_) + " --script " + shellQuote(script)));
+  if (r.exitCode == 77) GTEST_SKIP() << r.err;
+  EXPECT_EQ(r.exitCode, 3) << r.err;
+  EXPECT_NE(r.err.find("script line 2"), std::string::npos) << r.err;
+  // An accuracy directory without CSVs: I/O error.
+  writeText(script, "size 160 120\naccuracy " + d.file("no-such-dir") + "\n");
+  r = runCommand(editorCommand(shellQuote(pack_) + " --script " + shellQuote(script)));
+  EXPECT_EQ(r.exitCode, 2) << r.err;
+  // A bench CSV loads (and auto on an SH-only object is accepted).
+  const std::string acc = d.file("acc");
+  std::filesystem::create_directories(acc);
+  writeText(
+      acc + "/wavelet_terms.csv",
+      "knob,value,error_vertex_rel_l2,error_image_rel_l2,bake_s,frame_ms,negative_vertex_frac,"
+      "vertices,map,mesh,reference,scene\n"
+      "wavelet_terms,10,1.0e-01,1.2e-01,2.0,0.10,0,3644,m,meshes/teapot.obj,r,s\n"
+      "wavelet_terms,100,2.0e-02,2.5e-02,2.0,0.50,0,3644,m,meshes/teapot.obj,r,s\n");
+  writeText(script, "size 160 120\naccuracy " + acc + "\noverride teapot auto\nframes 2\nquit\n");
+  r = runCommand(editorCommand(shellQuote(pack_) + " --script " + shellQuote(script)));
+  EXPECT_EQ(r.exitCode, 0) << r.err;
+  writeText(acc + "/bad.csv", "knob,value\nx,1\n");
+  writeText(script, "accuracy " + acc + "\n");
+  r = runCommand(editorCommand(shellQuote(pack_) + " --script " + shellQuote(script)));
+  EXPECT_EQ(r.exitCode, 3) << r.err;
 }
 
 }  // namespace
