@@ -239,6 +239,11 @@ TEST_F(BakedSceneTest, CountsUnitsAndTransformsMatchManifestSceneAndPacks) {
             plain.mesh.pack->view().object(plain.parts[0].mesh).vertexCount);
   EXPECT_NEAR(plain.parts[0].worldMin.z, 9.5, 1e-6);  // the unit cube at z = 10
   EXPECT_NEAR(plain.parts[0].worldMax.z, 10.5, 1e-6);
+  // Scene bounds: the cubes at x = ±10 and z = 10 reach past every teapot vertex on those sides.
+  EXPECT_NEAR(scene->worldMax().z, 10.5, 1e-6);
+  EXPECT_NEAR(scene->worldMax().x, box.parts[0].worldMax.x, 1e-12);
+  EXPECT_NEAR(scene->worldMin().x, box2.parts[0].worldMin.x, 1e-12);
+  EXPECT_LT(scene->worldMin().x, -10.0);
 
   // Opening the manifest path directly gives the same scene.
   auto byFile = BakedScene::open((fs::path(out()) / "scene_manifest.json").string());

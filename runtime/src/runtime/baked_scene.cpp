@@ -319,6 +319,13 @@ void BakedSceneLoader::load(BakedScene* s, const std::string& path,
     s->objects_.push_back(std::move(o));
   }
   if (s->objects_.empty()) invalid(r.file(), "/objects", "lists no object");
+  s->worldMin_ = s->objects_[0].parts[0].worldMin;
+  s->worldMax_ = s->objects_[0].parts[0].worldMax;
+  for (const BakedObject& o : s->objects_)
+    for (const BakedPart& p : o.parts) {
+      s->worldMin_ = glm::min(s->worldMin_, p.worldMin);
+      s->worldMax_ = glm::max(s->worldMax_, p.worldMax);
+    }
 }
 
 core::Expected<BakedScene> BakedScene::open(const std::string& path,

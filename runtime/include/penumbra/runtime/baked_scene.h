@@ -118,7 +118,12 @@ class BakedScene {
   const std::string& directory() const { return directory_; }  // OUT_DIR
   const std::string& manifestPath() const { return manifest_; }
 
+  // World bounding box of every part of every object.
+  const glm::dvec3& worldMin() const { return worldMin_; }
+  const glm::dvec3& worldMax() const { return worldMax_; }
+
   std::size_t objectCount() const { return objects_.size(); }
+  const std::vector<BakedObject>& objects() const { return objects_; }
   const BakedObject& object(std::size_t i) const { return objects_[i]; }
   std::optional<std::size_t> findObject(std::string_view name) const;
 
@@ -145,6 +150,7 @@ class BakedScene {
   std::vector<std::unique_ptr<PackFile>> packs_;  // stable addresses for BakedUnit::pack
   std::vector<BakedObject> objects_;
   std::vector<BakedEnvironment> environments_;
+  glm::dvec3 worldMin_{0.0}, worldMax_{0.0};
 };
 
 }  // namespace penumbra::runtime
