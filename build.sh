@@ -18,7 +18,7 @@ packages=(
   libepoxy-dev libegl-dev libgl1-mesa-dri libegl-mesa0 libgles-dev libglfw3-dev libimgui-dev
   glslang-tools xvfb xauth
   libgtest-dev libgmock-dev libbenchmark-dev clang libclang-rt-14-dev
-  python3 python3-matplotlib
+  python3 python3-matplotlib python3-pil
   blender-data assimp-testmodels
 )
 

@@ -71,3 +71,28 @@ echo "== 5. What accuracy costs in time: penumbra-bench accuracy --quick =="
 echo "  knob / map / mesh: knee of the error-against-time curve; cheapest setting within 5%"
 grep -E '^- .*(knee|cheapest)' "$out/accuracy/summary.md" | sed 's/^- /  /; s/\*\*//g'
 echo "  plots: $out/accuracy/*.png, summary: $out/accuracy/summary.md"
+
+echo "== 6. All-frequency wavelets (Ng, Ramamoorthi & Hanrahan 2003) vs SH on a hero under a small sun =="
+# Blender's sunrise world: a sun of 32,744:1 holding 61% of the energy in 0.1% of the texels.
+hero_dir="$out/hero"
+mkdir -p "$hero_dir"
+"$bake" wavelet "$mesh" --cube 32 --subdivide-to 8000 --quiet -o "$hero_dir/wuson_wavelet.pnb" \
+  --report "$hero_dir/wuson_wavelet.report.json"
+"$bake" prt "$mesh" --order 5 --mode shadowed --rays 1024 --subdivide-to 8000 --quiet \
+  -o "$hero_dir/wuson_sh5.pnb"
+for r in 0 180; do
+  "$render" --pack "$hero_dir/wuson_sh5.pnb" --env "$worlds/sunrise.exr" --rotate-y $r --exposure -3 \
+    --width 640 --height 480 -o "$hero_dir/sh5_$r.png" >/dev/null
+  "$render" --pack "$hero_dir/wuson_wavelet.pnb" --env "$worlds/sunrise.exr" --rotate-y $r --exposure -3 \
+    --terms 200 --select area --width 640 --height 480 -o "$hero_dir/wavelet_$r.png" >/dev/null
+  /usr/bin/python3 - "$hero_dir/sh5_$r.png" "$hero_dir/wavelet_$r.png" "$hero_dir/side_by_side_$r.png" <<'PY'
+import sys
+from PIL import Image
+left, right = Image.open(sys.argv[1]), Image.open(sys.argv[2])
+both = Image.new("RGB", (left.width + right.width, left.height))
+both.paste(left, (0, 0))
+both.paste(right, (left.width, 0))
+both.save(sys.argv[3])
+PY
+  echo "  $hero_dir/side_by_side_$r.png (left: SH order 5 shadowed; right: wavelets 6x32x32, 200 area-weighted terms)"
+done
