@@ -70,6 +70,9 @@ class BadInput : public ::testing::TestWithParam<Case> {
     ASSERT_FALSE(hdr.empty() || exr.empty() || tiled.empty() || glb.empty() || gltf.empty())
         << "test data missing under " << data;
     f["hdr"] = data + "envmaps/royal_esplanade_1k.hdr";
+    // Found by penumbra_fuzz_env_load: an attribute declaring a huge size (slow under ASan).
+    f["exr_huge_attribute"] =
+        std::string(PENUMBRA_SOURCE_DIR) + "/tests/fuzz/regressions/exr_huge_opaque_attribute.exr";
     f["teapot"] = data + "meshes/teapot.obj";
     put("hdr_third", "third.hdr", hdr.substr(0, hdr.size() / 3));
     put("hdr_header_cut", "header_cut.hdr", hdr.substr(0, 30));
@@ -204,6 +207,8 @@ const Case kCases[] = {
   {"irr_truncated_exr", "irradiance {exr_half}", 3, "half.exr"},
   {"irr_truncated_tiled_exr", "irradiance {exr_tiled_cut}", 3, "tiled_cut.exr"},
   {"irr_truncated_exr_header", "irradiance {exr_header_cut}", 3, "exr_header_cut.exr"},
+  {"irr_exr_huge_attribute_fuzz_regression", "irradiance {exr_huge_attribute}", 3,
+   "corrupt or truncated OpenEXR"},
   {"irr_png_is_not_hdr", "irradiance {png}", 3, "not an HDR image"},
   {"irr_wrong_magic", "irradiance {garbage}", 3, "not an HDR image"},
   {"irr_empty_file", "irradiance {empty}", 3, "empty file"},

@@ -63,6 +63,7 @@ penumbra_add_fuzzer(penumbra_fuzz_env_load SOURCE ${PENUMBRA_TEST_DIR}/env_load_
   LIBS penumbra_env
   SEEDS envmaps/spot1Lux.hdr envmaps/pisa_cube/px.hdr envmaps/blender_courtyard.exr
         ${PENUMBRA_TEST_DIR}/seeds/tiny_rle.hdr ${PENUMBRA_TEST_DIR}/seeds/tiny_half.exr
+        ${PENUMBRA_TEST_DIR}/regressions/exr_huge_opaque_attribute.exr
   MAX_LEN 131072)
 # Scene files (bake/plan), when that stage is in the tree; seeded with the repo's sample scene.
 if(TARGET penumbra_plan)
