@@ -18,7 +18,7 @@ endif()
 
 penumbra_glob_library(penumbra_runtime runtime)
 if(TARGET penumbra_runtime)
-  target_link_libraries(penumbra_runtime PUBLIC penumbra_core)
+  target_link_libraries(penumbra_runtime PUBLIC penumbra_core PRIVATE nlohmann_json::nlohmann_json)
 endif()
 
 penumbra_glob_library(penumbra_gl gl)

@@ -65,6 +65,8 @@ for obj in report.get("objects", []):
         print(f"      skipped {s['what']}: {s['why']}")
 PY
 echo "  $scene_dir/scene_report.json"
+echo "  Path each object takes under each map (runtime PathChooser, 5% budget, after hysteresis settles):"
+"$build/samples/scene_paths/penumbra-scene-paths" "$scene_dir" | sed 's/^/  /'
 
 echo "== 5. What accuracy costs in time: penumbra-bench accuracy --quick =="
 "$build/tools/bench/penumbra-bench" accuracy --quick --out "$out/accuracy" >/dev/null
