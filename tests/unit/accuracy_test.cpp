@@ -9,6 +9,7 @@
 #include <penumbra/core/sh.h>
 
 #include <glm/geometric.hpp>
+#include <glm/matrix.hpp>
 
 #include <gtest/gtest.h>
 
@@ -65,7 +66,8 @@ TEST(AccuracyCsv, ColumnsAndUnits) {
                                              "vertices",
                                              "map",
                                              "mesh",
-                                             "reference"};
+                                             "reference",
+                                             "scene"};
   EXPECT_EQ(header, expected);
   bench::AccuracyRow r;
   r.knob = "prt_rays";
@@ -78,6 +80,7 @@ TEST(AccuracyCsv, ColumnsAndUnits) {
   r.map = "courtyard";
   r.mesh = "Wuson";
   r.reference = "MC, 16384 rays";
+  r.scene = "demo";
   const auto f = split(bench::accuracyCsvLine(r));
   ASSERT_EQ(f.size(), header.size());
   EXPECT_DOUBLE_EQ(std::stod(f[2]), 0.0123);
@@ -85,6 +88,7 @@ TEST(AccuracyCsv, ColumnsAndUnits) {
   EXPECT_DOUBLE_EQ(std::stod(f[5]), 0.25);  // milliseconds
   EXPECT_EQ(f[7], "800");
   EXPECT_EQ(f[10], "MC; 16384 rays");  // commas in text would shift the columns
+  EXPECT_EQ(f[11], "demo");
 }
 
 TEST(AccuracyMetrics, RelativeL2AndKnee) {
@@ -122,6 +126,44 @@ TEST(AccuracyReference, BinnedCubeKeepsASingleTexelLight) {
   EXPECT_NEAR(energy, 26368.0 * 3.6377e-5, 2e-3);
 }
 
+TEST(AccuracyReference, TurnedBinningMovesASingleTexelLight) {
+  // The cube-resolution errors average over turns of the map: each turn must be a proper rotation
+  // (the first the identity) and move the light to rotation·ω, keeping its integral.
+  PENUMBRA_REQUIRE_DATA(path, "envmaps/spot1Lux.hdr");
+  auto map = bake::loadEnvironment(path, {});
+  ASSERT_TRUE(map.hasValue()) << map.status().message();
+  const auto turns = bench::lightingRotations(4);
+  ASSERT_EQ(turns.size(), 4u);
+  EXPECT_EQ(turns[0], glm::dmat3(1.0));
+  // The light's own direction, from the equirect texel that holds it.
+  const auto& img = map->equirect;
+  int bi = 0, bj = 0;
+  for (int j = 0; j < img.height; ++j)
+    for (int i = 0; i < img.width; ++i)
+      if (img.at(i, j).x > img.at(bi, bj).x) bi = i, bj = j;
+  const glm::dvec3 d = core::equirectTexelDirection(map->mapping, img.width, img.height, bi, bj);
+  constexpr int kN = 32;
+  for (const auto& r : turns) {
+    const glm::dmat3 rtr = glm::transpose(r) * r;
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b) EXPECT_NEAR(rtr[a][b], a == b ? 1.0 : 0.0, 1e-12);
+    EXPECT_NEAR(glm::determinant(r), 1.0, 1e-12);
+    const auto cube = bench::binToCube(*map, kN, r);
+    double energy = 0, best = 0;
+    glm::dvec3 at(0.0);
+    for (int f = 0; f < 6; ++f)
+      for (int j = 0; j < kN; ++j)
+        for (int i = 0; i < kN; ++i) {
+          const double e = cube.faces[f].at(i, j).x * core::cubeTexelSolidAngle(kN, i, j);
+          energy += e;
+          if (e > best) best = e, at = core::cubeTexelDirection(core::CubeFace(f), kN, i, j);
+        }
+    EXPECT_NEAR(energy, 26368.0 * 3.6377e-5, 2e-3);
+    // Within one texel (≤ 90°/32 across the diagonal at the face centre: 0.08 rad) of R·d.
+    EXPECT_LT(std::acos(std::min(1.0, glm::dot(at, r * d))), 0.08);
+  }
+}
+
 TEST(AccuracyReference, ConvexShadowedTransferMatchesUnshadowedClosedForm) {
   // Nothing on a sphere shadows its own upper hemisphere: shadowed T_i = (ρ/π)·A_l·Y_i(n).
   auto mesh = sphereMesh(400);
@@ -142,14 +184,46 @@ TEST(AccuracyReference, ConvexShadowedTransferMatchesUnshadowedClosedForm) {
 }
 
 TEST(AccuracyReference, WaveletRowsPassTheWhiteFurnace) {
-  // Convex mesh, unit sky: B = ρ·(1/π)·∫ max(n·ω,0) dω = ρ at every vertex.
-  auto mesh = sphereMesh(200);
-  mesh.albedo = glm::vec3(0.7f);
-  auto rows = bench::waveletTexelRows(mesh, 16);
-  ASSERT_TRUE(rows.hasValue()) << rows.status().message();
-  const auto b = bench::denseWaveletProduct(*rows, mesh.positions.size(), 16,
-                                            constantCube(16, 1.0f), mesh.albedo);
+  // Convex mesh, unit sky: B = ρ·(1/π)·∫ max(n·ω,0) dω = ρ at every vertex, through the project's
+  // wavelet bake (its texel rows) and the bench's dense product.
+  bench::BenchMeshEntry e;
+  e.name = "sphere";
+  e.mesh = sphereMesh(200);
+  e.mesh.albedo = glm::vec3(0.7f);
+  auto t = bench::bakeWaveletRows(e, 16, 2, 0, true, 1);
+  ASSERT_TRUE(t.hasValue()) << t.status().message();
+  const auto b = bench::denseWaveletProduct(t->texelRows, e.mesh.positions.size(), 16,
+                                            constantCube(16, 1.0f), e.mesh.albedo);
   for (double x : b) EXPECT_NEAR(x, 0.7, 0.7 * 5e-3);
+}
+
+TEST(AccuracyReference, OccludersShadowTheReferenceTransfer) {
+  // A unit sphere under a 100 x 100 slab at y = 1.5 (the scene's neighbour of --scene): the
+  // slab hides all but the last 0.6° above the top vertex's horizon, so its zonal coefficient
+  // drops from the unshadowed closed form to almost nothing; a slab below the sphere changes
+  // nothing (no upper-hemisphere ray reaches it).
+  auto sphere = sphereMesh(400);
+  sphere.albedo = glm::vec3(1.0f);
+  auto slab = [](float y) {
+    bake::MeshObject m;
+    m.name = "slab";
+    const float w = 50.0f;
+    m.positions = {{-w, y, -w}, {w, y, -w}, {w, y, w}, {-w, y, w}};
+    m.normals.assign(4, glm::vec3(0, -1, 0));
+    m.indices = {0, 2, 1, 0, 3, 2};
+    return m;
+  };
+  std::size_t top = 0;
+  for (std::size_t v = 0; v < sphere.positions.size(); ++v)
+    if (sphere.positions[v].y > sphere.positions[top].y) top = v;
+  auto open = bench::referenceShadowedTransfer(sphere, 2, 4096, 3);
+  auto near = bench::referenceShadowedTransfer(sphere, 2, 4096, 3, {slab(1.5f)});
+  auto far = bench::referenceShadowedTransfer(sphere, 2, 4096, 3, {slab(-100.0f)});
+  ASSERT_TRUE(open.hasValue() && near.hasValue() && far.hasValue());
+  // Unshadowed pole: T_0 = (ρ/π)·A_0·Y_00 = 1/(2√π) ≈ 0.2821 (ρ = 1).
+  EXPECT_NEAR((*open)[top * 4], 0.5 / std::sqrt(M_PI), 3e-3);
+  EXPECT_LT((*near)[top * 4], 0.01 * (*open)[top * 4]);
+  EXPECT_EQ((*far)[top * 4], (*open)[top * 4]);
 }
 
 class AccuracySmall : public ::testing::Test {
@@ -181,6 +255,7 @@ void expectNonIncreasing(const std::vector<bench::AccuracyRow>& rows, double sla
 TEST_F(AccuracySmall, ErrorDoesNotGrowWithTermsOrBits) {
   ASSERT_GT(mesh_.mesh.positions.size(), 50u);
   const bench::VertexImage image(mesh_.mesh, 48, 48);
+  mesh_.mesh.name = mesh_.name;
   bench::WaveletSweep s;
   s.n = 8;
   s.terms = {4, 16, 64, 128, 256, 384};  // 384 = 6·8²: every term, the reference itself

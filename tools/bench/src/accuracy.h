@@ -10,11 +10,13 @@
 #pragma once
 
 #include <penumbra/bake/scene_mesh.h>
+#include <penumbra/bake/wavelet_bake.h>
 #include <penumbra/core/environment.h>
 #include <penumbra/core/sh_irradiance.h>
 #include <penumbra/core/status.h>
 #include <penumbra/core/wavelet_select.h>
 
+#include <glm/mat3x3.hpp>
 #include <glm/vec3.hpp>
 
 #include <cstddef>
@@ -36,6 +38,7 @@ struct AccuracyRow {
   std::size_t vertices = 0;
   std::string map, mesh;
   std::string reference;  // what the error is measured against
+  std::string scene;      // scene name (--scene), "default" for the built-in assets
 };
 
 // The CSV header (units in the names: _s seconds, _ms milliseconds, rel_l2 a ratio, frac a ratio).
@@ -77,8 +80,14 @@ class VertexImage {
 // Energy-conserving resampling of an equirect map onto an N×N cube: each source texel's
 // radiance·ΔΩ lands in the cube texel holding its direction, then is divided by that texel's exact
 // solid angle. Unlike point sampling it cannot miss a single-texel light or over-weight a sun
-// (requires a source finer than the cube).
-core::EnvironmentMap binToCube(const core::EnvironmentMap& equirect, int n);
+// (requires a source finer than the cube). `rotation` turns the map: the radiance a source texel
+// shows in direction ω lands in direction rotation·ω.
+core::EnvironmentMap binToCube(const core::EnvironmentMap& equirect, int n,
+                               const glm::dmat3& rotation = glm::dmat3(1.0));
+
+// `count` rotations for averaging an error over where a small light falls in the cube grids: the
+// identity, then uniformly random rotations from a fixed seed (the same at every run).
+std::vector<glm::dmat3> lightingRotations(int count);
 
 // Brute-force irradiance E(n) = Σ_texels L·max(n·ω, 0)·ΔΩ over every texel of `cube` (double),
 // for each vertex normal: RGB per vertex.
@@ -88,15 +97,10 @@ std::vector<double> bruteForceIrradiance(const core::EnvironmentMap& cube,
 // Monte Carlo shadowed SH transfer (ρ/π)·(4π/R)·Σ V·max(n·ω,0)·Y_i(ω) with R directions of a
 // spherical Fibonacci set turned by one fixed random rotation per vertex (independent of bakePrt's
 // direction keying), traced with bake::RayScene. Rows of order² floats per vertex, mono.
-core::Expected<std::vector<double>> referenceShadowedTransfer(const bake::MeshObject& mesh,
-                                                              int order, int rays,
-                                                              std::uint64_t seed);
-
-// Per-vertex wavelet transport rows in the TEXEL domain over a 6·N² cube (wavelet_cube.h
-// convention, ρ = 1): T(t) = V(ω_t)·max(n·ω_t, 0)·ΔΩ_t/π, V traced from the offset vertex along the
-// texel centre direction with bake::RayScene (one ray per texel; the bench's own stand-in for
-// bake/wavelet). rows × 6N² floats.
-core::Expected<std::vector<float>> waveletTexelRows(const bake::MeshObject& mesh, int n);
+// `occluders` (world space) shadow the rays too.
+core::Expected<std::vector<double>> referenceShadowedTransfer(
+    const bake::MeshObject& mesh, int order, int rays, std::uint64_t seed,
+    const std::vector<bake::MeshObject>& occluders = {});
 
 // Dense product B_v = ρ_v · Σ_t T_v(t)·L(t) in double: RGB per vertex. `cube` has face size n.
 std::vector<double> denseWaveletProduct(const std::vector<float>& rows, std::size_t count, int n,
@@ -111,22 +115,37 @@ struct BenchMap {
 };
 struct BenchMeshEntry {
   std::string name;
-  bake::MeshObject mesh;  // decimated
+  bake::MeshObject mesh;  // decimated, world space (worldFromObject identity), name = `name`
+  // Objects that shadow it and bounce light onto it (--scene: the other objects of its planner
+  // component, decimated, world space); baked alongside, only `mesh`'s rows are measured.
+  std::vector<bake::MeshObject> occluders;
+  int waveletCube = 0;  // the scene's all-frequency cube N for this hero (0: the run's default)
 };
+
+// The project's wavelet bake (bake/wavelet: jittered rays per texel, horizon culling) of `entry`
+// as the hero with its occluders, one object's transport; keepTexelRows also returns the
+// unquantized texel-domain rows (the dense reference's input).
+core::Expected<bake::WaveletObjectTransport> bakeWaveletRows(const BenchMeshEntry& entry, int n,
+                                                             int raysPerTexel, int bits,
+                                                             bool keepTexelRows, int threads);
 
 struct AccuracyConfig {
   bool quick = false;
   int runs = 3;
   int threads = 0;
   std::vector<BenchMap> maps;          // SH knobs run on each
-  std::vector<BenchMeshEntry> meshes;  // PRT knobs run on each; meshes[0] for the rest
+  std::vector<BenchMeshEntry> meshes;  // PRT knobs run on each
+  bool shOnEveryMesh = false;          // SH irradiance knobs on each mesh (else meshes[0] only)
+  std::vector<std::size_t> heroes;     // indices into meshes: the wavelet knobs run on each
   int sunMap = 0;                      // index into maps: the strongest sun (Ng 2003 comparison)
+  std::string scene = "default";       // the CSVs' scene column
   int imageSize = 128;
   std::function<void(const std::string&)> log;  // progress lines
 };
 
 // Every knob, grouped by CSV file stem ("sh_order", "sh_window", "prt_rays", "prt_bounces",
-// "wavelet_terms", "wavelet_cube", "wavelet_bits", "ng2003_sh_vs_wavelet").
+// "wavelet_terms", "wavelet_bits", "wavelet_cube", "wavelet_rays_per_texel",
+// "ng2003_sh_vs_wavelet").
 struct KnobTable {
   std::string file;
   std::vector<AccuracyRow> rows;
@@ -145,13 +164,23 @@ core::Expected<std::vector<AccuracyRow>> sweepPrtRays(const BenchMap& map,
 core::Expected<std::vector<AccuracyRow>> sweepPrtBounces(
     const BenchMap& map, const BenchMeshEntry& mesh, const VertexImage& image,
     const std::vector<int>& bounces, int referenceBounces, int rays, int runs, int threads);
-// Terms per priority, bits and (when cubeSizes is non-empty) cube resolution, on rows built here.
+// Terms per priority, bits and (when cubeSizes is non-empty) cube resolution and rays per texel,
+// on rows from bakeWaveletRows. Terms, bits and Ng 2003 are measured against the dense product of
+// the same bake's texel rows; cube resolution (one curve per cubeRays value) and rays per texel
+// (at n) against the dense product of a referenceCube bake with referenceRays jittered rays.
 struct WaveletSweep {
   int n = 16;
+  int raysPerTexel = 1;  // the bake's R for terms, bits and Ng 2003 (the planner's: 1)
   std::vector<std::size_t> terms;
   std::vector<int> bits;  // 0 = float
   std::vector<int> cubeSizes;
+  std::vector<int> cubeRays = {1};      // one wavelet_cube curve per R
+  std::vector<int> raysPerTexelValues;  // wavelet_rays_per_texel at n (needs cubeSizes)
   int referenceCube = 64;
+  int referenceRays = 8;
+  // Cube and rays-per-texel errors are the mean over this many turns of the map
+  // (lightingRotations): one sun's error depends on where it falls within the texels of each N.
+  int lightRotations = 8;
   bool ng2003 = false;
   std::vector<int> shOrders;  // Ng 2003 comparison orders (terms = order²)
 };

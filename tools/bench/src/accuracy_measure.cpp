@@ -20,7 +20,7 @@ namespace penumbra::bench {
 
 const char* accuracyCsvHeader() {
   return "knob,value,error_vertex_rel_l2,error_image_rel_l2,bake_s,frame_ms,negative_vertex_frac,"
-         "vertices,map,mesh,reference";
+         "vertices,map,mesh,reference,scene";
 }
 
 namespace {
@@ -37,7 +37,7 @@ std::string accuracyCsvLine(const AccuracyRow& r) {
   std::snprintf(buf, sizeof buf, "%.6e,%.6e,%.6e,%.6e,%.4f,%zu", r.errorVertex, r.errorImage,
                 r.bakeSeconds, r.frameMs, r.negativeFraction, r.vertices);
   return field(r.knob) + "," + field(r.value) + "," + buf + "," + field(r.map) + "," +
-         field(r.mesh) + "," + field(r.reference);
+         field(r.mesh) + "," + field(r.reference) + "," + field(r.scene);
 }
 
 double relativeL2(const std::vector<double>& a, const std::vector<double>& r) {

@@ -1,6 +1,6 @@
 // References of penumbra-bench accuracy: brute-force irradiance quadrature over cube texels,
 // Monte Carlo shadowed SH transfer (Sloan et al. 2002's integral, traced independently of bakePrt)
-// and texel-domain wavelet transport rows with their dense product (Ng et al. 2003, eq. 1).
+// and the dense product of texel-domain wavelet transport rows (Ng et al. 2003, eq. 1).
 #include "accuracy.h"
 
 #include <penumbra/bake/ray_scene.h>
@@ -8,9 +8,11 @@
 #include <penumbra/core/sh.h>
 
 #include <glm/geometric.hpp>
+#include <glm/vec4.hpp>
 
 #include <algorithm>
 #include <cmath>
+#include <random>
 #include <thread>
 
 namespace penumbra::bench {
@@ -66,15 +68,43 @@ std::vector<glm::vec3> offsetDirections(const bake::MeshObject& mesh) {
   return out;
 }
 
-core::Expected<bake::RayScene> sceneOf(const bake::MeshObject& mesh) {
-  auto world = bake::toWorld(mesh);
-  if (!world) return world.status();
-  return bake::RayScene::build({*world});
+core::Expected<bake::RayScene> sceneOf(const bake::MeshObject& mesh,
+                                       const std::vector<bake::MeshObject>& occluders) {
+  std::vector<const bake::MeshObject*> all = {&mesh};
+  for (const auto& o : occluders) all.push_back(&o);
+  std::vector<bake::WorldMesh> worlds;
+  for (const bake::MeshObject* m : all) {
+    auto world = bake::toWorld(*m);
+    if (!world) return world.status();
+    worlds.push_back(std::move(*world));
+  }
+  return bake::RayScene::build(worlds);
 }
 
 }  // namespace
 
-core::EnvironmentMap binToCube(const core::EnvironmentMap& equirect, int n) {
+std::vector<glm::dmat3> lightingRotations(int count) {
+  std::vector<glm::dmat3> out;
+  std::mt19937_64 rng(0x5EEDC0DEull);
+  std::normal_distribution<double> gauss;
+  for (int k = 0; k < count; ++k) {
+    if (k == 0) {
+      out.emplace_back(1.0);
+      continue;
+    }
+    // A uniformly random unit quaternion: four normal deviates, normalised.
+    glm::dvec4 q(gauss(rng), gauss(rng), gauss(rng), gauss(rng));
+    q /= glm::length(q);
+    const double x = q.x, y = q.y, z = q.z, w = q.w;
+    out.push_back(glm::dmat3(1 - 2 * (y * y + z * z), 2 * (x * y + z * w), 2 * (x * z - y * w),
+                             2 * (x * y - z * w), 1 - 2 * (x * x + z * z), 2 * (y * z + x * w),
+                             2 * (x * z + y * w), 2 * (y * z - x * w), 1 - 2 * (x * x + y * y)));
+  }
+  return out;
+}
+
+core::EnvironmentMap binToCube(const core::EnvironmentMap& equirect, int n,
+                               const glm::dmat3& rotation) {
   core::EnvironmentMap cube;
   cube.kind = core::EnvironmentMap::Kind::kCube;
   cube.source = equirect.source;
@@ -83,7 +113,7 @@ core::EnvironmentMap binToCube(const core::EnvironmentMap& equirect, int n) {
   for (int j = 0; j < img.height; ++j)
     for (int i = 0; i < img.width; ++i) {
       const glm::dvec3 d =
-          core::equirectTexelDirection(equirect.mapping, img.width, img.height, i, j);
+          rotation * core::equirectTexelDirection(equirect.mapping, img.width, img.height, i, j);
       double u = 0, v = 0;
       const int f = int(core::cubeFaceOf(d, &u, &v));
       const int x = std::min(n - 1, std::max(0, int((u + 1) / 2 * n)));
@@ -129,10 +159,10 @@ std::vector<double> bruteForceIrradiance(const core::EnvironmentMap& cube,
   return out;
 }
 
-core::Expected<std::vector<double>> referenceShadowedTransfer(const bake::MeshObject& mesh,
-                                                              int order, int rays,
-                                                              std::uint64_t seed) {
-  auto scene = sceneOf(mesh);
+core::Expected<std::vector<double>> referenceShadowedTransfer(
+    const bake::MeshObject& mesh, int order, int rays, std::uint64_t seed,
+    const std::vector<bake::MeshObject>& occluders) {
+  auto scene = sceneOf(mesh, occluders);
   if (!scene) return scene.status();
   const auto base = bake::sphericalFibonacci(rays);
   const int count = core::shCount(order);
@@ -172,37 +202,22 @@ core::Expected<std::vector<double>> referenceShadowedTransfer(const bake::MeshOb
   return out;
 }
 
-core::Expected<std::vector<float>> waveletTexelRows(const bake::MeshObject& mesh, int n) {
-  auto scene = sceneOf(mesh);
-  if (!scene) return scene.status();
-  const auto texels = cubeTexels(n);
-  const std::size_t lights = texels.size();
-  std::vector<float> rows(mesh.positions.size() * lights, 0.0f);
-  const auto offsets = offsetDirections(mesh);
-  parallelFor(mesh.positions.size(), [&](std::size_t b, std::size_t e) {
-    std::vector<glm::vec3> dirs;
-    std::vector<std::size_t> which;
-    std::vector<std::uint8_t> hit;
-    for (std::size_t v = b; v < e; ++v) {
-      const glm::dvec3 nv(mesh.normals[v]);
-      if (glm::length(nv) < 0.5) continue;
-      dirs.clear();
-      which.clear();
-      for (std::size_t t = 0; t < lights; ++t)
-        if (glm::dot(nv, texels[t].d) > 0)
-          dirs.push_back(glm::vec3(texels[t].d)), which.push_back(t);
-      hit.assign(dirs.size(), 0);
-      const glm::vec3 origin = bake::offsetRayOrigin(mesh.positions[v], offsets[v]);
-      scene->occludedBatch(origin, dirs.data(), dirs.size(), hit.data(), bake::RayQuery::kStream);
-      float* row = &rows[v * lights];
-      for (std::size_t k = 0; k < dirs.size(); ++k) {
-        if (hit[k]) continue;
-        const CubeTexel& t = texels[which[k]];
-        row[which[k]] = float(glm::dot(nv, t.d) * t.solidAngle / M_PI);
-      }
-    }
-  });
-  return rows;
+core::Expected<bake::WaveletObjectTransport> bakeWaveletRows(const BenchMeshEntry& entry, int n,
+                                                             int raysPerTexel, int bits,
+                                                             bool keepTexelRows, int threads) {
+  std::vector<bake::MeshObject> objects = {entry.mesh};
+  objects.insert(objects.end(), entry.occluders.begin(), entry.occluders.end());
+  bake::WaveletBakeSettings s;
+  s.cubeSize = n;
+  s.raysPerTexel = raysPerTexel;
+  s.bits = bits;
+  s.threads = threads;
+  s.heroObjects = {entry.mesh.name};
+  s.keepTexelRows = keepTexelRows;
+  auto baked = bake::bakeWaveletTransport(objects, s);
+  if (!baked) return baked.status();
+  if (baked->size() != 1) return core::Status::internal("wavelet bake returned no hero rows");
+  return std::move(baked->front());
 }
 
 std::vector<double> denseWaveletProduct(const std::vector<float>& rows, std::size_t count, int n,

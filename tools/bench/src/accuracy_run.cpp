@@ -1,6 +1,9 @@
 // The whole accuracy run of penumbra-bench: which knob runs on which map and mesh, at which sizes
-// (--quick: few vertices and small cubes, under two minutes on two cores).
+// (--quick: few vertices and small cubes, well under a minute on two cores). SH and PRT knobs run
+// on every mesh, the wavelet knobs on the heroes.
 #include "accuracy.h"
+
+#include <algorithm>
 
 namespace penumbra::bench {
 
@@ -9,22 +12,25 @@ core::Expected<std::vector<KnobTable>> runAccuracy(const AccuracyConfig& c) {
     if (c.log) c.log(s);
   };
   std::vector<KnobTable> tables;
-  const BenchMeshEntry& hero = c.meshes.at(0);
-  const VertexImage heroImage(hero.mesh, c.imageSize, c.imageSize);
+  std::vector<VertexImage> images;
+  for (const auto& mesh : c.meshes) images.emplace_back(mesh.mesh, c.imageSize, c.imageSize);
 
-  // SH irradiance: order without a window, then each window, on every map.
+  // SH irradiance: order without a window, then each window, on every map (and mesh, or the
+  // first).
   const std::vector<int> orders = {1, 2, 3, 4, 5, 6, 7, 8};
   const int shCube = c.quick ? 32 : 64;
   KnobTable order{"sh_order", {}}, window{"sh_window", {}};
-  for (const auto& map : c.maps) {
-    say("sh_order / sh_window on " + map.name);
-    for (auto& r :
-         sweepShOrder(map, hero, heroImage, core::ShWindow::kNone, orders, shCube, c.runs))
-      order.rows.push_back(r);
-    for (auto w : {core::ShWindow::kHann, core::ShWindow::kLanczos, core::ShWindow::kAuto})
-      for (auto& r : sweepShOrder(map, hero, heroImage, w, orders, shCube, c.runs))
-        window.rows.push_back(r);
-  }
+  for (const auto& map : c.maps)
+    for (std::size_t m = 0; m < (c.shOnEveryMesh ? c.meshes.size() : 1); ++m) {
+      const BenchMeshEntry& mesh = c.meshes[m];
+      say("sh_order / sh_window on " + map.name + " / " + mesh.name);
+      for (auto& r :
+           sweepShOrder(map, mesh, images[m], core::ShWindow::kNone, orders, shCube, c.runs))
+        order.rows.push_back(r);
+      for (auto w : {core::ShWindow::kHann, core::ShWindow::kLanczos, core::ShWindow::kAuto})
+        for (auto& r : sweepShOrder(map, mesh, images[m], w, orders, shCube, c.runs))
+          window.rows.push_back(r);
+    }
   tables.push_back(order);
   tables.push_back(window);
 
@@ -33,8 +39,9 @@ core::Expected<std::vector<KnobTable>> runAccuracy(const AccuracyConfig& c) {
                                     ? std::vector<int>{16, 64, 256, 1024, 4096}
                                     : std::vector<int>{16, 32, 64, 128, 256, 512, 1024, 2048, 4096};
   KnobTable rayTable{"prt_rays", {}}, bounceTable{"prt_bounces", {}};
-  for (const auto& mesh : c.meshes) {
-    const VertexImage image(mesh.mesh, c.imageSize, c.imageSize);
+  for (std::size_t m = 0; m < c.meshes.size(); ++m) {
+    const BenchMeshEntry& mesh = c.meshes[m];
+    const VertexImage& image = images[m];
     say("prt_rays on " + mesh.name + " (" + std::to_string(mesh.mesh.positions.size()) +
         " vertices)");
     auto r =
@@ -50,21 +57,43 @@ core::Expected<std::vector<KnobTable>> runAccuracy(const AccuracyConfig& c) {
   tables.push_back(rayTable);
   tables.push_back(bounceTable);
 
-  // Wavelets on the strongest-sun map: terms per priority, bits, cube resolution, SH vs wavelets.
+  // Wavelets on the strongest-sun map, on every hero: terms per priority, bits, cube resolution,
+  // rays per texel, SH against wavelets.
   WaveletSweep ws;
   ws.n = c.quick ? 16 : 32;
+  ws.raysPerTexel = 1;
   ws.terms = {10, 20, 50, 100, 200, 500, 1000, 2000, 4096};
   ws.bits = {6, 7, 8, 0};
   ws.cubeSizes = {8, 16, 32};
+  ws.cubeRays = {1, 4};
+  ws.raysPerTexelValues = {1, 2, 4, 8};
   ws.referenceCube = 64;
+  ws.referenceRays = c.quick ? 4 : 8;
+  ws.lightRotations = c.quick ? 4 : 8;
   ws.ng2003 = true;
   ws.shOrders = {1, 2, 3, 4, 5, 6, 7, 8};
   const BenchMap& sun = c.maps.at(std::size_t(c.sunMap));
-  say("wavelet terms / bits / cube / Ng 2003 on " + sun.name + " (" +
-      std::to_string(hero.mesh.positions.size()) + " vertices)");
-  auto w = sweepWavelet(sun, hero, heroImage, ws, c.runs, c.threads);
-  if (!w) return w.status();
-  tables.insert(tables.end(), w->begin(), w->end());
+  std::vector<KnobTable> wavelet;
+  for (std::size_t h : c.heroes) {
+    const BenchMeshEntry& hero = c.meshes.at(h);
+    say("wavelet terms / bits / cube / rays per texel / Ng 2003 on " + sun.name + " / " +
+        hero.name + " (" + std::to_string(hero.mesh.positions.size()) + " vertices)");
+    WaveletSweep hs = ws;
+    if (hero.waveletCube > 0) hs.n = hero.waveletCube;
+    auto w = sweepWavelet(sun, hero, images[h], hs, c.runs, c.threads);
+    if (!w) return w.status();
+    for (auto& t : *w) {
+      auto it = std::find_if(wavelet.begin(), wavelet.end(),
+                             [&](const KnobTable& k) { return k.file == t.file; });
+      if (it == wavelet.end())
+        wavelet.push_back(std::move(t));
+      else
+        it->rows.insert(it->rows.end(), t.rows.begin(), t.rows.end());
+    }
+  }
+  tables.insert(tables.end(), wavelet.begin(), wavelet.end());
+  for (auto& t : tables)
+    for (auto& r : t.rows) r.scene = c.scene;
   return tables;
 }
 

@@ -20,12 +20,13 @@ namespace penumbra::bench {
 
 namespace {
 
-core::EnvironmentMap cubeOf(const core::EnvironmentMap& map, int n) {
+core::EnvironmentMap cubeOf(const core::EnvironmentMap& map, int n,
+                            const glm::dmat3& rotation = glm::dmat3(1.0)) {
   if (map.kind == core::EnvironmentMap::Kind::kCube) {
-    if (map.cubeSize() == n) return map;
-    return binToCube(core::cubeToEquirect(map, 16 * n, 8 * n, 4), n);
+    if (map.cubeSize() == n && rotation == glm::dmat3(1.0)) return map;
+    return binToCube(core::cubeToEquirect(map, 16 * n, 8 * n, 4), n, rotation);
   }
-  return binToCube(map, n);
+  return binToCube(map, n, rotation);
 }
 
 double negativeFraction(const std::vector<double>& rgb) {
@@ -65,10 +66,21 @@ std::vector<double> applyTransfer(const std::vector<glm::dvec3>& light, int orde
   return out;
 }
 
+// Mono transfer without albedo (ρ = 1), scaled by the RGB albedo afterwards.
 std::vector<double> applyTransfer(const std::vector<glm::dvec3>& light, int order,
-                                  const std::vector<double>& transfer, std::size_t vertices) {
+                                  const std::vector<double>& transfer, std::size_t vertices,
+                                  const glm::vec3& albedo) {
   std::vector<float> f(transfer.begin(), transfer.end());
-  return applyTransfer(light, order, f.data(), 1, vertices);
+  auto out = applyTransfer(light, order, f.data(), 1, vertices);
+  for (std::size_t i = 0; i < out.size(); ++i) out[i] *= albedo[int(i % 3)];
+  return out;
+}
+
+// The mesh first, then its occluders: bakePrt's objects[0] is the measured one.
+std::vector<bake::MeshObject> withOccluders(const BenchMeshEntry& mesh) {
+  std::vector<bake::MeshObject> all = {mesh.mesh};
+  all.insert(all.end(), mesh.occluders.begin(), mesh.occluders.end());
+  return all;
 }
 
 std::vector<double> toDouble(const std::vector<float>& f) { return {f.begin(), f.end()}; }
@@ -116,10 +128,12 @@ core::Expected<std::vector<AccuracyRow>> sweepPrtRays(const BenchMap& map,
                                                       int referenceRays, int runs, int threads) {
   constexpr int kOrder = 3;
   const auto light = core::projectEnvironment(cubeOf(map.map, 32), kOrder);
-  auto refT = referenceShadowedTransfer(mesh.mesh, kOrder, referenceRays, 7);
+  bake::MeshObject unit = mesh.mesh;
+  unit.albedo = glm::vec3(1.0f);
+  auto refT = referenceShadowedTransfer(unit, kOrder, referenceRays, 7, mesh.occluders);
   if (!refT) return refT.status();
   const std::size_t nv = mesh.mesh.positions.size();
-  const auto ref = applyTransfer(light, kOrder, *refT, nv);
+  const auto ref = applyTransfer(light, kOrder, *refT, nv, mesh.mesh.albedo);
   const auto refImage = image.shade(ref);
   std::vector<AccuracyRow> rows;
   for (int r : rays) {
@@ -129,7 +143,8 @@ core::Expected<std::vector<AccuracyRow>> sweepPrtRays(const BenchMap& map,
     s.rays = r;
     s.threads = threads;
     core::Expected<bake::PrtResult> result = core::Status::internal("not run");
-    const double bake = medianSeconds(runs, [&] { result = bake::bakePrt({mesh.mesh}, s); });
+    const auto objects = withOccluders(mesh);
+    const double bake = medianSeconds(runs, [&] { result = bake::bakePrt(objects, s); });
     if (!result) return result.status();
     const auto& t = result->objects[0].transfer;
     std::vector<double> b;
@@ -158,7 +173,7 @@ core::Expected<std::vector<AccuracyRow>> sweepPrtBounces(
     s.bounces = k;
     s.rays = rays;
     s.threads = threads;
-    return bake::bakePrt({mesh.mesh}, s);
+    return bake::bakePrt(withOccluders(mesh), s);
   };
   auto refBake = bakeWith(referenceBounces);
   if (!refBake) return refBake.status();
@@ -188,42 +203,30 @@ core::Expected<std::vector<KnobTable>> sweepWavelet(const BenchMap& map, const B
                                                     const WaveletSweep& sweep, int runs,
                                                     int threads) {
   const std::size_t nv = mesh.mesh.positions.size();
-  const std::vector<float> albedo = [&] {
-    std::vector<float> a;
-    for (std::size_t v = 0; v < nv; ++v)
-      a.insert(a.end(), {mesh.mesh.albedo.x, mesh.mesh.albedo.y, mesh.mesh.albedo.z});
-    return a;
-  }();
   const int n = sweep.n;
   const std::size_t lights = core::cubeWaveletCount(n);
   const core::EnvironmentMap cube = cubeOf(map.map, n);
-  core::Expected<std::vector<float>> texel = core::Status::internal("not run");
-  const double rowSeconds = medianSeconds(runs, [&] { texel = waveletTexelRows(mesh.mesh, n); });
-  if (!texel) return texel.status();
-  const auto ref = denseWaveletProduct(*texel, nv, n, cube, mesh.mesh.albedo);
+  // One float bake with its texel rows: the transport of the terms sweep and Ng 2003, and (dense)
+  // their reference.
+  core::Expected<bake::WaveletObjectTransport> baked = core::Status::internal("not run");
+  const double floatBake = medianSeconds(
+      runs, [&] { baked = bakeWaveletRows(mesh, n, sweep.raysPerTexel, 0, true, threads); });
+  if (!baked) return baked.status();
+  const std::vector<float>& texel = baked->texelRows;
+  const auto ref = denseWaveletProduct(texel, nv, n, cube, mesh.mesh.albedo);
   const auto refImage = image.shade(ref);
-  const std::string denseRef =
-      "dense unquantized texel product T.L at 6x" + std::to_string(n) + "^2";
+  const std::string rayText =
+      std::to_string(sweep.raysPerTexel) + " ray" + (sweep.raysPerTexel == 1 ? "" : "s") + "/texel";
+  const std::string denseRef = "dense unquantized texel product T.L of the same bake (6x" +
+                               std::to_string(n) + "^2; " + rayText + ")";
 
-  auto buildWith = [&](int bits, double* seconds) {
-    core::WaveletBuildOptions o;
-    o.quantize = bits > 0;
-    if (bits > 0) o.quantization.bits = bits;
-    core::Expected<core::WaveletTransport> t = core::Status::internal("not run");
-    *seconds = medianSeconds(
-        runs, [&] { t = core::buildWaveletTransport(texel->data(), nv, n, o, albedo.data()); });
-    return t;
-  };
   std::vector<float> out(nv * 3);
   auto relightMs = [&](runtime::WaveletRelighter& r, const runtime::WaveletRelightOptions& o) {
     return 1e3 * medianSeconds(runs, [&] { r.relight(o, out.data()); });
   };
 
   std::vector<KnobTable> tables;
-  double floatBuild = 0;
-  auto floatT = buildWith(0, &floatBuild);
-  if (!floatT) return floatT.status();
-  runtime::WaveletRelighter relighter(*floatT, threads);
+  runtime::WaveletRelighter relighter(baked->transport, threads);
   if (auto st = relighter.setLighting(cube); !st) return st;
 
   KnobTable terms{"wavelet_terms", {}};
@@ -240,63 +243,105 @@ core::Expected<std::vector<KnobTable>> sweepWavelet(const BenchMap& map, const B
       const double ms = relightMs(relighter, o);
       AccuracyRow row = rowOf(std::string("wavelet_terms:") + name, std::to_string(k),
                               toDouble(out), ref, refImage, image, map, mesh, denseRef);
-      row.bakeSeconds = rowSeconds + floatBuild;
+      row.bakeSeconds = floatBake;
       row.frameMs = ms;
       terms.rows.push_back(row);
     }
   tables.push_back(terms);
 
+  // Each bit depth is a bake of its own (same seed: the same texel rows, quantized differently).
   KnobTable bitsTable{"wavelet_bits", {}};
   for (int bits : sweep.bits) {
-    double build = 0;
-    auto t = bits > 0 ? buildWith(bits, &build) : core::Expected<core::WaveletTransport>(*floatT);
-    if (bits == 0) build = floatBuild;
-    if (!t) return t.status();
-    runtime::WaveletRelighter r(*t, threads);
+    double bakeS = floatBake;
+    core::Expected<bake::WaveletObjectTransport> t = core::Status::internal("not run");
+    if (bits > 0)
+      bakeS = medianSeconds(
+          runs, [&] { t = bakeWaveletRows(mesh, n, sweep.raysPerTexel, bits, false, threads); });
+    if (bits > 0 && !t) return t.status();
+    runtime::WaveletRelighter r(bits > 0 ? t->transport : baked->transport, threads);
     if (auto st = r.setLighting(cube); !st) return st;
     runtime::WaveletRelightOptions o;
     o.terms = lights;
     const double ms = relightMs(r, o);
     AccuracyRow row = rowOf("wavelet_bits", bits > 0 ? std::to_string(bits) : "32", toDouble(out),
                             ref, refImage, image, map, mesh, denseRef + " (all terms)");
-    row.bakeSeconds = rowSeconds + build;
+    row.bakeSeconds = bakeS;
     row.frameMs = ms;
     bitsTable.rows.push_back(row);
   }
   tables.push_back(bitsTable);
 
   if (!sweep.cubeSizes.empty()) {
+    // The reference: a finer cube with several jittered rays per texel (its visibility is the
+    // texel-averaged one, close to the continuous integral), lighting binned at that size. Errors
+    // are averaged over turns of the map: a sun binned into one texel takes that texel's
+    // visibility, so a single sun position measures how close it happens to sit to each grid's
+    // texel centres (the overpass sun: 0.3° from one at N = 16, 1.5° at 32) rather than the
+    // resolution.
     const int rn = sweep.referenceCube;
-    auto refRows = waveletTexelRows(mesh.mesh, rn);
-    if (!refRows) return refRows.status();
-    const auto refHi = denseWaveletProduct(*refRows, nv, rn, cubeOf(map.map, rn), mesh.mesh.albedo);
-    const auto refHiImage = image.shade(refHi);
-    refRows->clear();
-    refRows->shrink_to_fit();
-    KnobTable cubeTable{"wavelet_cube", {}};
-    for (int cn : sweep.cubeSizes) {
-      core::Expected<std::vector<float>> rows = core::Status::internal("not run");
-      const double rs = medianSeconds(runs, [&] { rows = waveletTexelRows(mesh.mesh, cn); });
-      if (!rows) return rows.status();
-      core::WaveletBuildOptions o;
-      o.quantize = false;
-      core::Expected<core::WaveletTransport> t = core::Status::internal("not run");
-      const double bs = medianSeconds(
-          runs, [&] { t = core::buildWaveletTransport(rows->data(), nv, cn, o, albedo.data()); });
+    const auto turns = lightingRotations(std::max(1, sweep.lightRotations));
+    std::vector<std::vector<double>> refHi, refHiImage;
+    {
+      auto hi = bakeWaveletRows(mesh, rn, sweep.referenceRays, 0, true, threads);
+      if (!hi) return hi.status();
+      for (const auto& rot : turns) {
+        refHi.push_back(
+            denseWaveletProduct(hi->texelRows, nv, rn, cubeOf(map.map, rn, rot), mesh.mesh.albedo));
+        refHiImage.push_back(image.shade(refHi.back()));
+      }
+    }
+    const std::string hiRef = "dense product of a 6x" + std::to_string(rn) + "^2 bake with " +
+                              std::to_string(sweep.referenceRays) +
+                              " jittered rays/texel (all terms; float); errors are means over " +
+                              std::to_string(turns.size()) + " turns of the map";
+    auto measure = [&](const std::string& knob, const std::string& value, int cn,
+                       int rays) -> core::Expected<AccuracyRow> {
+      core::Expected<bake::WaveletObjectTransport> t = core::Status::internal("not run");
+      const double bs =
+          medianSeconds(runs, [&] { t = bakeWaveletRows(mesh, cn, rays, 0, false, threads); });
       if (!t) return t.status();
-      runtime::WaveletRelighter r(*t, threads);
-      if (auto st = r.setLighting(cubeOf(map.map, cn)); !st) return st;
+      runtime::WaveletRelighter r(t->transport, threads);
       runtime::WaveletRelightOptions ro;
       ro.terms = core::cubeWaveletCount(cn);
-      const double ms = relightMs(r, ro);
-      AccuracyRow row =
-          rowOf("wavelet_cube", std::to_string(cn), toDouble(out), refHi, refHiImage, image, map,
-                mesh, "dense product at 6x" + std::to_string(rn) + "^2 (all terms, float)");
-      row.bakeSeconds = rs + bs;
+      AccuracyRow row;
+      double ev = 0, ei = 0, neg = 0, ms = 0;
+      for (std::size_t k = 0; k < turns.size(); ++k) {
+        if (auto st = r.setLighting(cubeOf(map.map, cn, turns[k])); !st) return st;
+        if (k == 0)
+          ms = relightMs(r, ro);  // leaves the relit colours in `out`
+        else
+          r.relight(ro, out.data());
+        const AccuracyRow one =
+            rowOf(knob, value, toDouble(out), refHi[k], refHiImage[k], image, map, mesh, hiRef);
+        if (k == 0) row = one;
+        ev += one.errorVertex, ei += one.errorImage, neg += one.negativeFraction;
+      }
       row.frameMs = ms;
-      cubeTable.rows.push_back(row);
-    }
+      row.errorVertex = ev / double(turns.size());
+      row.errorImage = ei / double(turns.size());
+      row.negativeFraction = neg / double(turns.size());
+      row.bakeSeconds = bs;
+      return row;
+    };
+    KnobTable cubeTable{"wavelet_cube", {}};
+    for (int rays : sweep.cubeRays)
+      for (int cn : sweep.cubeSizes) {
+        auto row =
+            measure("wavelet_cube:rays" + std::to_string(rays), std::to_string(cn), cn, rays);
+        if (!row) return row.status();
+        cubeTable.rows.push_back(*row);
+      }
     tables.push_back(cubeTable);
+    if (!sweep.raysPerTexelValues.empty()) {
+      KnobTable raysTable{"wavelet_rays_per_texel", {}};
+      for (int rays : sweep.raysPerTexelValues) {
+        auto row =
+            measure("wavelet_rays_per_texel:n" + std::to_string(n), std::to_string(rays), n, rays);
+        if (!row) return row.status();
+        raysTable.rows.push_back(*row);
+      }
+      tables.push_back(raysTable);
+    }
   }
 
   if (sweep.ng2003) {
@@ -318,14 +363,16 @@ core::Expected<std::vector<KnobTable>> sweepWavelet(const BenchMap& map, const B
       std::vector<glm::dvec3> l(count, glm::dvec3(0.0));
       for (std::size_t t = 0; t < lights; ++t)
         for (int i = 0; i < count; ++i) l[i] += lightRad[t] * y[t * maxCount + i];
+      // The RGB albedo rides on the lighting (B_c = ρ_c·Σ L_i,c·T_i): the transfer stays mono.
+      for (auto& li : l) li *= glm::dvec3(mesh.mesh.albedo);
       std::vector<float> tsh(nv * count, 0.0f);
       const double bake = medianSeconds(runs, [&] {
         for (std::size_t v = 0; v < nv; ++v) {
-          const float* row = &(*texel)[v * lights];
+          const float* row = &texel[v * lights];
           for (int i = 0; i < count; ++i) {
             double s = 0;
             for (std::size_t t = 0; t < lights; ++t) s += row[t] * y[t * maxCount + i];
-            tsh[v * count + i] = float(s * mesh.mesh.albedo.x);
+            tsh[v * count + i] = float(s);
           }
         }
       });
@@ -334,7 +381,7 @@ core::Expected<std::vector<KnobTable>> sweepWavelet(const BenchMap& map, const B
           medianSeconds(runs, [&] { b = applyTransfer(l, order, tsh.data(), 1, nv); });
       AccuracyRow row =
           rowOf("ng2003:sh", std::to_string(count), b, ref, refImage, image, map, mesh, denseRef);
-      row.bakeSeconds = rowSeconds + bake;
+      row.bakeSeconds = floatBake + bake;
       row.frameMs = frame * 1e3;
       ng.rows.push_back(row);
 
@@ -344,7 +391,7 @@ core::Expected<std::vector<KnobTable>> sweepWavelet(const BenchMap& map, const B
       const double ms = relightMs(relighter, o);
       AccuracyRow w = rowOf("ng2003:wavelet_area", std::to_string(count), toDouble(out), ref,
                             refImage, image, map, mesh, denseRef);
-      w.bakeSeconds = rowSeconds + floatBuild;
+      w.bakeSeconds = floatBake;
       w.frameMs = ms;
       ng.rows.push_back(w);
     }
@@ -356,7 +403,7 @@ core::Expected<std::vector<KnobTable>> sweepWavelet(const BenchMap& map, const B
       const double ms = relightMs(relighter, o);
       AccuracyRow w = rowOf("ng2003:wavelet_area", std::to_string(k), toDouble(out), ref, refImage,
                             image, map, mesh, denseRef);
-      w.bakeSeconds = rowSeconds + floatBuild;
+      w.bakeSeconds = floatBake;
       w.frameMs = ms;
       ng.rows.push_back(w);
     }

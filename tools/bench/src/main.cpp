@@ -3,7 +3,13 @@
 #include "accuracy.h"
 
 #include <penumbra/bake/env_loader.h>
+#include <penumbra/bake/import.h>
 #include <penumbra/bake/mesh_prep.h>
+#include <penumbra/bake/scene_file.h>
+#include <penumbra/bake/scene_plan.h>
+
+#include <glm/geometric.hpp>
+#include <glm/mat3x3.hpp>
 
 #include <CLI/CLI.hpp>
 
@@ -62,7 +68,8 @@ fs::path plotScript() {
 }
 
 bool byFrame(const std::string& file) {
-  return file != "prt_rays" && file != "prt_bounces" && file != "wavelet_cube";
+  return file != "prt_rays" && file != "prt_bounces" && file != "wavelet_cube" &&
+         file != "wavelet_rays_per_texel";
 }
 
 std::string fmt(const char* f, double v) {
@@ -78,7 +85,8 @@ void writeSummary(const fs::path& out, const std::vector<bench::KnobTable>& tabl
      << "Run time " << fmt("%.1f", seconds) << " s. Errors are relative L2 (vertex space; image "
      << "space = CPU-rasterized Gouraud image of the same vertex colours). Times are medians.\n"
      << "Knee: first setting after which doubling the knob's time (frame ms, or bake s for "
-     << "prt_rays, prt_bounces, wavelet_cube) buys less than 16% less error (log-log slope > "
+     << "prt_rays, prt_bounces, wavelet_cube, wavelet_rays_per_texel) buys less than 16% less "
+        "error (log-log slope > "
         "-0.25).\n\n";
   for (const auto& t : tables) {
     md << "## " << t.file
@@ -115,30 +123,109 @@ void writeSummary(const fs::path& out, const std::vector<bench::KnobTable>& tabl
   }
 }
 
+// --scene: the scene's objects in world space (scene transform · node transforms, the scene's
+// albedo or the file's), decimated, each with the other objects of its planner component as
+// occluders (what the scene bake traces together); the scene's maps with its load options.
+struct SceneAssets {
+  std::string name;
+  std::vector<bench::BenchMap> maps;
+  std::vector<bench::BenchMeshEntry> meshes;
+  std::vector<std::size_t> heroes;
+};
+
+core::Expected<SceneAssets> loadSceneAssets(const std::string& path, std::size_t target) {
+  auto scene = bake::loadScene(path);
+  if (!scene) return scene.status();
+  SceneAssets out;
+  out.name = scene->name;
+  if (scene->objects.empty())
+    return core::Status::invalid(path + ": /objects: the scene has no object to bench");
+  if (scene->environments.empty())
+    return core::Status::invalid(path + ": /environments: the scene has no environment map");
+  std::vector<bake::LoadedObject> loaded(scene->objects.size());
+  for (std::size_t i = 0; i < scene->objects.size(); ++i) {
+    const bake::SceneObject& o = scene->objects[i];
+    const std::string ptr = path + ": /objects/" + std::to_string(i);
+    bake::ImportOptions io;
+    io.prep.subdivideToVertices = o.subdivideTo;
+    io.albedoOverride = o.albedo;
+    auto imp = bake::importScene(o.mesh, io);
+    if (!imp)
+      return core::Status(imp.status().errorClass(), ptr + "/mesh: " + imp.status().message());
+    for (const auto& m : imp->objects)
+      if (!o.node || m.name == *o.node || m.name.rfind(*o.node + "#", 0) == 0) {
+        loaded[i].parts.push_back(m);
+        loaded[i].parts.back().worldFromObject = o.transform * m.worldFromObject;
+      }
+    if (loaded[i].parts.empty())
+      return core::Status::invalid(ptr + "/node: no object named '" + o.node.value_or("") +
+                                   "' in " + o.mesh);
+    loaded[i].world = bake::worldGeometryOf(loaded[i].parts);
+  }
+  const bake::ScenePlan plan = bake::planScene(*scene, loaded);
+  std::vector<bake::MeshObject> world(scene->objects.size());
+  for (std::size_t i = 0; i < scene->objects.size(); ++i) {
+    bake::MeshObject& w = world[i];
+    w.name = scene->objects[i].name;
+    // One albedo per bench object: the scene's, else the first part's material.
+    w.albedo = loaded[i].parts.front().albedo;
+    for (const auto& part : loaded[i].parts) {
+      const glm::dmat3 nrm = glm::transpose(glm::inverse(glm::dmat3(part.worldFromObject)));
+      const auto base = std::uint32_t(w.positions.size());
+      for (std::size_t v = 0; v < part.positions.size(); ++v) {
+        w.positions.push_back(
+            glm::vec3(part.worldFromObject * glm::dvec4(glm::dvec3(part.positions[v]), 1.0)));
+        const glm::dvec3 n = nrm * glm::dvec3(part.normals[v]);
+        const double len = glm::length(n);
+        w.normals.push_back(len > 0 ? glm::vec3(n / len) : glm::vec3(0.0f));
+      }
+      for (auto idx : part.indices) w.indices.push_back(base + idx);
+    }
+    w = bench::decimateMesh(w, target);
+    w.name = scene->objects[i].name;
+  }
+  for (std::size_t i = 0; i < scene->objects.size(); ++i) {
+    bench::BenchMeshEntry e{scene->objects[i].name, world[i], {}};
+    for (std::size_t j = 0; j < scene->objects.size(); ++j)
+      if (j != i && plan.objects[j].component == plan.objects[i].component)
+        e.occluders.push_back(world[j]);
+    if (scene->objects[i].effects.allFrequency)
+      e.waveletCube = scene->objects[i].effects.allFrequency->cube;
+    if (scene->objects[i].hero) out.heroes.push_back(out.meshes.size());
+    out.meshes.push_back(std::move(e));
+  }
+  for (std::size_t i = 0; i < scene->environments.size(); ++i) {
+    const bake::SceneEnvironment& env = scene->environments[i];
+    bake::EnvLoadOptions lo;
+    if (!bake::parseEnvLayout(env.layout, &lo.layout)) lo.layout = bake::EnvLayout::kAuto;
+    lo.clampNegative = env.clampNegative;
+    auto m = bake::loadEnvironment(env.path, lo);
+    if (!m)
+      return core::Status(m.status().errorClass(), path + ": /environments/" + std::to_string(i) +
+                                                       ": " + m.status().message());
+    out.maps.push_back({env.name, std::move(*m), 0});
+    out.maps.back().top01Share = top01Share(out.maps.back().map);
+  }
+  return out;
+}
+
+// The Ng 2003 comparison wants a strong small sun: the overpass map when given, else the map with
+// the largest share of energy in its brightest 0.1% of texels (a single texel map is a delta
+// light, not a sun).
+int sunMapOf(const std::vector<bench::BenchMap>& maps) {
+  int sun = 0;
+  for (std::size_t i = 0; i < maps.size(); ++i) {
+    if (maps[i].name == "pedestrian_overpass_1k") return int(i);
+    if (maps[i].top01Share < 0.99 && maps[i].top01Share > maps[std::size_t(sun)].top01Share)
+      sun = int(i);
+  }
+  return sun;
+}
+
 int runAccuracyCommand(const std::string& scene, bool quick, const std::string& outDir,
                        const std::string& dataDir, int runs, int threads, bool plots,
                        std::size_t vertices) {
-  if (!scene.empty()) {
-    std::cerr
-        << "penumbra-bench accuracy: --scene is not supported yet (the scene planner, bake/plan, "
-           "has not landed); run without --scene to use the default assets\n";
-    return 1;
-  }
   const auto start = std::chrono::steady_clock::now();
-  const std::string worlds = "/usr/share/blender/datafiles/studiolights/world/";
-  std::vector<std::string> mapPaths;
-  for (const char* n :
-       {"courtyard", "city", "forest", "interior", "night", "studio", "sunrise", "sunset"})
-    mapPaths.push_back(worlds + n + ".exr");
-  std::vector<std::string> meshPaths = {
-      "/usr/share/assimp/models/PLY/Wuson.ply",
-      "/usr/share/assimp/models/glTF2/draco/2CylinderEngine.gltf"};
-  if (!dataDir.empty()) {
-    mapPaths.push_back(dataDir + "/envmaps/pedestrian_overpass_1k.hdr");
-    mapPaths.push_back(dataDir + "/envmaps/spot1Lux.hdr");
-    meshPaths.push_back(dataDir + "/meshes/bun_zipper.ply");
-    meshPaths.push_back(dataDir + "/meshes/teapot.obj");
-  }
   bench::AccuracyConfig config;
   config.quick = quick;
   config.runs = std::max(3, runs);
@@ -149,53 +236,83 @@ int runAccuracyCommand(const std::string& scene, bool quick, const std::string& 
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     std::fprintf(stderr, "[%6.1f s] %s\n", t, s.c_str());
   };
-  bake::EnvLoadOptions envOptions;
-  envOptions.clampNegative = true;  // Blender's DWAB maps carry small negative artefacts
-  envOptions.replaceNonFinite = true;
-  std::vector<bench::BenchMap> allMaps;
-  for (const auto& p : mapPaths) {
-    auto m = bake::loadEnvironment(p, envOptions);
-    if (!m) {
-      std::cerr << "penumbra-bench accuracy: " << m.status().message() << "\n";
-      return m.status().exitCode();
-    }
-    allMaps.push_back({stemOf(p), std::move(*m), 0});
-    allMaps.back().top01Share = top01Share(allMaps.back().map);
-  }
-  // The Ng 2003 comparison wants a strong small sun: the overpass map when given, else the
-  // default map with the largest share of energy in its brightest 0.1% of texels (a single texel
-  // map is a delta light, not a sun).
-  int sun = 0;
-  for (std::size_t i = 0; i < allMaps.size(); ++i) {
-    if (allMaps[i].name == "pedestrian_overpass_1k") {
-      sun = int(i);
-      break;
-    }
-    if (allMaps[i].top01Share < 0.99 &&
-        allMaps[i].top01Share > allMaps[std::size_t(sun)].top01Share)
-      sun = int(i);
-  }
-  if (quick) {
-    // The first map, the sun map and (with --data) the single-texel map.
-    std::vector<bench::BenchMap> few = {allMaps[0]};
-    if (sun != 0) few.push_back(allMaps[std::size_t(sun)]);
-    for (const auto& m : allMaps)
-      if (m.name == "spot1Lux") few.push_back(m);
-    config.sunMap = sun != 0 ? 1 : 0;
-    config.maps = std::move(few);
-  } else {
-    config.sunMap = sun;
-    config.maps = std::move(allMaps);
-  }
   const std::size_t target = vertices ? vertices : (quick ? 800 : 1500);
-  for (std::size_t i = 0; i < meshPaths.size() && (!quick || i == 0); ++i) {
-    auto m = bench::loadBenchMesh(meshPaths[i]);
-    if (!m) {
-      std::cerr << "penumbra-bench accuracy: " << m.status().message() << "\n";
-      return m.status().exitCode();
+  if (!scene.empty()) {
+    // Every object of the scene (quick: smaller), every map (quick: the first and the sun map).
+    auto assets = loadSceneAssets(scene, vertices ? vertices : (quick ? 400 : 1500));
+    if (!assets) {
+      std::cerr << "penumbra-bench accuracy: " << assets.status().message() << "\n";
+      return assets.status().exitCode();
     }
-    config.meshes.push_back({stemOf(meshPaths[i]), bench::decimateMesh(*m, target)});
-    config.meshes.back().mesh.albedo = glm::vec3(0.8f);
+    const int sun = sunMapOf(assets->maps);
+    config.scene = assets->name;
+    config.shOnEveryMesh = true;
+    config.meshes = std::move(assets->meshes);
+    config.heroes = std::move(assets->heroes);
+    if (quick) {
+      config.maps = {assets->maps[0]};
+      if (sun != 0) config.maps.push_back(assets->maps[std::size_t(sun)]);
+      config.sunMap = sun != 0 ? 1 : 0;
+    } else {
+      config.maps = std::move(assets->maps);
+      config.sunMap = sun;
+    }
+    if (config.heroes.empty()) config.log("the scene has no hero object: no wavelet knob runs");
+  } else {
+    const std::string worlds = "/usr/share/blender/datafiles/studiolights/world/";
+    std::vector<std::string> mapPaths;
+    for (const char* n :
+         {"courtyard", "city", "forest", "interior", "night", "studio", "sunrise", "sunset"})
+      mapPaths.push_back(worlds + n + ".exr");
+    std::vector<std::string> meshPaths = {
+        "/usr/share/assimp/models/PLY/Wuson.ply",
+        "/usr/share/assimp/models/glTF2/draco/2CylinderEngine.gltf"};
+    if (!dataDir.empty()) {
+      mapPaths.push_back(dataDir + "/envmaps/pedestrian_overpass_1k.hdr");
+      mapPaths.push_back(dataDir + "/envmaps/spot1Lux.hdr");
+      meshPaths.push_back(dataDir + "/meshes/bun_zipper.ply");
+      meshPaths.push_back(dataDir + "/meshes/teapot.obj");
+    }
+    bake::EnvLoadOptions envOptions;
+    envOptions.clampNegative = true;  // Blender's DWAB maps carry small negative artefacts
+    envOptions.replaceNonFinite = true;
+    std::vector<bench::BenchMap> allMaps;
+    for (const auto& p : mapPaths) {
+      auto m = bake::loadEnvironment(p, envOptions);
+      if (!m) {
+        std::cerr << "penumbra-bench accuracy: " << m.status().message() << "\n";
+        return m.status().exitCode();
+      }
+      allMaps.push_back({stemOf(p), std::move(*m), 0});
+      allMaps.back().top01Share = top01Share(allMaps.back().map);
+    }
+    const int sun = sunMapOf(allMaps);
+    if (quick) {
+      // The first map, the sun map and (with --data) the single-texel map.
+      std::vector<bench::BenchMap> few = {allMaps[0]};
+      if (sun != 0) few.push_back(allMaps[std::size_t(sun)]);
+      for (const auto& m : allMaps)
+        if (m.name == "spot1Lux") few.push_back(m);
+      config.sunMap = sun != 0 ? 1 : 0;
+      config.maps = std::move(few);
+    } else {
+      config.sunMap = sun;
+      config.maps = std::move(allMaps);
+    }
+    for (std::size_t i = 0; i < meshPaths.size() && (!quick || i == 0); ++i) {
+      auto m = bench::loadBenchMesh(meshPaths[i]);
+      if (!m) {
+        std::cerr << "penumbra-bench accuracy: " << m.status().message() << "\n";
+        return m.status().exitCode();
+      }
+      bench::BenchMeshEntry e;
+      e.name = stemOf(meshPaths[i]);
+      e.mesh = bench::decimateMesh(*m, target);
+      e.mesh.name = e.name;
+      e.mesh.albedo = glm::vec3(0.8f);
+      config.meshes.push_back(std::move(e));
+    }
+    config.heroes = {0};
   }
   std::error_code ec;
   fs::create_directories(outDir, ec);
@@ -249,8 +366,10 @@ int main(int argc, char** argv) {
   bool quick = false, noPlots = false;
   int runs = 3, threads = 0;
   std::size_t vertices = 0;
-  acc->add_option("--scene", scene,
-                  "scene file (SCENE.json) to bench instead of the default assets");
+  acc->add_option(
+      "--scene", scene,
+      "scene file (SCENE.json, docs/SCENE.md): bench its objects (SH and PRT knobs), heroes "
+      "(wavelet knobs) and maps instead of the default assets");
   acc->add_flag("--quick", quick, "small sizes: under two minutes");
   acc->add_option("--out", out, "output directory (CSV per knob, PNG plots, summary.md)");
   acc->add_option("--data", data,
