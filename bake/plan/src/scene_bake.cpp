@@ -79,6 +79,7 @@ json unitSettings(const PlannedUnit& u, std::uint64_t seed) {
   if (u.kind == UnitKind::kWavelet) {
     s["cube"] = u.wavelet.cube;
     s["bits"] = u.wavelet.bits;
+    s["rays_per_texel"] = u.wavelet.raysPerTexel;
   }
   return s;
 }
@@ -469,6 +470,7 @@ core::Expected<SceneBakeOutcome> bakeScene(const SceneDesc& scene,
       if (u.kind == UnitKind::kWavelet) {
         e["cube"] = u.wavelet.cube;
         e["bits"] = u.wavelet.bits;
+        e["rays_per_texel"] = u.wavelet.raysPerTexel;
         e["rays_cast"] = run.raysCast;
         if (!run.note.empty()) e["note"] = run.note;
       }

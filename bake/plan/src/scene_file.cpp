@@ -222,11 +222,12 @@ SceneEffects parseEffects(const json& e, const std::string& ptr, bool hero) {
     const std::string p = child(ptr, "all-frequency");
     if (!hero) fail(p, "is for hero objects only (set \"hero\": true on this object)");
     const json& b = effectBody(e["all-frequency"], p, empty);
-    expectObject(b, p, {"cube", "bits"});
+    expectObject(b, p, {"cube", "bits", "rays_per_texel"});
     AllFrequencyEffect s;
     s.cube = getInt(b, p, "cube", 8, 64, s.cube);
     if ((s.cube & (s.cube - 1)) != 0) fail(child(p, "cube"), "must be a power of two in 8..64");
     s.bits = getInt(b, p, "bits", 6, 8, s.bits);
+    s.raysPerTexel = getInt(b, p, "rays_per_texel", 1, 64, s.raysPerTexel);
     out.allFrequency = s;
   }
   return out;

@@ -46,6 +46,7 @@ core::Expected<WaveletStepResult> runWaveletStep(const std::vector<MeshObject>& 
   WaveletBakeSettings s;
   s.cubeSize = effect.cube;
   s.bits = effect.bits;
+  s.raysPerTexel = effect.raysPerTexel;
   s.seed = seed;
   s.threads = threads;
   s.heroObjects = heroes;

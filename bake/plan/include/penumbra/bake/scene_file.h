@@ -40,6 +40,9 @@ struct InterreflectedEffect {
 struct AllFrequencyEffect {
   int cube = 32;  // cube face size N, a power of two in 8..64 (6·N² lights)
   int bits = 8;   // quantisation bits, 6..8
+  // Jittered visibility rays per cube texel, 1..64. 4 is the knee of penumbra-bench accuracy's
+  // wavelet_rays_per_texel curve (docs/ACCURACY.md: 6.0% at 1 ray, 3.8% at 4, 3.8% at 8, N = 32).
+  int raysPerTexel = 4;
 };
 
 struct SceneEffects {
