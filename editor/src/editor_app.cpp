@@ -56,6 +56,8 @@ core::Status EditorApp::openScene(const std::string& path) {
   reframe();
   previewDirty_ = true;
   if (!env.empty()) return openEnvironment(env);  // keep the map across scenes
+  // A baked scene lights itself with its first environment's map unless a map is loaded.
+  if (!scene_->defaultEnvironment().empty()) return openEnvironment(scene_->defaultEnvironment());
   return core::Status::ok();
 }
 

@@ -55,11 +55,8 @@ core::Expected<std::unique_ptr<EditorScene>> EditorScene::open(const std::string
   if (!shading) return shading.status();
   s->irradiance_.emplace(std::move(shading.value()));
   if (std::filesystem::is_directory(path) || hasExtension(path, ".json")) {
-    return core::Status::usage(
-        path +
-        ": scene output directories (penumbra-bake scene) are not available yet: "
-        "runtime::BakedScene is not in the tree yet; open one of the "
-        "directory's .pnb packs instead");
+    if (core::Status st = s->openBaked(path); !st) return st;
+    return s;
   }
   if (hasExtension(path, ".pnb")) {
     auto pack = runtime::PackFile::open(path);
@@ -167,6 +164,114 @@ core::Expected<std::unique_ptr<EditorScene>> EditorScene::open(const std::string
     s->order_ = 3;  // penumbra-render --mesh's default
   }
   return s;
+}
+
+// A penumbra-bake scene: one entry per (object, part). SH parts go to one PrtRenderScene, each lit
+// in its bake frame (instances: worldFromBake, the prototype's pose); every distinct wavelet pack
+// is appended once to one WaveletRenderScene (heroes never share a bake, so its pack transforms
+// are the objects' own); mesh-only parts (and every part, for the irradiance fallback) get plain
+// meshes drawn with SH irradiance in world space.
+core::Status EditorScene::openBaked(const std::string& path) {
+  auto scene = runtime::BakedScene::open(path);
+  if (!scene) return scene.status();
+  baked_.emplace(std::move(scene.value()));
+  const runtime::BakedScene& b = *baked_;
+  if (b.environmentCount() > 0) {
+    defaultEnv_ = b.environment(0).source;
+    // A relative map path: relative to the current directory, else to the scene directory.
+    namespace fs = std::filesystem;
+    if (!defaultEnv_.empty() && fs::path(defaultEnv_).is_relative() && !fs::exists(defaultEnv_) &&
+        fs::exists(fs::path(b.directory()) / defaultEnv_))
+      defaultEnv_ = (fs::path(b.directory()) / defaultEnv_).string();
+  }
+  meta_ = "scene '" + b.name() + "': " + std::to_string(b.objectCount()) + " objects, " +
+          std::to_string(b.environmentCount()) + " environments (" + b.manifestPath() + ")";
+  std::vector<runtime::PrtObject> shObjects;
+  std::vector<glm::dmat3> shFrames;
+  std::vector<std::pair<const runtime::PackFile*, std::size_t>> waveletFirst;  // pack → first w
+  int maxOrder = 0;
+  for (const runtime::BakedObject& o : b.objects()) {
+    if (o.wavelet) {
+      bool seen = false;
+      for (const auto& wf : waveletFirst) seen = seen || wf.first == o.wavelet.pack;
+      if (!seen) {
+        if (!wavelet_) {
+          auto w = render::WaveletRenderScene::upload(o.wavelet.pack->view(), path);
+          if (!w) return w.status();
+          wavelet_.emplace(std::move(w.value()));
+          waveletFirst.push_back({o.wavelet.pack, 0});
+        } else {
+          waveletFirst.push_back({o.wavelet.pack, wavelet_->objectCount()});
+          if (core::Status st = wavelet_->append(o.wavelet.pack->view(), path); !st) return st;
+        }
+      }
+    }
+    for (const runtime::BakedPart& part : o.parts) {
+      runtime::PrtObject data = b.partData(o, part);
+      const std::string name = o.parts.size() > 1 ? o.name + "/" + part.name : o.name;
+      auto mesh = gl::MeshBuffers::create(data.positions, data.normals, data.indices);
+      if (!mesh) return prefixed(mesh.status(), path + ": object '" + name + "'");
+      packMeshes_.push_back(std::move(mesh.value()));
+      render::Bounds bb;
+      bb.add(part.worldMin);
+      bb.add(part.worldMax);
+      objectBounds_.push_back(bb);
+      bounds_.add(part.worldMin);
+      bounds_.add(part.worldMax);
+      names_.push_back(name);
+      entryVertices_.push_back(data.vertexCount());
+      entryAlbedo_.push_back(data.albedo);
+      entryWorld_.push_back(part.worldFromObject);
+      triangles_ += data.indices.size() / 3;
+      int w = -1;
+      if (o.wavelet && part.wavelet != runtime::kNoPackObject && wavelet_) {
+        std::size_t first = 0;
+        for (const auto& wf : waveletFirst)
+          if (wf.first == o.wavelet.pack) first = wf.second;
+        for (std::size_t k = first; k < wavelet_->objectCount(); ++k)
+          if (wavelet_->packIndex(k) == part.wavelet) {
+            w = int(k);
+            break;
+          }
+      }
+      entryWavelet_.push_back(w);
+      if (o.sh && part.sh != runtime::kNoPackObject && data.order > 0) {
+        entrySh_.push_back(int(shObjects.size()));
+        maxOrder = std::max(maxOrder, data.order);
+        data.name = name;
+        shObjects.push_back(std::move(data));
+        shFrames.push_back(o.worldFromBake());
+      } else {
+        entrySh_.push_back(-1);
+      }
+    }
+  }
+  if (!shObjects.empty()) {
+    auto gpu = render::PrtRenderScene::upload(shObjects, shFrames, path);
+    if (!gpu) return gpu.status();
+    pack_.emplace(std::move(gpu.value()));
+  }
+  if (wavelet_) {  // pack objects no scene part maps to (none expected) stay hidden
+    for (std::size_t k = 0; k < wavelet_->objectCount(); ++k)
+      if (std::find(entryWavelet_.begin(), entryWavelet_.end(), int(k)) == entryWavelet_.end())
+        wavelet_->setVisible(k, false);
+  }
+  order_ = maxOrder > 0 ? maxOrder : 3;  // irradiance only: penumbra-render --mesh's default
+  const std::size_t n = names_.size();
+  for (std::size_t i = 0; i < n; ++i)
+    waveletInfo_.push_back(
+        entryWavelet_[i] >= 0
+            ? runtime::describeWaveletTransport(wavelet_->transport(std::size_t(entryWavelet_[i])))
+            : runtime::WaveletObjectInfo());
+  pathStates_.assign(n, runtime::PathState());
+  lastChoice_.assign(n, runtime::Decision());
+  overrideKind_.assign(n, Override::kNone);
+  overrideValue_.assign(n, 0);
+  appliedTerms_.assign(n, 0);
+  overrides_.assign(n, 0);
+  auto chooser = runtime::PathChooser::Builder().config(chooserConfig_).build();
+  if (chooser) chooser_.emplace(std::move(chooser.value()));
+  return core::Status::ok();
 }
 
 core::Status EditorScene::setEnvironment(const std::string& path) {

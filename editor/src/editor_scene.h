@@ -17,6 +17,7 @@
 #include <penumbra/gl/irradiance_shading.h>
 #include <penumbra/gl/mesh_buffers.h>
 #include <penumbra/gl/tone_map.h>
+#include <penumbra/runtime/baked_scene.h>
 #include <penumbra/runtime/lighting_spectrum.h>
 #include <penumbra/runtime/path_choice.h>
 #include <penumbra/runtime/prt_scene.h>
@@ -66,8 +67,9 @@ struct ObjectInfo {
 
 class EditorScene {
  public:
-  // Needs a current GL 3.3 core context. Opens a .pnb pack (by its extension) or any mesh
-  // penumbra-bake imports. Scene manifests (directories / .json) are not available yet.
+  // Needs a current GL 3.3 core context. Opens a .pnb pack (by its extension), a baked scene
+  // (penumbra-bake scene's OUT_DIR or its scene_manifest.json: runtime::BakedScene) or any mesh
+  // penumbra-bake imports.
   static core::Expected<std::unique_ptr<EditorScene>> open(const std::string& path);
 
   // Loads an EXR/HDR map (penumbra-render's loader options: auto layout, negatives clamped),
@@ -94,7 +96,10 @@ class EditorScene {
   // rotation and effects.
   void render(const ViewSettings& settings, const gl::Framebuffer& target);
 
-  bool isPack() const { return pack_.has_value() || wavelet_.has_value(); }
+  bool isPack() const { return pack_.has_value() || wavelet_.has_value() || baked_.has_value(); }
+  // A baked scene directory: its first environment's map (the manifest's source), else empty.
+  bool isBakedScene() const { return baked_.has_value(); }
+  const std::string& defaultEnvironment() const { return defaultEnv_; }
   bool hasWaveletObjects() const { return wavelet_.has_value() && wavelet_->objectCount() > 0; }
   const std::string& path() const { return path_; }
   const render::Bounds& bounds() const { return bounds_; }
@@ -110,6 +115,7 @@ class EditorScene {
 
  private:
   EditorScene() = default;
+  core::Status openBaked(const std::string& path);
   core::Status updateLighting(double rotateYDeg, bool shadows);
   core::Status updateWaveletLighting(double rotateYDeg);
   std::optional<std::size_t> findEntry(const std::string& name, std::string* names) const;
@@ -119,7 +125,8 @@ class EditorScene {
   enum class Drawn { kSh, kWavelet, kIrradiance };
   Drawn drawnPath(std::size_t i, const ViewSettings& settings, std::size_t* terms) const;
 
-  std::string path_, meta_, envPath_;
+  std::string path_, meta_, envPath_, defaultEnv_;
+  std::optional<runtime::BakedScene> baked_;
   std::optional<runtime::PrtScene> prt_;
   std::optional<render::PrtRenderScene> pack_;
   std::optional<render::RenderScene> meshes_;

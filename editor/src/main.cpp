@@ -174,7 +174,9 @@ int runWindow(const Args& a, const std::vector<penumbra::editor::ScriptCommand>*
 int main(int argc, char** argv) {
   Args a;
   CLI::App cli{"penumbra-editor: preview and tweak the lighting of a baked pack or a mesh"};
-  cli.add_option("SCENE_OR_PACK", a.scene, "a .pnb pack (penumbra-bake prt / wavelet) or a mesh");
+  cli.add_option(
+      "SCENE_OR_PACK", a.scene,
+      "a .pnb pack (penumbra-bake prt / wavelet), a penumbra-bake scene OUT_DIR or a mesh");
   cli.add_option("--env", a.env, "environment map (EXR or Radiance .hdr)");
   cli.add_option("--accuracy", a.accuracy,
                  "a penumbra-bench accuracy --out DIR: error vs frame time of the selected object");

@@ -13,6 +13,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <string>
 #include <vector>
 
@@ -293,6 +294,139 @@ TEST_F(EditorTest, WaveletOverridesAndAccuracyErrors) {
   writeText(script, "accuracy " + acc + "\n");
   r = runCommand(editorCommand(shellQuote(pack_) + " --script " + shellQuote(script)));
   EXPECT_EQ(r.exitCode, 3) << r.err;
+}
+
+}  // namespace
+}  // namespace penumbra::test
+
+namespace penumbra::test {
+namespace {
+
+// Fraction of pixels of `a` that differ from `background` (a background-only image).
+double coverage(const Png& a, const Png& background) {
+  if (a.rgb.size() != background.rgb.size() || a.rgb.empty()) return -1;
+  std::size_t n = 0;
+  for (std::size_t px = 0; px < a.rgb.size() / 3; ++px)
+    if (!std::equal(&a.rgb[px * 3], &a.rgb[px * 3 + 3], &background.rgb[px * 3])) ++n;
+  return double(n) / double(a.rgb.size() / 3);
+}
+
+// A small scene (penumbra-bake scene): a wavelet + SH hero teapot, an SH cube, a rotated and
+// scaled cube that the bake turns into an instance of the first (lit in its prototype's frame),
+// and an irradiance-only cube. The editor opens the OUT_DIR (argument and `open`), lights it with
+// the scene's first map by default, draws every object (close-ups differ from the background-only
+// image), and the all-frequency toggle changes the hero. The cubes are convex, so their SH
+// transfer is unshadowed irradiance up to Monte Carlo noise: with `shadows off` (SH irradiance
+// from world normals, no bake frame involved) the instance must look the same, which it only does
+// when its lighting is rotated by worldFromBake.
+TEST_F(EditorTest, BakedSceneDirectoryDrawsEveryObjectOnItsPath) {
+  PENUMBRA_REQUIRE_DATA(env, "envmaps/pedestrian_overpass_1k.hdr");
+  const std::string cube = "/usr/share/assimp/models/OFF/Cube.off";  // as samples/scenes/demo.json
+  ASSERT_TRUE(std::filesystem::exists(cube))
+      << cube << " missing (Debian package assimp-testmodels)";
+  const TempDir& d = *dir_;
+  const std::string json = d.file("scene.json"), out = d.file("scene_out");
+  writeText(json, R"({"version": 1, "name": "editor_test", "seed": 1,
+  "environments": [{"name": "overpass", "map": ")" +
+                      env + R"(", "clamp_negative": true}],
+  "objects": [
+    {"name": "teapot", "mesh": ")" +
+                      dataPath("meshes/teapot.obj") + R"(", "hero": true,
+     "albedo": [0.75, 0.6, 0.45],
+     "effects": {"shadowed": {"order": 3, "rays": 64}, "all-frequency": {"cube": 8}}},
+    {"name": "crate", "mesh": ")" +
+                      cube + R"(",
+     "transform": {"translation": [8, 0, 0], "rotation": [0, 0.3826834, 0, 0.9238795]},
+     "albedo": [0.6, 0.4, 0.2], "effects": {"shadowed": {"order": 3, "rays": 256}}},
+    {"name": "crate2", "mesh": ")" +
+                      cube + R"(",
+     "transform": {"translation": [-8, 0, 0], "rotation": [0.2705981, 0.2705981, 0, 0.9238795],
+                   "scale": [1.5, 1.5, 1.5]},
+     "albedo": [0.6, 0.4, 0.2], "effects": {"shadowed": {"order": 3, "rays": 256}}},
+    {"name": "twin", "mesh": ")" +
+                      cube + R"(",
+     "transform": {"translation": [-16, 0, 0], "rotation": [0.2705981, 0.2705981, 0, 0.9238795],
+                   "scale": [1.5, 1.5, 1.5]},
+     "albedo": [0.6, 0.4, 0.2001], "effects": {"shadowed": {"order": 3, "rays": 256}}},
+    {"name": "plain", "mesh": ")" +
+                      cube + R"(", "transform": {"translation": [0, 0, -8]},
+     "albedo": [0.5, 0.5, 0.5]}]})");
+  const ProcessResult baked = runCommand(shellQuote(PENUMBRA_BAKE_EXE) + " scene " +
+                                         shellQuote(json) + " -o " + shellQuote(out) + " --quiet");
+  ASSERT_EQ(baked.exitCode, 0) << baked.err;
+  std::ifstream manifest(out + "/scene_manifest.json");
+  const std::string text((std::istreambuf_iterator<char>(manifest)), {});
+  ASSERT_NE(text.find("\"instance_of\": \"crate\""), std::string::npos) << text;
+  // Only crate2 is an instance: the twin's albedo differs by 1e-4 (below one 8-bit step), so it
+  // gets a bake of its own, in the instance's pose.
+  ASSERT_EQ(text.find("instance_of", text.find("instance_of") + 1), std::string::npos) << text;
+
+  // Close-ups: eye 5 m in front (+Z) and 2 m above each object, 40° field of view.
+  struct Shot {
+    const char* name;
+    const char* camera;
+  };
+  const Shot shots[] = {{"all", "auto"},
+                        {"away", "eye=0,0,30;target=0,0,60;fov=40"},  // background only
+                        {"teapot", "eye=0,2,6;target=0,0.5,0;fov=40"},
+                        {"crate", "eye=8,2,5;target=8,0,0;fov=40"},
+                        {"crate2", "eye=-8,2,5;target=-8,0,0;fov=40"},
+                        {"twin", "eye=-16,2,5;target=-16,0,0;fov=40"},
+                        {"plain", "eye=0,2,-3;target=0,0,-8;fov=40"}};
+  std::string script = "size 200 150\nbackground grey\n";
+  for (const Shot& s : shots)
+    script += std::string("camera ") + s.camera + "\nframes 2\nscreenshot " +
+              d.file(std::string("s_") + s.name + ".png") + "\n";
+  script += "camera auto\neffect all-frequency off\nframes 2\nscreenshot " + d.file("s_off.png") +
+            "\nquit\n";
+  writeText(d.file("scene.txt"), script);
+  const ProcessResult editor =
+      runCommand(editorCommand(shellQuote(out) + " --script " + shellQuote(d.file("scene.txt"))));
+  if (editor.exitCode == 77) GTEST_SKIP() << editor.err;
+  ASSERT_EQ(editor.exitCode, 0) << editor.out << editor.err;
+  // The same scene through the script's `open` (default map again: none loaded before).
+  writeText(d.file("open.txt"), "size 200 150\nbackground grey\nopen " + out +
+                                    "\nframes 2\nscreenshot " + d.file("o_all.png") + "\nquit\n");
+  const ProcessResult opened =
+      runCommand(editorCommand("--script " + shellQuote(d.file("open.txt"))));
+  ASSERT_EQ(opened.exitCode, 0) << opened.out << opened.err;
+
+  const Png all = loadPng(d.file("s_all.png")), away = loadPng(d.file("s_away.png"));
+  ASSERT_EQ(all.width, 200);
+  EXPECT_EQ(coverage(away, away), 0.0);
+  const double covered = coverage(all, away);
+  std::printf("baked scene: objects cover %.4f of the auto view\n", covered);
+  EXPECT_GT(covered, 0.01);
+  for (const char* name : {"teapot", "crate", "crate2", "twin", "plain"}) {
+    const double c = coverage(loadPng(d.file(std::string("s_") + name + ".png")), away);
+    std::printf("  close-up %s covers %.4f\n", name, c);
+    EXPECT_GT(c, 0.05) << name;
+  }
+  const Difference viaOpen = compare(all, loadPng(d.file("o_all.png")));
+  EXPECT_EQ(viaOpen.max, 0.0) << "open OUT_DIR vs OUT_DIR argument";
+  const Difference toggled = compare(all, loadPng(d.file("s_off.png")), &all);
+  // The instance (prototype baked in another pose, lit rotated by worldFromBake) against its twin
+  // baked in the instance's own pose, over the cube's pixels (distant lighting: same view, same
+  // picture, up to the bakes' Monte Carlo noise).
+  const Png twin = loadPng(d.file("s_twin.png"));
+  const Difference instance = compare(loadPng(d.file("s_crate2.png")), twin, &twin);
+  std::printf(
+      "  all-frequency off vs on over the objects mean %.5f max %.5f; instance vs its own-bake "
+      "twin mean %.5f max %.5f\n",
+      toggled.mean, toggled.max, instance.mean, instance.max);
+  EXPECT_GT(toggled.mean, 1.0 / 255);
+  EXPECT_LT(instance.mean, 2.0 / 255);  // measured 0.00004 (0.043 lit without the rotation)
+
+  // The object table is the scene's: an unknown name lists them; the hero takes wavelet K.
+  writeText(d.file("table.txt"),
+            "size 160 120\noverride teapot wavelet 5\noverride crate2 sh 2\n"
+            "frames 1\noverride nosuch sh 2\n");
+  const ProcessResult table =
+      runCommand(editorCommand(shellQuote(out) + " --script " + shellQuote(d.file("table.txt"))));
+  EXPECT_EQ(table.exitCode, 3) << table.err;
+  EXPECT_NE(table.err.find("script line 5"), std::string::npos) << table.err;
+  EXPECT_NE(table.err.find("objects: teapot, crate, crate2, twin, plain"), std::string::npos)
+      << table.err;
 }
 
 }  // namespace

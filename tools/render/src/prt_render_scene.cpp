@@ -15,17 +15,34 @@ core::Expected<PrtRenderScene> PrtRenderScene::upload(const runtime::PrtScene& s
   auto shading = gl::PrtShading::create();
   if (!shading) return shading.status();
   PrtRenderScene out(std::move(shading.value()));
-  for (std::size_t i = 0; i < scene.objectCount(); ++i) {
-    const runtime::PrtObject& o = scene.object(i);
-    auto buffers = gl::PrtMeshBuffers::create(o);
-    if (!buffers)
-      return core::Status(buffers.status().errorClass(), label + ": " + buffers.status().message());
-    for (const glm::vec3& p : o.positions)
-      out.bounds_.add(glm::dvec3(o.worldFromObject * glm::dvec4(glm::dvec3(p), 1.0)));
-    out.triangles_ += o.indices.size() / 3;
-    out.objects_.push_back({o.name, std::move(buffers.value()), o.worldFromObject, {}, 0, true});
-  }
+  for (std::size_t i = 0; i < scene.objectCount(); ++i)
+    if (core::Status s = out.add(scene.object(i), glm::dmat3(1.0), label); !s) return s;
   return out;
+}
+
+core::Expected<PrtRenderScene> PrtRenderScene::upload(
+    const std::vector<runtime::PrtObject>& objects, const std::vector<glm::dmat3>& worldFromBake,
+    const std::string& label) {
+  assert(objects.size() == worldFromBake.size());
+  auto shading = gl::PrtShading::create();
+  if (!shading) return shading.status();
+  PrtRenderScene out(std::move(shading.value()));
+  for (std::size_t i = 0; i < objects.size(); ++i)
+    if (core::Status s = out.add(objects[i], worldFromBake[i], label); !s) return s;
+  return out;
+}
+
+core::Status PrtRenderScene::add(const runtime::PrtObject& o, const glm::dmat3& worldFromBake,
+                                 const std::string& label) {
+  auto buffers = gl::PrtMeshBuffers::create(o);
+  if (!buffers)
+    return core::Status(buffers.status().errorClass(), label + ": " + buffers.status().message());
+  for (const glm::vec3& p : o.positions)
+    bounds_.add(glm::dvec3(o.worldFromObject * glm::dvec4(glm::dvec3(p), 1.0)));
+  triangles_ += o.indices.size() / 3;
+  objects_.push_back(
+      {o.name, std::move(buffers.value()), o.worldFromObject, {}, 0, true, worldFromBake});
+  return core::Status::ok();
 }
 
 void PrtRenderScene::setLighting(const runtime::Lighting& lighting) {
@@ -36,7 +53,7 @@ void PrtRenderScene::setLighting(const runtime::Lighting& lighting) {
 void PrtRenderScene::lightObject(Object& o) const {
   const int n = o.orderLimit > 0 ? std::min(o.orderLimit, o.buffers.order()) : o.buffers.order();
   // Fewer coefficients than the transfer holds: PrtShading treats the rest as zero.
-  if (lighting_) lighting_->inObjectFrame(glm::dmat3(1.0), n, &o.lighting);
+  if (lighting_) lighting_->inObjectFrame(o.worldFromBake, n, &o.lighting);
 }
 
 void PrtRenderScene::setOrderLimit(std::size_t object, int order) {

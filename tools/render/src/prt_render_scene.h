@@ -24,6 +24,13 @@ class PrtRenderScene : public SceneShader {
   static core::Expected<PrtRenderScene> upload(const runtime::PrtScene& scene,
                                                const std::string& label);
 
+  // Objects given directly (e.g. runtime::BakedScene::partData of a scene's SH parts), each with
+  // its worldFromBake (Lighting::inObjectFrame: identity unless an instance lit in its
+  // prototype's bake frame); worldFromBake.size() == objects.size().
+  static core::Expected<PrtRenderScene> upload(const std::vector<runtime::PrtObject>& objects,
+                                               const std::vector<glm::dmat3>& worldFromBake,
+                                               const std::string& label);
+
   // Per object: the lighting in its bake frame. Pack objects are baked in world directions at
   // their pack pose and do not move here, so worldFromBake is the identity.
   void setLighting(const runtime::Lighting& lighting);
@@ -54,7 +61,10 @@ class PrtRenderScene : public SceneShader {
     std::vector<glm::vec3> lighting;  // order² RGB radiance in the object's bake frame
     int orderLimit = 0;               // 0: the baked order
     bool visible = true;
+    glm::dmat3 worldFromBake{1.0};
   };
+  core::Status add(const runtime::PrtObject& o, const glm::dmat3& worldFromBake,
+                   const std::string& label);
   void lightObject(Object& o) const;
   explicit PrtRenderScene(gl::PrtShading shading) : shading_(std::move(shading)) {}
   gl::PrtShading shading_;

@@ -28,6 +28,13 @@ core::Expected<WaveletRenderScene> WaveletRenderScene::upload(const runtime::Pac
   auto shading = gl::VertexColorShading::create();
   if (!shading) return shading.status();
   WaveletRenderScene out(std::move(shading.value()));
+  if (core::Status s = out.append(pack, label, threads); !s) return s;
+  return out;
+}
+
+core::Status WaveletRenderScene::append(const runtime::PackView& pack, const std::string& label,
+                                        int threads) {
+  WaveletRenderScene& out = *this;
   for (std::size_t i = 0; i < pack.objectCount(); ++i) {
     const runtime::PackWaveletInfo* w = pack.wavelet(i);
     if (!w || w->rowKind != runtime::WaveletRows::kVertices) continue;
@@ -55,7 +62,7 @@ core::Expected<WaveletRenderScene> WaveletRenderScene::upload(const runtime::Pac
     out.triangles_ += indices.size() / 3;
     out.objects_.push_back(std::move(o));
   }
-  return out;
+  return core::Status::ok();
 }
 
 core::Status WaveletRenderScene::setEnvironment(const core::EnvironmentMap& env,

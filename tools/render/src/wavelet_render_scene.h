@@ -32,6 +32,9 @@ class WaveletRenderScene : public SceneShader {
   // prefixes errors. threads: the relighters' (0 = all cores; results do not depend on it).
   static core::Expected<WaveletRenderScene> upload(const runtime::PackView& pack,
                                                    const std::string& label, int threads = 0);
+  // Adds `pack`'s vertex-row wavelet objects after those already here (a scene's several hero
+  // packs in one relit set); the new objects' indices start at the previous objectCount().
+  core::Status append(const runtime::PackView& pack, const std::string& label, int threads = 0);
   // Does `pack` hold per-pixel (penumbra-bake wavelet --view) objects?
   static bool hasPixelObjects(const runtime::PackView& pack);
 
