@@ -48,30 +48,6 @@ double seconds(std::chrono::steady_clock::time_point since) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
 }
 
-// Direction along which to push a vertex's ray origin: the area-weighted sum of its faces'
-// geometric normals, each flipped onto the vertex normal's side. At a concave crease (a floor
-// meeting a wall in one mesh) this leaves every adjacent plane, where a single face's normal would
-// keep the origin inside the other face's plane and let rays slip out through it at t = 0.
-std::vector<glm::vec3> offsetNormals(const WorldMesh& mesh) {
-  std::vector<glm::dvec3> sum(mesh.positions.size(), glm::dvec3(0.0));
-  for (std::size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
-    const std::uint32_t i[3] = {mesh.indices[t], mesh.indices[t + 1], mesh.indices[t + 2]};
-    const glm::dvec3 p0(mesh.positions[i[0]]), p1(mesh.positions[i[1]]), p2(mesh.positions[i[2]]);
-    const glm::dvec3 ng = glm::cross(p1 - p0, p2 - p0);
-    for (std::uint32_t v : i) {
-      const double side = glm::dot(ng, glm::dvec3(mesh.normals[v]));
-      sum[v] += side < 0.0 ? -ng : ng;
-    }
-  }
-  std::vector<glm::vec3> out(mesh.positions.size());
-  for (std::size_t v = 0; v < sum.size(); ++v) {
-    const double len = glm::length(sum[v]);
-    // Vertices no face uses (or only degenerate faces) fall back to their own normal.
-    out[v] = len > 0.0 && std::isfinite(len) ? glm::vec3(sum[v] / len) : mesh.normals[v];
-  }
-  return out;
-}
-
 core::Status checkSettings(const PrtSettings& s) {
   if (s.order < 2 || s.order > 8)
     return core::Status::usage("PRT order " + std::to_string(s.order) + " is out of range 2..8");
@@ -322,7 +298,7 @@ core::Expected<PrtResult> Baker::run(PrtStats* stats) {
     forBlocks("unshadowed", [&](std::size_t b) { unshadowedBlock(b, transfer); });
     st.secondsVisibility = seconds(t);
   } else {
-    for (const WorldMesh& w : world_) offsetNormals_.push_back(offsetNormals(w));
+    for (const WorldMesh& w : world_) offsetNormals_.push_back(rayOffsetNormals(w));
     auto scene = RayScene::build(world_);
     if (!scene) return scene.status();
     st.secondsSetup = seconds(tSetup);

@@ -110,6 +110,25 @@ core::Expected<WorldMesh> toWorld(const MeshObject& object) {
   return out;
 }
 
+std::vector<glm::vec3> rayOffsetNormals(const WorldMesh& mesh) {
+  std::vector<glm::dvec3> sum(mesh.positions.size(), glm::dvec3(0.0));
+  for (std::size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
+    const std::uint32_t i[3] = {mesh.indices[t], mesh.indices[t + 1], mesh.indices[t + 2]};
+    const glm::dvec3 p0(mesh.positions[i[0]]), p1(mesh.positions[i[1]]), p2(mesh.positions[i[2]]);
+    const glm::dvec3 ng = glm::cross(p1 - p0, p2 - p0);
+    for (std::uint32_t v : i) {
+      const double side = glm::dot(ng, glm::dvec3(mesh.normals[v]));
+      sum[v] += side < 0.0 ? -ng : ng;
+    }
+  }
+  std::vector<glm::vec3> out(mesh.positions.size());
+  for (std::size_t v = 0; v < sum.size(); ++v) {
+    const double len = glm::length(sum[v]);
+    out[v] = len > 0.0 && std::isfinite(len) ? glm::vec3(sum[v] / len) : mesh.normals[v];
+  }
+  return out;
+}
+
 glm::vec3 offsetRayOrigin(const glm::vec3& p, const glm::vec3& n) {
   constexpr float kOrigin = 1.0f / 32.0f;
   constexpr float kFloatScale = 1.0f / 65536.0f;

@@ -198,24 +198,6 @@ core::WaveletBuildOptions buildOptions(const WaveletBakeSettings& s) {
   return o;
 }
 
-// See prt_bake.cpp: the ray origin moves along the area-weighted, side-agreeing sum of the vertex's
-// face normals so that it leaves every plane at a concave crease.
-std::vector<glm::vec3> offsetNormals(const WorldMesh& mesh) {
-  std::vector<glm::dvec3> sum(mesh.positions.size(), glm::dvec3(0.0));
-  for (std::size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
-    const std::uint32_t i[3] = {mesh.indices[t], mesh.indices[t + 1], mesh.indices[t + 2]};
-    const glm::dvec3 p0(mesh.positions[i[0]]), p1(mesh.positions[i[1]]), p2(mesh.positions[i[2]]);
-    const glm::dvec3 ng = glm::cross(p1 - p0, p2 - p0);
-    for (std::uint32_t v : i) sum[v] += glm::dot(ng, glm::dvec3(mesh.normals[v])) < 0.0 ? -ng : ng;
-  }
-  std::vector<glm::vec3> out(mesh.positions.size());
-  for (std::size_t v = 0; v < sum.size(); ++v) {
-    const double len = glm::length(sum[v]);
-    out[v] = len > 0.0 && std::isfinite(len) ? glm::vec3(sum[v] / len) : mesh.normals[v];
-  }
-  return out;
-}
-
 class Progress {
  public:
   Progress(const WaveletProgress& p, std::size_t total) : p_(p), total_(std::max<std::size_t>(1, total)) {}
@@ -352,7 +334,7 @@ core::Expected<std::vector<WaveletObjectTransport>> runVertexBake(
   std::vector<WaveletObjectTransport> result;
   for (std::uint32_t h : heroes) {
     const WorldMesh& mesh = world[h];
-    const std::vector<glm::vec3> offN = offsetNormals(mesh);
+    const std::vector<glm::vec3> offN = rayOffsetNormals(mesh);
     WaveletObjectTransport out;
     out.name = objects[h].name;
     out.objectIndex = h;

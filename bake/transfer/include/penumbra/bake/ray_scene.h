@@ -37,6 +37,13 @@ core::Expected<WorldMesh> toWorld(const MeshObject& object);
 // start at the result with tnear = 0.
 glm::vec3 offsetRayOrigin(const glm::vec3& p, const glm::vec3& n);
 
+// Per vertex, the unit direction to pass to offsetRayOrigin: the area-weighted sum of its faces'
+// geometric normals, each flipped onto the vertex normal's side. At a concave crease (a floor
+// meeting a wall in one mesh) this leaves every adjacent plane, where a single face's normal would
+// keep the origin inside the other face's plane and let rays slip out through it at t = 0.
+// Vertices no face uses (or only degenerate faces) fall back to their own normal.
+std::vector<glm::vec3> rayOffsetNormals(const WorldMesh& mesh);
+
 // How a batch of rays is handed to Embree: one rtcOccluded1/rtcIntersect1 call per ray, or one
 // rtcOccluded1M/rtcIntersect1M stream call per batch (flagged coherent).
 enum class RayQuery { kSingle, kStream };
