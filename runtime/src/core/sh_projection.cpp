@@ -114,30 +114,10 @@ std::vector<Accumulator> projectCube(const EnvironmentMap& env, int order, int t
     const float* px = &img.rgb[std::size_t(j) * std::size_t(n) * 3];
     for (int i = 0; i < n; ++i) {
       const double u = coord[i];
-      const double inv = 1.0 / std::sqrt(1.0 + u * u + v * v);
-      glm::dvec3 d(0.0);
-      switch (face) {
-        case CubeFace::kPosX:
-          d = {1.0, -v, -u};
-          break;
-        case CubeFace::kNegX:
-          d = {-1.0, -v, u};
-          break;
-        case CubeFace::kPosY:
-          d = {u, 1.0, v};
-          break;
-        case CubeFace::kNegY:
-          d = {u, -1.0, -v};
-          break;
-        case CubeFace::kPosZ:
-          d = {u, -v, 1.0};
-          break;
-        case CubeFace::kNegZ:
-          d = {-u, -v, -1.0};
-          break;
-      }
+      // The one face table (environment.h); a second copy here would be a convention bug waiting.
+      const glm::dvec3 d = cubeDirection(face, u, v);
       const double dOmega = c0[i] - c1[i] - c0[i + 1] + c1[i + 1];
-      acc.add(order, d * inv, px + std::size_t(i) * 3, dOmega);
+      acc.add(order, d, px + std::size_t(i) * 3, dOmega);
     }
   });
 }
