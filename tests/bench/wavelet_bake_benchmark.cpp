@@ -24,7 +24,8 @@ struct Scene {
 const Scene& scene() {
   static Scene s = [] {
     Scene out;
-    auto imported = bake::importScene(std::string(PENUMBRA_DATA_DIR) + "/meshes/bun_zipper.ply", {});
+    auto imported =
+        bake::importScene(std::string(PENUMBRA_DATA_DIR) + "/meshes/bun_zipper.ply", {});
     if (!imported) return out;
     out.objects.push_back(imported->objects[0]);
     bake::MeshObject hero;

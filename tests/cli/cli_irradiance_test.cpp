@@ -146,7 +146,8 @@ TEST(CliIrradiance, OutputFileReplacesTheOldOneWhole) {
 
 void writeExr(const std::string& path, int w, int h, float value, int nanTexels) {
   std::vector<Imf::Rgba> px(std::size_t(w) * h, Imf::Rgba(value, value, value, 1));
-  for (int i = 0; i < nanTexels; ++i) px[i * 7] = Imf::Rgba(std::numeric_limits<float>::quiet_NaN(), 0, 0, 1);
+  for (int i = 0; i < nanTexels; ++i)
+    px[i * 7] = Imf::Rgba(std::numeric_limits<float>::quiet_NaN(), 0, 0, 1);
   Imf::RgbaOutputFile file(path.c_str(), w, h, Imf::WRITE_RGBA);
   file.setFrameBuffer(px.data(), 1, w);
   file.writePixels(h);

@@ -5,8 +5,8 @@
 #include "test_data.h"
 
 #include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 #include <stb_image.h>
+#include <nlohmann/json.hpp>
 
 #include <array>
 #include <cmath>
@@ -28,13 +28,18 @@ ProcessResult bake(const std::string& args) {
 
 // docs/CONVENTIONS.md's table, Condon–Shortley phase included.
 std::array<double, 9> sh9(double x, double y, double z) {
-  return {0.282094791773878, -0.488602511902920 * y, 0.488602511902920 * z,
-          -0.488602511902920 * x, 1.092548430592079 * x * y, -1.092548430592079 * y * z,
-          0.315391565252520 * (3 * z * z - 1), -1.092548430592079 * x * z,
+  return {0.282094791773878,
+          -0.488602511902920 * y,
+          0.488602511902920 * z,
+          -0.488602511902920 * x,
+          1.092548430592079 * x * y,
+          -1.092548430592079 * y * z,
+          0.315391565252520 * (3 * z * z - 1),
+          -1.092548430592079 * x * z,
           0.546274215296040 * (x * x - y * y)};
 }
-constexpr double kA[9] = {kPi, 2 * kPi / 3, 2 * kPi / 3, 2 * kPi / 3, kPi / 4,
-                          kPi / 4, kPi / 4, kPi / 4, kPi / 4};
+constexpr double kA[9] = {kPi,     2 * kPi / 3, 2 * kPi / 3, 2 * kPi / 3, kPi / 4,
+                          kPi / 4, kPi / 4,     kPi / 4,     kPi / 4};
 
 struct Csv {
   std::vector<std::string> object;
@@ -72,9 +77,9 @@ TEST_F(CliPrt, UnshadowedTeapotIsTheAnalyticTransferAndRelightsToTheProjectedIrr
   PENUMBRA_REQUIRE_DATA(map, "envmaps/royal_esplanade_1k.hdr");
   const std::string pack = dir.file("teapot.pnb"), report = dir.file("r.json"),
                     dep = dir.file("teapot.d");
-  ProcessResult r = bake("prt " + shellQuote(teapot) + " --mode unshadowed --order 3 -o " +
-                         shellQuote(pack) + " --report " + shellQuote(report) + " --depfile " +
-                         shellQuote(dep) + " --quiet");
+  ProcessResult r =
+      bake("prt " + shellQuote(teapot) + " --mode unshadowed --order 3 -o " + shellQuote(pack) +
+           " --report " + shellQuote(report) + " --depfile " + shellQuote(dep) + " --quiet");
   ASSERT_EQ(r.exitCode, 0) << r.err;
   EXPECT_TRUE(r.err.empty()) << "--quiet prints nothing: " << r.err;
 
@@ -165,10 +170,9 @@ TEST_F(CliPrt, BadInputsGiveTheirExitCodeAndMessage) {
   PENUMBRA_REQUIRE_DATA(teapot, "meshes/teapot.obj");
   PENUMBRA_REQUIRE_DATA(map, "envmaps/spot1Lux.hdr");
   const std::string pack = dir.file("t.pnb");
-  ASSERT_EQ(bake("prt " + shellQuote(teapot) + " --mode unshadowed -o " + shellQuote(pack)).exitCode, 0);
-  {
-    std::ofstream(dir.file("junk.pnb")) << "not a pack at all, just text";
-  }
+  ASSERT_EQ(
+      bake("prt " + shellQuote(teapot) + " --mode unshadowed -o " + shellQuote(pack)).exitCode, 0);
+  { std::ofstream(dir.file("junk.pnb")) << "not a pack at all, just text"; }
   struct Case {
     const char* name;
     std::string args;
@@ -179,16 +183,20 @@ TEST_F(CliPrt, BadInputsGiveTheirExitCodeAndMessage) {
       {"missing mesh", "prt " + shellQuote(dir.file("nope.obj")) + " -o x.pnb", 2, "nope.obj"},
       {"order too high", "prt " + shellQuote(teapot) + " --order 9 -o x.pnb", 1, "order"},
       {"unknown mode", "prt " + shellQuote(teapot) + " --mode glossy -o x.pnb", 1, "glossy"},
-      {"albedo out of range", "prt " + shellQuote(teapot) + " --albedo 2,0,0 -o x.pnb", 1, "albedo"},
-      {"albedo with two values", "prt " + shellQuote(teapot) + " --albedo 0.5,0.5 -o x.pnb", 1, "albedo"},
+      {"albedo out of range", "prt " + shellQuote(teapot) + " --albedo 2,0,0 -o x.pnb", 1,
+       "albedo"},
+      {"albedo with two values", "prt " + shellQuote(teapot) + " --albedo 0.5,0.5 -o x.pnb", 1,
+       "albedo"},
       {"no output", "prt " + shellQuote(teapot), 1, "output"},
       {"info on a missing pack", "info " + shellQuote(dir.file("no.pnb")), 2, "no.pnb"},
       {"info on text", "info " + shellQuote(dir.file("junk.pnb")), 3, "junk.pnb"},
       {"info bad range", "info " + shellQuote(pack) + " --vertices 5:2", 1, "--vertices"},
       {"info range past the end", "info " + shellQuote(pack) + " --vertices 0:99999", 1, "past"},
       {"info unknown object", "info " + shellQuote(pack) + " --object kettle", 1, "kettle"},
-      {"relight missing map", "relight " + shellQuote(pack) + " --env " + shellQuote(dir.file("m.hdr")), 2, "m.hdr"},
-      {"relight junk pack", "relight " + shellQuote(dir.file("junk.pnb")) + " --env " + shellQuote(map), 3, "junk.pnb"},
+      {"relight missing map",
+       "relight " + shellQuote(pack) + " --env " + shellQuote(dir.file("m.hdr")), 2, "m.hdr"},
+      {"relight junk pack",
+       "relight " + shellQuote(dir.file("junk.pnb")) + " --env " + shellQuote(map), 3, "junk.pnb"},
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.name);

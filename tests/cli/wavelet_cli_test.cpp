@@ -132,7 +132,8 @@ TEST_F(WaveletCli, ViewPackToExr) {
   const std::string pack = file("view.pnb"), exr = file("view.exr"), csv = file("view.csv");
   auto r = runCommand(bake() + " wavelet " + shellQuote(mesh) +
                       " --cube 8 --view 'eye=0,2,9;target=0,1,0;fov=35;size=24x16' --ks 0.3 "
-                      "--exponent 20 --quiet -o " + shellQuote(pack));
+                      "--exponent 20 --quiet -o " +
+                      shellQuote(pack));
   ASSERT_EQ(r.exitCode, 0) << r.err;
   r = runCommand(bake() + " relight " + shellQuote(pack) + " --env " + shellQuote(sky) +
                  " --terms 100 -o " + shellQuote(exr));

@@ -4,12 +4,12 @@
 
 #include <sys/wait.h>
 
+#include <unistd.h>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
-#include <unistd.h>
 
 namespace penumbra::test {
 
@@ -36,10 +36,10 @@ inline std::string shellQuote(const std::string& arg) {
 // `command` is a full shell command line (quote arguments with shellQuote).
 inline ProcessResult runCommand(const std::string& command) {
   static int counter = 0;
-  const std::string base = (std::filesystem::temp_directory_path() /
-                            ("penumbra-run-" + std::to_string(getpid()) + "-" +
-                             std::to_string(counter++)))
-                               .string();
+  const std::string base =
+      (std::filesystem::temp_directory_path() /
+       ("penumbra-run-" + std::to_string(getpid()) + "-" + std::to_string(counter++)))
+          .string();
   const std::string full = command + " >" + shellQuote(base + ".out") + " 2>" +
                            shellQuote(base + ".err") + " </dev/null";
   const int status = std::system(full.c_str());

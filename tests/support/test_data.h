@@ -14,9 +14,9 @@ inline std::string dataPath(const std::string& relative) {
 }
 
 // Fails the current test (fatally) when the file is missing.
-#define PENUMBRA_REQUIRE_DATA(path_var, relative)                                          \
-  const std::string path_var = ::penumbra::test::dataPath(relative);                      \
-  ASSERT_TRUE(std::filesystem::exists(path_var))                                           \
+#define PENUMBRA_REQUIRE_DATA(path_var, relative)                    \
+  const std::string path_var = ::penumbra::test::dataPath(relative); \
+  ASSERT_TRUE(std::filesystem::exists(path_var))                     \
       << "test data missing: " << path_var << " (set -DPENUMBRA_DATA_DIR to shared/data)"
 
 }  // namespace penumbra::test

@@ -4,8 +4,8 @@
 #include <penumbra/core/sh.h>
 #include <penumbra/runtime/lighting.h>
 
-#include <glm/gtc/matrix_transform.hpp>
 #include <gtest/gtest.h>
+#include <glm/gtc/matrix_transform.hpp>
 
 #include <cmath>
 #include <limits>
@@ -39,10 +39,11 @@ TEST(RuntimeLighting, BuildRejectsBadInput) {
                    .radiance(3, std::vector<glm::dvec3>(9))
                    .rotation(glm::dmat3(2.0))
                    .build());
-  EXPECT_FALSE(runtime::Lighting::Builder()  // a mirror is orthogonal but not a rotation
-                   .radiance(3, std::vector<glm::dvec3>(9))
-                   .rotation(glm::dmat3(glm::dvec3(-1, 0, 0), glm::dvec3(0, 1, 0), glm::dvec3(0, 0, 1)))
-                   .build());
+  EXPECT_FALSE(
+      runtime::Lighting::Builder()  // a mirror is orthogonal but not a rotation
+          .radiance(3, std::vector<glm::dvec3>(9))
+          .rotation(glm::dmat3(glm::dvec3(-1, 0, 0), glm::dvec3(0, 1, 0), glm::dvec3(0, 0, 1)))
+          .build());
 }
 
 TEST(RuntimeLighting, RotationCarriesADeltaLight) {

@@ -1,10 +1,10 @@
 // Wavelet transport bake (Ng, Ramamoorthi & Hanrahan 2003): analytic unoccluded rows, exact
 // all-term relighting through the pack, a hard shadow from a one-texel light, thread-count
 // determinism, and area- vs unweighted selection on the real bunny under a real sun.
+#include <penumbra/bake/env_loader.h>
 #include <penumbra/bake/import.h>
 #include <penumbra/bake/pack_writer.h>
 #include <penumbra/bake/wavelet_bake.h>
-#include <penumbra/bake/env_loader.h>
 #include <penumbra/core/environment.h>
 #include <penumbra/runtime/pack.h>
 #include <penumbra/runtime/wavelet_relight.h>
@@ -43,15 +43,19 @@ bake::MeshObject grid(const std::string& name, int k, double x0, double x1, doub
 
 // Independent cube geometry in long double from the documented table (environment.h).
 long double texelSolidAngleRef(int n, int i, int j) {
-  auto f = [](long double x, long double y) { return std::atan2(x * y, std::sqrt(x * x + y * y + 1)); };
+  auto f = [](long double x, long double y) {
+    return std::atan2(x * y, std::sqrt(x * x + y * y + 1));
+  };
   const long double x0 = 2.0L * i / n - 1, x1 = 2.0L * (i + 1) / n - 1;
   const long double y0 = 2.0L * j / n - 1, y1 = 2.0L * (j + 1) / n - 1;
   return f(x1, y1) - f(x0, y1) - f(x1, y0) + f(x0, y0);
 }
 void texelDirRef(int face, int n, int i, int j, long double d[3]) {
   const long double u = 2.0L * (i + 0.5L) / n - 1, v = 2.0L * (j + 0.5L) / n - 1;
-  const long double t[6][3] = {{1, -v, -u}, {-1, -v, u}, {u, 1, v}, {u, -1, -v}, {u, -v, 1}, {-u, -v, -1}};
-  const long double len = std::sqrt(t[face][0] * t[face][0] + t[face][1] * t[face][1] + t[face][2] * t[face][2]);
+  const long double t[6][3] = {{1, -v, -u}, {-1, -v, u}, {u, 1, v},
+                               {u, -1, -v}, {u, -v, 1},  {-u, -v, -1}};
+  const long double len =
+      std::sqrt(t[face][0] * t[face][0] + t[face][1] * t[face][1] + t[face][2] * t[face][2]);
   for (int c = 0; c < 3; ++c) d[c] = t[face][c] / len;
 }
 
@@ -109,7 +113,8 @@ TEST(WaveletBake, UnoccludedPlaneRowIsAnalytic) {
         for (int i = 0; i < n; ++i) {
           long double d[3];
           texelDirRef(f, n, i, j, d);
-          const long double ref = std::max(0.0L, d[1]) / 3.14159265358979323846264L * texelSolidAngleRef(n, i, j);
+          const long double ref =
+              std::max(0.0L, d[1]) / 3.14159265358979323846264L * texelSolidAngleRef(n, i, j);
           const float got = (*r)[0].texelRows[v * lights + f * n * n + j * n + i];
           maxErr = std::max(maxErr, double(std::fabs(got - ref)));
           if (v == 4) sum += got;
@@ -292,9 +297,10 @@ TEST(WaveletBake, AreaBeatsUnweightedOnBunnyUnderSun) {
   const double eu = err(core::WaveletPriority::kUnweighted, 100);
   const double ea = err(core::WaveletPriority::kArea, 100);
   const double et = err(core::WaveletPriority::kTransport, 100);
-  std::printf("bunny %u rows, 6x16x16, 100 terms: relative L2 error unweighted %.4f area %.4f "
-              "transport %.4f (density %.3f)\n",
-              t.rows, eu, ea, et, t.density());
+  std::printf(
+      "bunny %u rows, 6x16x16, 100 terms: relative L2 error unweighted %.4f area %.4f "
+      "transport %.4f (density %.3f)\n",
+      t.rows, eu, ea, et, t.density());
   EXPECT_LT(ea, eu);
 }
 
@@ -350,8 +356,10 @@ TEST(WaveletBake, ImageRowsOfAPlane) {
         for (int i = 0; i < n; ++i) {
           long double d[3];
           texelDirRef(f, n, i, j, d);
-          const long double ref = 0.5L * std::max(0.0L, d[1]) / 3.14159265358979323846264L * texelSolidAngleRef(n, i, j);
-          maxErr = std::max(maxErr, double(std::fabs(r->texelRows[p * lights + f * n * n + j * n + i] - ref)));
+          const long double ref = 0.5L * std::max(0.0L, d[1]) / 3.14159265358979323846264L *
+                                  texelSolidAngleRef(n, i, j);
+          maxErr = std::max(
+              maxErr, double(std::fabs(r->texelRows[p * lights + f * n * n + j * n + i] - ref)));
         }
   EXPECT_LT(maxErr, 1e-7);
   // With a specular lobe the row depends on the view: a texel near the mirror direction of the eye

@@ -77,22 +77,22 @@ int runInfo(const InfoArgs& args) {
   for (std::size_t i = 0; i < pack.objectCount(); ++i) {
     const runtime::PackObjectInfo& info = pack.object(i);
     if (!args.object.empty() && info.name != args.object) continue;
-    nlohmann::json o = {{"name", std::string(info.name)},
-                        {"vertex_count", info.vertexCount},
-                        {"triangles", info.triangleCount},
-                        {"order", info.order},
-                        {"channels", info.channels},
-                        {"storage", info.storage == runtime::TransferStorage::kFloat16 ? "float16"
-                                                                                      : "float32"},
-                        {"albedo_in_transfer", info.albedoInTransfer},
-                        {"albedo", {info.albedo[0], info.albedo[1], info.albedo[2]}},
-                        {"world_from_object", std::vector<double>(info.worldFromObject,
-                                                                  info.worldFromObject + 16)}};
+    nlohmann::json o = {
+        {"name", std::string(info.name)},
+        {"vertex_count", info.vertexCount},
+        {"triangles", info.triangleCount},
+        {"order", info.order},
+        {"channels", info.channels},
+        {"storage", info.storage == runtime::TransferStorage::kFloat16 ? "float16" : "float32"},
+        {"albedo_in_transfer", info.albedoInTransfer},
+        {"albedo", {info.albedo[0], info.albedo[1], info.albedo[2]}},
+        {"world_from_object",
+         std::vector<double>(info.worldFromObject, info.worldFromObject + 16)}};
     if (withVertices) {
       if (last > info.vertexCount)
-        return reportFailure(core::Status::usage(
-            "--vertices " + args.vertices + " is past the " + std::to_string(info.vertexCount) +
-            " vertices of '" + std::string(info.name) + "'"));
+        return reportFailure(core::Status::usage("--vertices " + args.vertices + " is past the " +
+                                                 std::to_string(info.vertexCount) +
+                                                 " vertices of '" + std::string(info.name) + "'"));
       std::vector<float> transfer(info.transferValueCount());
       if (info.hasTransfer()) pack.copyTransferFloat32(i, transfer.data(), transfer.size());
       nlohmann::json vs = nlohmann::json::array();

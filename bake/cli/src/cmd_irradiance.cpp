@@ -85,7 +85,8 @@ int runIrradiance(const IrradianceArgs& args) {
   }
   for (const glm::dvec3& v : radiance)
     if (!std::isfinite(v.x) || !std::isfinite(v.y) || !std::isfinite(v.z))
-      return reportFailure(core::Status::invalid(args.map + ": projection overflowed (radiance too large)"));
+      return reportFailure(
+          core::Status::invalid(args.map + ": projection overflowed (radiance too large)"));
 
   const core::WindowChoice choice = core::chooseShWindow(window, args.order, radiance);
   const std::vector<glm::dvec3> irradiance =

@@ -60,8 +60,7 @@ int runPrt(const PrtArgs& args) {
   bake::ImportOptions importOptions;
   importOptions.prep.subdivideToVertices = args.subdivideTo;
   if (!args.albedo.empty()) {
-    if (args.albedo.size() != 3)
-      return reportFailure(core::Status::usage("--albedo takes R,G,B"));
+    if (args.albedo.size() != 3) return reportFailure(core::Status::usage("--albedo takes R,G,B"));
     for (double a : args.albedo)
       if (!(a >= 0 && a <= 1))
         return reportFailure(core::Status::usage("--albedo components must lie in [0, 1]"));
@@ -91,7 +90,8 @@ int runPrt(const PrtArgs& args) {
     o.indices = m.indices;
     o.transferOrder = std::uint32_t(result->order);
     o.transferChannels = std::uint32_t(result->channels);
-    o.transferStorage = args.half ? bake::TransferStorage::kFloat16 : bake::TransferStorage::kFloat32;
+    o.transferStorage =
+        args.half ? bake::TransferStorage::kFloat16 : bake::TransferStorage::kFloat32;
     o.albedoInTransfer = true;
     o.transfer = std::move(result->objects[i].transfer);
     objects.push_back({{"name", m.name},
@@ -115,17 +115,16 @@ int runPrt(const PrtArgs& args) {
     skipped.push_back(std::to_string(scene->skippedPrimitives) +
                       " point/line primitives (not triangles)");
 
-  nlohmann::json settingsJson = {{"order", settings.order},
-                                 {"coefficients", core::shCount(settings.order)},
-                                 {"mode", bake::prtModeName(settings.mode)},
-                                 {"bounces", settings.mode == bake::PrtMode::kInterreflected
-                                                 ? settings.bounces
-                                                 : 0},
-                                 {"rays_per_vertex", settings.rays},
-                                 {"seed", settings.seed},
-                                 {"channels", result->channels},
-                                 {"storage", args.half ? "float16" : "float32"},
-                                 {"subdivide_to", args.subdivideTo}};
+  nlohmann::json settingsJson = {
+      {"order", settings.order},
+      {"coefficients", core::shCount(settings.order)},
+      {"mode", bake::prtModeName(settings.mode)},
+      {"bounces", settings.mode == bake::PrtMode::kInterreflected ? settings.bounces : 0},
+      {"rays_per_vertex", settings.rays},
+      {"seed", settings.seed},
+      {"channels", result->channels},
+      {"storage", args.half ? "float16" : "float32"},
+      {"subdivide_to", args.subdivideTo}};
   nlohmann::json meta = {
       {"tool", "penumbra-bake " PENUMBRA_VERSION},
       {"kind", "sh-prt"},
@@ -134,8 +133,9 @@ int runPrt(const PrtArgs& args) {
       {"convention",
        {{"basis", "real orthonormal SH, index l(l+1)+m, Condon-Shortley phase"},
         {"frame", "world directions, glTF frame (right-handed, +Y up)"},
-        {"quantity", "transfer T: exit radiance B = sum_i L_i T_i, L_i radiance SH; T includes "
-                     "albedo/pi, the clamped cosine and visibility"}}},
+        {"quantity",
+         "transfer T: exit radiance B = sum_i L_i T_i, L_i radiance SH; T includes "
+         "albedo/pi, the clamped cosine and visibility"}}},
       {"objects", objects}};
   // Timings live in the report, not the pack, so identical inputs give identical packs.
   if (core::Status s = pack.setMetadataJson(meta.dump()); !s) return reportFailure(s);
@@ -151,7 +151,8 @@ int runPrt(const PrtArgs& args) {
         {"vertices", stats.vertices},
         {"rays_cast", stats.raysCast},
         {"rays_occluded", stats.raysOccluded},
-        {"rays_per_second", stats.secondsVisibility > 0 ? stats.raysCast / stats.secondsVisibility : 0},
+        {"rays_per_second",
+         stats.secondsVisibility > 0 ? stats.raysCast / stats.secondsVisibility : 0},
         {"seconds",
          {{"import", importSeconds},
           {"setup", stats.secondsSetup},

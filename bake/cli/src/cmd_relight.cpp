@@ -9,12 +9,12 @@
 #include <penumbra/bake/atomic_file.h>
 #include <penumbra/bake/env_loader.h>
 #include <penumbra/bake/exr_writer.h>
-#include <penumbra/core/wavelet_cube.h>
-#include <penumbra/runtime/wavelet_relight.h>
 #include <penumbra/core/sh_projection.h>
+#include <penumbra/core/wavelet_cube.h>
 #include <penumbra/runtime/lighting.h>
 #include <penumbra/runtime/pack.h>
 #include <penumbra/runtime/prt_scene.h>
+#include <penumbra/runtime/wavelet_relight.h>
 
 #include <glm/gtc/constants.hpp>
 
@@ -96,8 +96,9 @@ int runWaveletRelight(const RelightArgs& args, const runtime::PackView& view,
   if (args.termsOption->count() && args.terms == 0)
     return reportFailure(core::Status::usage("--terms must be at least 1"));
   if (args.rotateYDeg != 0)
-    return reportFailure(core::Status::usage("--rotate-y is not supported for wavelet packs "
-                                             "(rotate the map before baking the cube)"));
+    return reportFailure(
+        core::Status::usage("--rotate-y is not supported for wavelet packs "
+                            "(rotate the map before baking the cube)"));
   const bool exr = endsWith(args.output, ".exr");
   std::string csv = "object,index,x,y,z,r,g,b\n";
   bool wroteImage = false;
@@ -179,10 +180,11 @@ int runRelight(const RelightArgs& args) {
   if (!env) return reportFailure(env.status());
 
   const int order = scene->maxOrder();
-  core::Expected<runtime::Lighting> lighting = runtime::Lighting::Builder()
-                                                   .radiance(order, core::projectEnvironment(*env, order))
-                                                   .rotation(rotationY(args.rotateYDeg))
-                                                   .build();
+  core::Expected<runtime::Lighting> lighting =
+      runtime::Lighting::Builder()
+          .radiance(order, core::projectEnvironment(*env, order))
+          .rotation(rotationY(args.rotateYDeg))
+          .build();
   if (!lighting) return reportFailure(lighting.status());
 
   std::string csv = "object,index,x,y,z,r,g,b\n";
@@ -224,8 +226,9 @@ Command registerRelight(CLI::App& root) {
   app->add_option("--layout", args->layout, "auto|equirect|hcross|vcross|probe|faces")
       ->capture_default_str();
   app->add_option("--rotate-y", args->rotateYDeg, "rotate the map about +Y by DEG degrees");
-  app->add_option("-o,--output", args->output,
-                  "write the CSV here instead of stdout (*.exr: image of a per-pixel wavelet pack)");
+  app->add_option(
+      "-o,--output", args->output,
+      "write the CSV here instead of stdout (*.exr: image of a per-pixel wavelet pack)");
   args->termsOption =
       app->add_option("--terms", args->terms, "wavelet packs: lighting terms K (default: all)");
   args->selectOption = app->add_option("--select", args->select,

@@ -74,8 +74,9 @@ int runWavelet(const WaveletArgs& args) {
     if (!c) return reportFailure(c.status());
     camera = *c;
     if (!args.objects.empty())
-      return reportFailure(core::Status::usage("--object and --view cannot be combined: a view "
-                                               "shades every visible surface"));
+      return reportFailure(
+          core::Status::usage("--object and --view cannot be combined: a view "
+                              "shades every visible surface"));
   }
 
   bake::ImportOptions importOptions;
@@ -153,20 +154,21 @@ int runWavelet(const WaveletArgs& args) {
     }
   }
 
-  nlohmann::json settingsJson = {
-      {"cube", args.cube},
-      {"lights", core::cubeWaveletCount(args.cube)},
-      {"bits", args.bits},
-      {"values", args.bits == 0 ? "float32" : "int8"},
-      {"dithered", args.dither && args.bits != 0},
-      {"rays_per_texel", args.raysPerTexel},
-      {"seed", args.seed},
-      {"rows", image ? "pixels" : "vertices"},
-      {"hero_objects", args.objects},
-      {"subdivide_to", args.subdivideTo}};
+  nlohmann::json settingsJson = {{"cube", args.cube},
+                                 {"lights", core::cubeWaveletCount(args.cube)},
+                                 {"bits", args.bits},
+                                 {"values", args.bits == 0 ? "float32" : "int8"},
+                                 {"dithered", args.dither && args.bits != 0},
+                                 {"rays_per_texel", args.raysPerTexel},
+                                 {"seed", args.seed},
+                                 {"rows", image ? "pixels" : "vertices"},
+                                 {"hero_objects", args.objects},
+                                 {"subdivide_to", args.subdivideTo}};
   if (image) {
     settingsJson["view"] = camera.text;
-    settingsJson["material"] = {{"kd", args.kd}, {"ks", args.ks}, {"exponent", args.exponent},
+    settingsJson["material"] = {{"kd", args.kd},
+                                {"ks", args.ks},
+                                {"exponent", args.exponent},
                                 {"brdf", "kd/pi + ks (e+8)/(8 pi) max(n.h,0)^e"}};
   }
   nlohmann::json meta = {
@@ -176,8 +178,9 @@ int runWavelet(const WaveletArgs& args) {
       {"settings", settingsJson},
       {"convention",
        {{"basis", "orthonormal non-standard Haar per cube face (core/haar2d.h), j = face*N^2+k"},
-        {"frame", "world directions, glTF frame (right-handed, +Y up); cube faces of "
-                  "core/environment.h"},
+        {"frame",
+         "world directions, glTF frame (right-handed, +Y up); cube faces of "
+         "core/environment.h"},
         {"quantity", image ? "T = V f_BlinnPhong max(n.w,0) dOmega; B = sum_j Ltilde_j Ttilde_j"
                            : "T = V max(n.w,0) dOmega/pi (rho = 1); B_c = rho_c sum_j Ltilde_j "
                              "Ttilde_j, Ltilde = Haar of raw texel radiance"}}},
@@ -201,8 +204,10 @@ int runWavelet(const WaveletArgs& args) {
         {"texels_traced", stats.texelsTraced},
         {"texels_below_horizon", stats.texelsSkipped},
         {"faces_below_horizon", stats.facesSkipped},
-        {"rays_per_second", stats.secondsTrace > 0 ? double(stats.raysCast) / stats.secondsTrace : 0},
-        {"bake_seconds_per_row", rows > 0 ? (stats.secondsTrace + stats.secondsCompress) / rows : 0},
+        {"rays_per_second",
+         stats.secondsTrace > 0 ? double(stats.raysCast) / stats.secondsTrace : 0},
+        {"bake_seconds_per_row",
+         rows > 0 ? (stats.secondsTrace + stats.secondsCompress) / rows : 0},
         {"seconds",
          {{"import", importSeconds},
           {"setup", stats.secondsSetup},

@@ -87,8 +87,8 @@ core::Status checkWavelet(const PackObject& o, const std::string& who) {
   if (t.lightRunBegin.front() != 0 || t.lightRunBegin.back() != runs ||
       t.runNnzBegin.front() != 0 || t.runNnzBegin.back() != nnz)
     return bad("offset tables do not start at 0 and end at the array sizes");
-  const std::uint64_t blocks = (std::uint64_t{t.rows} + core::kWaveletBlockRows - 1) /
-                               core::kWaveletBlockRows;
+  const std::uint64_t blocks =
+      (std::uint64_t{t.rows} + core::kWaveletBlockRows - 1) / core::kWaveletBlockRows;
   for (std::uint64_t j = 0; j < lights; ++j) {
     if (t.lightRunBegin[j + 1] < t.lightRunBegin[j]) return bad("light run table decreases");
     for (std::uint64_t h = t.lightRunBegin[j]; h < t.lightRunBegin[j + 1]; ++h) {
@@ -97,7 +97,8 @@ core::Status checkWavelet(const PackObject& o, const std::string& who) {
       const std::uint64_t e0 = t.runNnzBegin[h], e1 = t.runNnzBegin[h + 1];
       const std::uint64_t rows = std::min<std::uint64_t>(
           core::kWaveletBlockRows, t.rows - std::uint64_t{t.runBlock[h]} * core::kWaveletBlockRows);
-      if (e1 <= e0 || e1 > nnz || e1 - e0 > rows) return bad("run " + std::to_string(h) + " is empty or too long");
+      if (e1 <= e0 || e1 > nnz || e1 - e0 > rows)
+        return bad("run " + std::to_string(h) + " is empty or too long");
       for (std::uint64_t e = e0; e < e1; ++e)
         if (t.rowInBlock[e] >= rows || (e > e0 && t.rowInBlock[e] <= t.rowInBlock[e - 1]))
           return bad("non-zero " + std::to_string(e) + " has a bad in-block row");
@@ -111,7 +112,8 @@ core::Status checkWavelet(const PackObject& o, const std::string& who) {
   for (float v : t.fvalue)
     if (!std::isfinite(v)) return bad("holds a non-finite value");
   for (float v : t.columnNorm)
-    if (!std::isfinite(v) || v < 0.0f) return bad("holds a column norm that is not finite and >= 0");
+    if (!std::isfinite(v) || v < 0.0f)
+      return bad("holds a column norm that is not finite and >= 0");
   for (float v : t.albedo)
     if (!std::isfinite(v)) return bad("holds a non-finite row albedo");
   return core::Status::ok();
@@ -355,8 +357,8 @@ core::Status PackBuilder::stream(
       anyWavelet = true;
       const core::WaveletTransport& t = o.wavelet;
       const std::uint32_t hIndex = static_cast<std::uint32_t>(chunks.size());
-      put32(records, r + 28, (o.albedoInTransfer ? pk::kObjectAlbedoInTransfer : 0u) |
-                                 pk::kObjectWavelet);
+      put32(records, r + 28,
+            (o.albedoInTransfer ? pk::kObjectAlbedoInTransfer : 0u) | pk::kObjectWavelet);
       put32(records, r + 188, hIndex);
       waveletHeaders.emplace_back(pk::kWaveletHeaderSize, '\0');
       std::string& h = waveletHeaders.back();
@@ -400,8 +402,8 @@ core::Status PackBuilder::stream(
         add(5, pk::kChunkWaveletValues, pk::ElementType::kInt8, t.qvalue.size(), t.qvalue.data(),
             t.qvalue.size());
       } else {
-        add(5, pk::kChunkWaveletValues, pk::ElementType::kFloat32, t.fvalue.size(),
-            t.fvalue.data(), t.fvalue.size() * 4);
+        add(5, pk::kChunkWaveletValues, pk::ElementType::kFloat32, t.fvalue.size(), t.fvalue.data(),
+            t.fvalue.size() * 4);
       }
       add(6, pk::kChunkWaveletNorms, pk::ElementType::kFloat32, t.columnNorm.size(),
           t.columnNorm.data(), t.columnNorm.size() * 4);

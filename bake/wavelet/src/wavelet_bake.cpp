@@ -33,15 +33,16 @@ double secondsSince(std::chrono::steady_clock::time_point t) {
 // Texel centres and exact solid angles of one cube resolution, shared by every row.
 struct CubeTable {
   int n = 0;
-  std::vector<glm::dvec3> centre;   // 6N², face-major, texel (i, j) at face·N² + j·N + i
-  std::vector<double> solidAngle;   // N² (same on every face)
-  glm::dvec3 corner[6][4];          // unnormalised face corners (u, v = ±1)
+  std::vector<glm::dvec3> centre;  // 6N², face-major, texel (i, j) at face·N² + j·N + i
+  std::vector<double> solidAngle;  // N² (same on every face)
+  glm::dvec3 corner[6][4];         // unnormalised face corners (u, v = ±1)
 
   explicit CubeTable(int size) : n(size) {
     centre.resize(core::cubeWaveletCount(n));
     solidAngle.resize(std::size_t(n) * n);
     for (int j = 0; j < n; ++j)
-      for (int i = 0; i < n; ++i) solidAngle[std::size_t(j) * n + i] = core::cubeTexelSolidAngle(n, i, j);
+      for (int i = 0; i < n; ++i)
+        solidAngle[std::size_t(j) * n + i] = core::cubeTexelSolidAngle(n, i, j);
     for (int f = 0; f < 6; ++f) {
       const auto face = static_cast<core::CubeFace>(f);
       for (int j = 0; j < n; ++j)
@@ -70,8 +71,7 @@ struct RowShading {
 };
 
 struct RowCounts {
-  std::size_t raysCast = 0, raysOccluded = 0, texelsTraced = 0, texelsSkipped = 0,
-              facesSkipped = 0;
+  std::size_t raysCast = 0, raysOccluded = 0, texelsTraced = 0, texelsSkipped = 0, facesSkipped = 0;
   void add(const RowCounts& o) {
     raysCast += o.raysCast;
     raysOccluded += o.raysOccluded;
@@ -127,10 +127,12 @@ void traceRow(const RayScene& scene, const CubeTable& cube, const WaveletBakeSet
         sc.texel.push_back(std::uint32_t(t));
         sc.weight.push_back(shading.weight(n, w, cosine, cube.solidAngle[std::size_t(j) * N + i]));
         for (int r = 0; r < R; ++r) {
-          const std::uint64_t counter = (std::uint64_t(t) * std::uint64_t(R) + std::uint64_t(r)) * 2;
+          const std::uint64_t counter =
+              (std::uint64_t(t) * std::uint64_t(R) + std::uint64_t(r)) * 2;
           const double ju = uniformFromKey(s.seed, a, b, counter);
           const double jv = uniformFromKey(s.seed, a, b, counter + 1);
-          glm::dvec3 d = core::cubeDirection(face, 2.0 * (i + ju) / N - 1.0, 2.0 * (j + jv) / N - 1.0);
+          glm::dvec3 d =
+              core::cubeDirection(face, 2.0 * (i + ju) / N - 1.0, 2.0 * (j + jv) / N - 1.0);
           // A jittered direction under the horizon weighs nothing: use the (lit) centre instead.
           if (glm::dot(n, d) <= 0.0) d = w;
           sc.dirs.emplace_back(d);
@@ -200,7 +202,8 @@ core::WaveletBuildOptions buildOptions(const WaveletBakeSettings& s) {
 
 class Progress {
  public:
-  Progress(const WaveletProgress& p, std::size_t total) : p_(p), total_(std::max<std::size_t>(1, total)) {}
+  Progress(const WaveletProgress& p, std::size_t total)
+      : p_(p), total_(std::max<std::size_t>(1, total)) {}
   void step(std::size_t n) {
     const std::size_t d = done_ += n;
     if (!p_) return;
@@ -243,7 +246,8 @@ core::Status buildRows(std::size_t rows, const CubeTable& cube, const WaveletBak
             const bool traced = rowFn(row, texels.data(), sc, rowCounts[k]);
             skipped[k] = traced ? 0 : 1;
             if (!traced) std::fill(texels.begin(), texels.end(), 0.0f);
-            if (s.keepTexelRows) std::copy(texels.begin(), texels.end(), out.texelRows.begin() + row * lights);
+            if (s.keepTexelRows)
+              std::copy(texels.begin(), texels.end(), out.texelRows.begin() + row * lights);
             toSparseHaar(texels.data(), cube.n, sc, sparse[k]);
           }
         },
@@ -252,7 +256,8 @@ core::Status buildRows(std::size_t rows, const CubeTable& cube, const WaveletBak
     traceSeconds += std::chrono::duration<double>(t1 - t0).count();
     for (std::size_t row = b0; row < b1; ++row) {
       const std::size_t k = row - b0;
-      builder.addSparseHaarRow(sparse[k].light.data(), sparse[k].value.data(), sparse[k].light.size(), albedo);
+      builder.addSparseHaarRow(sparse[k].light.data(), sparse[k].value.data(),
+                               sparse[k].light.size(), albedo);
       counts.add(rowCounts[k]);
       if (skipped[k]) out.skippedRows.push_back(std::uint32_t(row));
     }
@@ -279,8 +284,9 @@ core::Status checkObjects(const std::vector<MeshObject>& objects, std::vector<Wo
   for (const MeshObject& o : objects) {
     for (int c = 0; c < 3; ++c)
       if (!(o.albedo[c] >= 0.0f && o.albedo[c] <= 1.0f))
-        return core::Status::invalid("object '" + o.name + "': albedo channel " + std::to_string(c) +
-                                     " = " + std::to_string(o.albedo[c]) + " is outside [0, 1]");
+        return core::Status::invalid("object '" + o.name + "': albedo channel " +
+                                     std::to_string(c) + " = " + std::to_string(o.albedo[c]) +
+                                     " is outside [0, 1]");
     core::Expected<WorldMesh> w = toWorld(o);
     if (!w) return w.status();
     world.push_back(std::move(*w));
@@ -315,7 +321,8 @@ core::Expected<std::vector<WaveletObjectTransport>> runVertexBake(
       if (found == 0xFFFFFFFFu) {
         std::string names;
         for (const MeshObject& o : objects) names += (names.empty() ? "" : ", ") + o.name;
-        return core::Status::usage("--object '" + name + "' is not in the scene (objects: " + names + ")");
+        return core::Status::usage("--object '" + name +
+                                   "' is not in the scene (objects: " + names + ")");
       }
       if (std::find(heroes.begin(), heroes.end(), found) == heroes.end()) heroes.push_back(found);
     }
@@ -343,7 +350,8 @@ core::Expected<std::vector<WaveletObjectTransport>> runVertexBake(
       const glm::vec3 nf = mesh.normals[v];
       if (nf == glm::vec3(0.0f)) return false;
       const glm::vec3 origin = offsetRayOrigin(mesh.positions[v], offN[v]);
-      traceRow(*scene, cube, s, shading, origin, glm::normalize(glm::dvec3(nf)), h, v, texels, sc, c);
+      traceRow(*scene, cube, s, shading, origin, glm::normalize(glm::dvec3(nf)), h, v, texels, sc,
+               c);
       return true;
     };
     if (core::Status b = buildRows(mesh.positions.size(), cube, s, objects[h].albedo, rowFn, prog,
@@ -362,12 +370,9 @@ core::Expected<std::vector<WaveletObjectTransport>> runVertexBake(
   return result;
 }
 
-core::Expected<WaveletObjectTransport> runImageBake(const std::vector<MeshObject>& objects,
-                                                    const WaveletCamera& cam,
-                                                    const WaveletMaterial& mat,
-                                                    const WaveletBakeSettings& s,
-                                                    WaveletBakeStats* stats,
-                                                    const WaveletProgress& progress) {
+core::Expected<WaveletObjectTransport> runImageBake(
+    const std::vector<MeshObject>& objects, const WaveletCamera& cam, const WaveletMaterial& mat,
+    const WaveletBakeSettings& s, WaveletBakeStats* stats, const WaveletProgress& progress) {
   const auto tStart = std::chrono::steady_clock::now();
   WaveletBakeStats st;
   std::vector<WorldMesh> world;
@@ -432,7 +437,8 @@ core::Expected<std::vector<WaveletObjectTransport>> bakeWaveletTransport(
     WaveletBakeStats* stats, const WaveletProgress& progress) {
   if (core::Status st = checkSettings(settings); !st) return st;
   try {
-    return inArena(settings.threads, [&] { return runVertexBake(objects, settings, stats, progress); });
+    return inArena(settings.threads,
+                   [&] { return runVertexBake(objects, settings, stats, progress); });
   } catch (const std::bad_alloc&) {
     return core::Status::internal("wavelet bake ran out of memory");
   } catch (const std::exception& e) {
@@ -453,8 +459,9 @@ core::Expected<WaveletObjectTransport> bakeWaveletImage(const std::vector<MeshOb
         material.exponent >= 0 && std::isfinite(material.exponent)))
     return core::Status::usage("Blinn-Phong kd and ks must lie in [0, 1] and the exponent be >= 0");
   try {
-    return inArena(settings.threads,
-                   [&] { return runImageBake(objects, camera, material, settings, stats, progress); });
+    return inArena(settings.threads, [&] {
+      return runImageBake(objects, camera, material, settings, stats, progress);
+    });
   } catch (const std::bad_alloc&) {
     return core::Status::internal("wavelet image bake ran out of memory");
   } catch (const std::exception& e) {

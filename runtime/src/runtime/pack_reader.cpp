@@ -126,7 +126,7 @@ class PackParser {
   std::uint32_t chunkCount_ = 0;
   std::uint64_t tableOffset_ = 0;
   std::vector<ChunkEntry> chunks_;
-  std::vector<std::array<std::size_t, 4>> chunkOf_;  // per object: VPOS VNRM INDX TRSF chunk
+  std::vector<std::array<std::size_t, 4>> chunkOf_;         // per object: VPOS VNRM INDX TRSF chunk
   std::vector<std::array<std::size_t, 9>> waveletChunkOf_;  // per object: WVLT + the 8 arrays
   std::size_t objsChunk_ = 0, strsChunk_ = 0, metaChunk_ = SIZE_MAX;
 };
@@ -647,9 +647,9 @@ core::Status PackParser::parseWavelet(std::size_t object, std::uint32_t headerCh
                                    pack::kChunkWaveletScales,  pack::kChunkWaveletNnz,
                                    pack::kChunkWaveletIndices, pack::kChunkWaveletValues,
                                    pack::kChunkWaveletNorms,   pack::kChunkWaveletAlbedo};
-  const std::uint64_t kCounts[8] = {w.lights + 1, w.runs,     w.quantized ? w.runs : 0,
-                                    w.runs + 1,   w.nonZeros, w.nonZeros,
-                                    w.lights,     std::uint64_t{w.rows} * 3};
+  const std::uint64_t kCounts[8] = {
+      w.lights + 1, w.runs,   w.quantized ? w.runs : 0, w.runs + 1, w.nonZeros,
+      w.nonZeros,   w.lights, std::uint64_t{w.rows} * 3};
   waveletChunkOf_[object][0] = hc;
   for (int k = 0; k < 8; ++k) {
     const std::uint32_t index = u32(h + 64 + 4 * std::uint64_t(k));
@@ -737,9 +737,9 @@ core::Status PackParser::checkWaveletContents(std::size_t object, const PackView
       }
       prevBlock = b;
       const std::uint64_t e0 = rd64(nzb, h), e1 = rd64(nzb, h + 1);
-      const std::uint64_t blockRows =
-          std::min<std::uint64_t>(core::kWaveletBlockRows,
-                                  std::uint64_t{w.rows} - std::uint64_t{b} * core::kWaveletBlockRows);
+      const std::uint64_t blockRows = std::min<std::uint64_t>(
+          core::kWaveletBlockRows,
+          std::uint64_t{w.rows} - std::uint64_t{b} * core::kWaveletBlockRows);
       if (e1 <= e0 || e1 > w.nonZeros || e1 - e0 > blockRows) {
         return fail(who + ": run " + std::to_string(h) + " spans non-zeros " + std::to_string(e0) +
                     ".." + std::to_string(e1) + " (1.." + std::to_string(blockRows) +
@@ -871,8 +871,6 @@ void PackView::copyTransferFloat32(std::size_t i, float* out, std::size_t outCou
     for (std::size_t k = 0; k < n; ++k) out[k] = pack::halfToFloat(h[k]);
   }
 }
-
-
 
 PackView::WaveletArrays PackView::waveletArrays(std::size_t i) const {
   const Object& o = at(i);

@@ -34,7 +34,8 @@ core::Expected<PrtScene> PrtScene::fromPack(const PackView& pack) {
     pack.copyTransferFloat32(i, o.transfer.data(), o.transfer.size());
     scene.objects_.push_back(std::move(o));
   }
-  if (scene.objects_.empty()) return core::Status::invalid("pack holds no object with PRT transfer");
+  if (scene.objects_.empty())
+    return core::Status::invalid("pack holds no object with PRT transfer");
   return scene;
 }
 

@@ -8,8 +8,8 @@
 //    +X, the top row is +Y. Texel solid angle exactly (2π/W)(sin e_top − sin e_bottom).
 //  - kOpenExrLatLong (EXR with envmap = latlong): OpenEXR's Imf::LatLongMap — pixel centres at
 //    integer positions over the data window, latitude = −π(y/(H−1) − 0.5), longitude =
-//    −2π(x/(W−1) − 0.5), d = (sin lon·cos lat, sin lat, cos lon·cos lat): the centre looks along +Z,
-//    the first and last columns coincide. Texel solid angles are those of the cells around each
+//    −2π(x/(W−1) − 0.5), d = (sin lon·cos lat, sin lat, cos lon·cos lat): the centre looks along
+//    +Z, the first and last columns coincide. Texel solid angles are those of the cells around each
 //    sample (half cells at the poles and at the duplicated seam column), summing to exactly 4π.
 //
 // Cube: faces in OpenGL order +X, −X, +Y, −Y, +Z, −Z, each N×N; texel (i, j) has s = (i+0.5)/N,
@@ -38,9 +38,9 @@ struct EnvironmentMap {
   enum class Kind { kEquirect, kCube };
   Kind kind = Kind::kEquirect;
   EquirectMapping mapping = EquirectMapping::kThreeJs;  // kEquirect only
-  ImageRgb equirect;                                     // kEquirect
-  std::array<ImageRgb, 6> faces;                         // kCube: OpenGL order, square, equal size
-  std::string source;                                    // file or pattern it came from
+  ImageRgb equirect;                                    // kEquirect
+  std::array<ImageRgb, 6> faces;                        // kCube: OpenGL order, square, equal size
+  std::string source;                                   // file or pattern it came from
 
   std::size_t texels() const;
   int cubeSize() const { return faces[0].width; }

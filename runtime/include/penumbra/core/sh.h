@@ -8,8 +8,8 @@
 //      Y_0,0  = 1/(2√π)
 //      Y_1,-1 = -√(3/4π)·y     Y_1,0 = √(3/4π)·z     Y_1,1 = -√(3/4π)·x
 //    For m > 0: Y_l,m = √2·K_l^m·P_l^m(z)·cos(mφ); m < 0: √2·K_l^|m|·P_l^|m|(z)·sin(|m|φ); m = 0:
-//    K_l^0·P_l^0(z), with P_l^m the associated Legendre functions *including* (−1)^m, φ = atan2(y, x),
-//    K_l^m = √((2l+1)/(4π)·(l−m)!/(l+m)!).
+//    K_l^0·P_l^0(z), with P_l^m the associated Legendre functions *including* (−1)^m, φ = atan2(y,
+//    x), K_l^m = √((2l+1)/(4π)·(l−m)!/(l+m)!).
 //  - Directions are world directions as they are (glTF frame: right-handed, +Y up); no axis swap.
 #pragma once
 

@@ -1,5 +1,6 @@
 // Irradiance from radiance SH: the clamped-cosine convolution and windowing against ringing.
-// Ramamoorthi & Hanrahan, "An Efficient Representation for Irradiance Environment Maps", SIGGRAPH 2001.
+// Ramamoorthi & Hanrahan, "An Efficient Representation for Irradiance Environment Maps", SIGGRAPH
+// 2001.
 //
 // Units: L_lm are coefficients of radiance L(ω) (sh.h basis). Irradiance
 //   E(n) = ∫ L(ω) max(n·ω, 0) dω = Σ_lm A_l · L_lm · Y_lm(n),
@@ -37,7 +38,7 @@ struct WindowChoice {
   ShWindow shape = ShWindow::kNone;  // the shape used (kAuto resolves to kHann shape, or kNone)
   double width = 0;                  // 0 when no window was applied
   std::vector<double> factors;       // w_l, l = 0..order-1
-  double minIrradiance = 0;          // min over the check sphere of the windowed E (per channel min)
+  double minIrradiance = 0;  // min over the check sphere of the windowed E (per channel min)
 };
 
 // kAuto: the weakest window keeping the reconstructed irradiance non-negative over the sphere —

@@ -1,10 +1,12 @@
 // Rotation of real SH coefficients by a 3×3 rotation, any order.
 // Ivanic & Ruedenberg, "Rotation Matrices for Real Spherical Harmonics. Direct Determination by
-// Recursion", J. Phys. Chem. 100 (1996) 6342, with the corrections in J. Phys. Chem. A 102 (1998) 9099.
+// Recursion", J. Phys. Chem. 100 (1996) 6342, with the corrections in J. Phys. Chem. A 102 (1998)
+// 9099.
 //
 // Meaning: for a function f with coefficients c (basis of sh.h), ShRotation(order, R).apply(c)
 // gives the coefficients of g(ω) = f(Rᵀω), i.e. f carried along by R: a light at direction d
-// before is at R·d after. Rotation never mixes bands, so it is stored as one (2l+1)² block per band.
+// before is at R·d after. Rotation never mixes bands, so it is stored as one (2l+1)² block per
+// band.
 #pragma once
 
 #include <glm/mat3x3.hpp>

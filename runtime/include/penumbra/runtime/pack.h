@@ -40,8 +40,8 @@ namespace penumbra::runtime {
 namespace pack {
 inline constexpr char kMagic[8] = {'P', 'N', 'M', 'B', 'R', 'P', 'A', 'K'};
 inline constexpr std::uint32_t kVersionMajor = 1;
-// The newest minor this code reads and writes. 1.1 adds the wavelet chunks; the writer stamps 1.0 on
-// packs without wavelet transport (they are exactly 1.0 files) and 1.1 on packs with it.
+// The newest minor this code reads and writes. 1.1 adds the wavelet chunks; the writer stamps 1.0
+// on packs without wavelet transport (they are exactly 1.0 files) and 1.1 on packs with it.
 inline constexpr std::uint32_t kVersionMinor = 1;
 inline constexpr std::uint32_t kVersionMinorBase = 0;
 inline constexpr std::size_t kHeaderSize = 64;

@@ -1,8 +1,8 @@
 // All-frequency wavelet transport bake (Ng, Ramamoorthi & Hanrahan, "All-Frequency Shadows Using
-// Non-linear Wavelet Lighting Approximation", SIGGRAPH 2003): one transport row per vertex of a hero
-// object (geometry relighting) or per pixel of a fixed camera (image relighting), over the texels
-// of a 6×N×N cube (faces and texel directions of core/environment.h), Haar-transformed per face,
-// quantized and stored light-major (core/wavelet_sparse.h).
+// Non-linear Wavelet Lighting Approximation", SIGGRAPH 2003): one transport row per vertex of a
+// hero object (geometry relighting) or per pixel of a fixed camera (image relighting), over the
+// texels of a 6×N×N cube (faces and texel directions of core/environment.h), Haar-transformed per
+// face, quantized and stored light-major (core/wavelet_sparse.h).
 //
 // Quantity per cube texel t (world directions, glTF frame), ΔΩ_t its EXACT solid angle, ω_t its
 // centre direction; ΔΩ is applied here, exactly once (the lighting is raw texel radiance):
@@ -40,10 +40,10 @@ inline constexpr int kWaveletMinCube = 8;
 inline constexpr int kWaveletMaxCube = 64;
 
 struct WaveletBakeSettings {
-  int cubeSize = 32;      // N: a power of two in 8..64 (6·N² lights)
-  int raysPerTexel = 1;   // R in 1..64
-  int bits = 8;           // 6, 7 or 8: signed quantization (core/wavelet_quantize.h); 0: float
-  bool dither = false;    // quantization dither (off: round to nearest)
+  int cubeSize = 32;           // N: a power of two in 8..64 (6·N² lights)
+  int raysPerTexel = 1;        // R in 1..64
+  int bits = 8;                // 6, 7 or 8: signed quantization (core/wavelet_quantize.h); 0: float
+  bool dither = false;         // quantization dither (off: round to nearest)
   float dropThreshold = 0.0f;  // |T̃| <= this is dropped before quantization (0 keeps all)
   std::uint64_t seed = 1;
   int threads = 0;                       // 0: TBB's default; > 0: an arena of that size
@@ -54,8 +54,8 @@ struct WaveletBakeSettings {
 
 // Blinn–Phong material of image relighting (grey: one scalar kd and ks).
 struct WaveletMaterial {
-  float kd = 0.8f;  // diffuse reflectance in [0, 1]
-  float ks = 0.2f;  // specular reflectance in [0, 1] (kd + ks <= 1 for energy conservation)
+  float kd = 0.8f;         // diffuse reflectance in [0, 1]
+  float ks = 0.2f;         // specular reflectance in [0, 1] (kd + ks <= 1 for energy conservation)
   float exponent = 32.0f;  // Blinn–Phong exponent e >= 0
 };
 
