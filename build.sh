@@ -5,6 +5,8 @@
 #   ./build.sh asan    build the Asan type (AddressSanitizer + UBSan) and run every test under it
 #   ./build.sh debug   build Debug and run every test
 #   ./build.sh bench   build Release and run the benchmarks (see docs/PERFORMANCE.md)
+#   ./build.sh fuzz [SECONDS]  build the libFuzzer targets with clang in build/fuzz and run each
+#                      SECONDS (default 15; docs/RELIABILITY.md)
 #   ./build.sh deps    only install the Debian packages
 set -euo pipefail
 cd "$(dirname "$0")"
@@ -73,6 +75,10 @@ case "$cmd" in
     ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
       run_tests build/asan
     ;;
+  fuzz)
+    install_deps
+    JOBS="$jobs" tools/fuzz/run_fuzzers.sh "${2:-15}"
+    ;;
   bench)
     install_deps
     configure_and_build Release build/release
@@ -81,7 +87,7 @@ case "$cmd" in
     done
     ;;
   *)
-    sed -n '2,9p' "$0" >&2
+    sed -n '2,11p' "$0" >&2
     exit 1
     ;;
 esac

@@ -111,7 +111,9 @@ class PrtShadingTest : public test::GlTest {
         const std::size_t v = std::size_t(y * kW + x);
         const float* t = &o.transfer[v * std::size_t(n * o.channels)];
         glm::dvec3 absSum(0.0);
-        for (int k = 0; k < n; ++k)
+        // Lighting of a lower order than the object's has fewer terms; the missing ones are zero.
+        const int terms = std::min(n, int(lighting.size()));
+        for (int k = 0; k < terms; ++k)
           for (int c = 0; c < 3; ++c)
             absSum[c] += std::fabs(double(lighting[std::size_t(k)][c]) *
                                    double(t[k * o.channels + (o.channels == 3 ? c : 0)]));

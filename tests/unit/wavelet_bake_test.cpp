@@ -207,7 +207,8 @@ TEST(WaveletBake, HardShadowEdgeSurvives) {
     s.heroObjects = {"floor"};
     auto r = bake::bakeWaveletTransport(objects, s);
     ASSERT_TRUE(r) << r.status().message();
-    const runtime::PackView view = parseOrDie(packOf(objects, *r));
+    const std::string bytes = packOf(objects, *r);  // the view points into these bytes
+    const runtime::PackView view = parseOrDie(bytes);
     const core::WaveletTransport t = view.copyWaveletTransport(0);
     runtime::WaveletRelighter rel(t, 1);
     ASSERT_TRUE(rel.setLighting(env));
