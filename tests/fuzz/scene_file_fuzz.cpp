@@ -1,5 +1,5 @@
-// libFuzzer entry point for scene files (bake/plan, docs/SCENE.md): parseScene on arbitrary text.
-// It parses in memory; the scene file name only anchors relative paths and names messages.
+// libFuzzer entry for the scene file parser (bake/plan scene_file.h): arbitrary bytes must give a
+// scene or a Status, never a crash, an exception or an assertion.
 #include <penumbra/bake/scene_file.h>
 
 #include <cstddef>
@@ -8,15 +8,15 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
-  auto scene = penumbra::bake::parseScene(text, "/fuzz/scene.json");
-  if (!scene) {
-    if (scene.status().message().empty()) __builtin_trap();
-    return 0;
+  penumbra::core::Expected<penumbra::bake::SceneDesc> scene =
+      penumbra::bake::parseScene(text, "/fuzz/scene.json");
+  if (scene) {
+    // Parsed scenes satisfy what the planner relies on.
+    if (scene->objects.empty() || scene->environments.empty()) __builtin_trap();
+    for (const auto& o : scene->objects)
+      if (o.name.empty() || o.mesh.empty() || (o.effects.allFrequency && !o.hero)) __builtin_trap();
+  } else if (scene.status().message().empty()) {
+    __builtin_trap();
   }
-  // An accepted scene names its objects and environments and resolves every path.
-  for (const auto& o : scene->objects)
-    if (o.name.empty() || o.mesh.empty()) __builtin_trap();
-  for (const auto& e : scene->environments)
-    if (e.name.empty() || e.path.empty()) __builtin_trap();
   return 0;
 }
