@@ -46,7 +46,10 @@ TEST_F(WaveletCli, BakeReportRelightAndBadInputs) {
   auto r = runCommand(bake() + " wavelet " + shellQuote(mesh) + " --cube 8 --bits 7 -o " +
                       shellQuote(pack) + " --report " + shellQuote(report) + " --threads 2");
   ASSERT_EQ(r.exitCode, 0) << r.err;
-  EXPECT_NE(r.err.find("penumbra-bake wavelet: trace  100.0%"), std::string::npos) << r.err;
+  // The progress line ends with the completed trace phase.
+  const std::size_t progress = r.err.rfind("penumbra-bake wavelet: trace");
+  ASSERT_NE(progress, std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("100.0%", progress), std::string::npos) << r.err;
   const nlohmann::json rep = nlohmann::json::parse(test::readWholeFile(report));
   EXPECT_EQ(rep["settings"]["bits"], 7);
   const std::size_t rows = rep["rows"].get<std::size_t>();

@@ -51,6 +51,19 @@ void ProgressLine::update(const char* phase, double fraction) {
   std::fflush(stderr);
 }
 
+core::Expected<bake::ImportedScene> importForBake(const std::string& mesh, std::size_t subdivideTo,
+                                                  const std::vector<double>& albedo) {
+  bake::ImportOptions options;
+  options.prep.subdivideToVertices = subdivideTo;
+  if (!albedo.empty()) {
+    if (albedo.size() != 3) return core::Status::usage("--albedo takes R,G,B");
+    for (double a : albedo)
+      if (!(a >= 0 && a <= 1)) return core::Status::usage("--albedo components must lie in [0, 1]");
+    options.albedoOverride = glm::vec3(albedo[0], albedo[1], albedo[2]);
+  }
+  return bake::importScene(mesh, options);
+}
+
 double secondsSince(const std::chrono::steady_clock::time_point& start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }

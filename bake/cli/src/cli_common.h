@@ -1,6 +1,7 @@
 // Shared plumbing of penumbra-bake's subcommands: error reporting by exit-code class, JSON output.
 #pragma once
 
+#include <penumbra/bake/import.h>
 #include <penumbra/core/status.h>
 
 #include <CLI/CLI.hpp>
@@ -54,6 +55,11 @@ class ProgressLine {
   double last_ = -1e9;
   std::mutex mutex_;
 };
+
+// Imports a mesh file for a bake: optional subdivision of each object to `subdivideTo` vertices
+// and an albedo override (`albedo` empty, or R,G,B in [0, 1] — a usage error otherwise).
+core::Expected<bake::ImportedScene> importForBake(const std::string& mesh, std::size_t subdivideTo,
+                                                  const std::vector<double>& albedo);
 
 // Seconds since `start` on the steady clock.
 double secondsSince(const std::chrono::steady_clock::time_point& start);

@@ -57,16 +57,8 @@ int runPrt(const PrtArgs& args) {
   settings.threads = args.threads;
   settings.rgb = args.rgb;
 
-  bake::ImportOptions importOptions;
-  importOptions.prep.subdivideToVertices = args.subdivideTo;
-  if (!args.albedo.empty()) {
-    if (args.albedo.size() != 3) return reportFailure(core::Status::usage("--albedo takes R,G,B"));
-    for (double a : args.albedo)
-      if (!(a >= 0 && a <= 1))
-        return reportFailure(core::Status::usage("--albedo components must lie in [0, 1]"));
-    importOptions.albedoOverride = glm::vec3(args.albedo[0], args.albedo[1], args.albedo[2]);
-  }
-  core::Expected<bake::ImportedScene> scene = bake::importScene(args.mesh, importOptions);
+  core::Expected<bake::ImportedScene> scene =
+      importForBake(args.mesh, args.subdivideTo, args.albedo);
   if (!scene) return reportFailure(scene.status());
   const double importSeconds = secondsSince(start);
 

@@ -9,7 +9,6 @@
 
 #include <cstdio>
 #include <memory>
-#include <mutex>
 
 namespace penumbra::cli {
 namespace {
@@ -79,32 +78,13 @@ int runWavelet(const WaveletArgs& args) {
                               "shades every visible surface"));
   }
 
-  bake::ImportOptions importOptions;
-  importOptions.prep.subdivideToVertices = args.subdivideTo;
-  if (!args.albedo.empty()) {
-    if (args.albedo.size() != 3) return reportFailure(core::Status::usage("--albedo takes R,G,B"));
-    for (double a : args.albedo)
-      if (!(a >= 0 && a <= 1))
-        return reportFailure(core::Status::usage("--albedo components must lie in [0, 1]"));
-    importOptions.albedoOverride = glm::vec3(args.albedo[0], args.albedo[1], args.albedo[2]);
-  }
-  core::Expected<bake::ImportedScene> scene = bake::importScene(args.mesh, importOptions);
+  core::Expected<bake::ImportedScene> scene =
+      importForBake(args.mesh, args.subdivideTo, args.albedo);
   if (!scene) return reportFailure(scene.status());
   const double importSeconds = secondsSince(start);
 
-  std::mutex progressMutex;
-  double lastPrint = -1;
-  auto progress = [&](const char* phase, double fraction) {
-    if (args.quiet) return;
-    std::lock_guard<std::mutex> lock(progressMutex);
-    const double now = secondsSince(start);
-    if (fraction < 1.0 && now - lastPrint < 0.5) return;
-    lastPrint = now;
-    std::fprintf(stderr, "\rpenumbra-bake wavelet: %-6s %5.1f%%  %6.1f s", phase, 100 * fraction,
-                 now);
-    if (fraction >= 1.0) std::fprintf(stderr, "\n");
-    std::fflush(stderr);
-  };
+  ProgressLine progressLine("penumbra-bake wavelet", args.quiet);
+  auto progress = [&](const char* phase, double fraction) { progressLine.update(phase, fraction); };
 
   bake::WaveletBakeStats stats;
   bake::PackBuilder pack;
