@@ -45,10 +45,12 @@ configure_and_build() {  # $1 = build type, $2 = build dir
   cmake --build "$2" -j "$jobs"
 }
 
-run_tests() {  # $1 = build dir
+run_tests() {  # $1 = build dir, then extra ctest arguments
   # Headless GL: EGL on Mesa without a display; windows (editor) run under xvfb-run from ctest.
   export EGL_PLATFORM=surfaceless
-  ctest --test-dir "$1" --output-on-failure -j "$jobs" --timeout 900
+  local dir=$1
+  shift
+  ctest --test-dir "$dir" --output-on-failure -j "$jobs" --timeout 900 "$@"
 }
 
 cmd=${1:-}
@@ -72,8 +74,12 @@ case "$cmd" in
   asan)
     install_deps
     configure_and_build Asan build/asan
-    ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-      run_tests build/asan
+    export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+    # Everything but GL with leak checks; the GL tests with address and UB checks only: in a process
+    # holding Mesa llvmpipe's worker threads LeakSanitizer's stop-the-world tracer can itself crash
+    # at exit (seen here), which would fail a passing test (docs/RELIABILITY.md).
+    ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 run_tests build/asan -LE gl
+    ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 run_tests build/asan -L gl
     ;;
   fuzz)
     install_deps
