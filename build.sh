@@ -16,7 +16,7 @@ root=$(pwd)
 packages=(
   build-essential cmake ninja-build ccache pkg-config git
   libglm-dev libtbb-dev libopenexr-dev libstb-dev libtinygltf-dev nlohmann-json3-dev libcli11-dev
-  libembree-dev libdraco-dev libopenmesh-dev libeigen3-dev
+  libembree-dev libdraco-dev libopenmesh-dev libeigen3-dev zlib1g-dev
   libepoxy-dev libegl-dev libgl1-mesa-dri libegl-mesa0 libgles-dev libglfw3-dev libimgui-dev
   glslang-tools xvfb xauth
   libgtest-dev libgmock-dev libbenchmark-dev clang libclang-rt-14-dev
