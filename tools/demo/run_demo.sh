@@ -68,13 +68,7 @@ echo "  $scene_dir/scene_report.json"
 echo "  Path each object takes under each map (runtime PathChooser, 5% budget, after hysteresis settles):"
 "$build/samples/scene_paths/penumbra-scene-paths" "$scene_dir" | sed 's/^/  /'
 
-echo "== 5. What accuracy costs in time: penumbra-bench accuracy --quick =="
-"$build/tools/bench/penumbra-bench" accuracy --quick --out "$out/accuracy" >/dev/null
-echo "  knob / map / mesh: knee of the error-against-time curve; cheapest setting within 5%"
-grep -E '^- .*(knee|cheapest)' "$out/accuracy/summary.md" | sed 's/^- /  /; s/\*\*//g'
-echo "  plots: $out/accuracy/*.png, summary: $out/accuracy/summary.md"
-
-echo "== 6. All-frequency wavelets (Ng, Ramamoorthi & Hanrahan 2003) vs SH on a hero under a small sun =="
+echo "== 5. All-frequency wavelets (Ng, Ramamoorthi & Hanrahan 2003) vs SH on a hero under a small sun =="
 # Blender's sunrise world: a sun of 32,744:1 holding 61% of the energy in 0.1% of the texels.
 hero_dir="$out/hero"
 mkdir -p "$hero_dir"
@@ -98,3 +92,9 @@ both.save(sys.argv[3])
 PY
   echo "  $hero_dir/side_by_side_$r.png (left: SH order 5 shadowed; right: wavelets 6x32x32, 200 area-weighted terms)"
 done
+
+echo "== 6. What accuracy costs in time: penumbra-bench accuracy --quick =="
+"$build/tools/bench/penumbra-bench" accuracy --quick --out "$out/accuracy" >/dev/null
+echo "  knob / map / mesh: knee of the error-against-time curve; cheapest setting within 5%"
+grep -E '^- .*(knee|cheapest)' "$out/accuracy/summary.md" | sed 's/^- /  /; s/\*\*//g'
+echo "  plots: $out/accuracy/*.png, summary: $out/accuracy/summary.md"
