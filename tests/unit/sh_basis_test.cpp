@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include "quadrature.h"
+
 #include <cmath>
 #include <cstdio>
 #include <random>
@@ -13,32 +15,8 @@ namespace pc = penumbra::core;
 namespace {
 
 using ld = long double;
+using penumbra::test::gaussLegendre;
 const ld kPiL = 3.141592653589793238462643383279502884L;
-
-// Gauss–Legendre nodes/weights on [−1, 1] by Newton on P_n, in long double.
-void gaussLegendre(int n, std::vector<ld>* x, std::vector<ld>* w) {
-  x->resize(n);
-  w->resize(n);
-  for (int i = 0; i < n; ++i) {
-    ld t = std::cos(kPiL * (i + 0.75L) / (n + 0.5L));
-    for (int it = 0; it < 100; ++it) {
-      ld p0 = 1, p1 = t;
-      for (int k = 2; k <= n; ++k) {
-        const ld p2 = ((2 * k - 1) * t * p1 - (k - 1) * p0) / k;
-        p0 = p1;
-        p1 = p2;
-      }
-      const ld dp = n * (t * p1 - p0) / (t * t - 1);
-      const ld dt = p1 / dp;
-      t -= dt;
-      if (std::fabs(dt) < 1e-19L) {
-        (*x)[i] = t;
-        (*w)[i] = 2 / ((1 - t * t) * dp * dp);
-        break;
-      }
-    }
-  }
-}
 
 // Real SH with the Condon–Shortley phase written from the standard table in (θ, φ), l <= 4.
 ld closedForm(int l, int m, ld theta, ld phi) {

@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 #include <glm/geometric.hpp>
 
+#include "quadrature.h"
+
 #include <cmath>
 #include <cstdio>
 #include <random>
@@ -15,31 +17,8 @@ namespace pc = penumbra::core;
 namespace {
 
 using ld = long double;
+using penumbra::test::gaussLegendre;
 const ld kPiL = 3.141592653589793238462643383279502884L;
-
-void gaussLegendre(int n, std::vector<ld>* x, std::vector<ld>* w) {
-  x->resize(n);
-  w->resize(n);
-  for (int i = 0; i < n; ++i) {
-    ld t = std::cos(kPiL * (i + 0.75L) / (n + 0.5L));
-    for (int it = 0; it < 100; ++it) {
-      ld p0 = 1, p1 = t;
-      for (int k = 2; k <= n; ++k) {
-        const ld p2 = ((2 * k - 1) * t * p1 - (k - 1) * p0) / k;
-        p0 = p1;
-        p1 = p2;
-      }
-      const ld dp = n * (t * p1 - p0) / (t * t - 1);
-      const ld dt = p1 / dp;
-      t -= dt;
-      if (std::fabs(dt) < 1e-19L) {
-        (*x)[i] = t;
-        (*w)[i] = 2 / ((1 - t * t) * dp * dp);
-        break;
-      }
-    }
-  }
-}
 
 ld legendre(int l, ld t) {
   ld p0 = 1, p1 = t;
