@@ -73,13 +73,7 @@ int runPrt(const PrtArgs& args) {
   nlohmann::json objects = nlohmann::json::array();
   for (std::size_t i = 0; i < scene->objects.size(); ++i) {
     const bake::MeshObject& m = scene->objects[i];
-    bake::PackObject o;
-    o.name = m.name;
-    o.worldFromObject = m.worldFromObject;
-    o.albedo = m.albedo;
-    o.positions = m.positions;
-    o.normals = m.normals;
-    o.indices = m.indices;
+    bake::PackObject o = bake::packObjectOf(m);
     o.transferOrder = std::uint32_t(result->order);
     o.transferChannels = std::uint32_t(result->channels);
     o.transferStorage =

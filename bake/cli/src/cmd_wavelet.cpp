@@ -119,13 +119,7 @@ int runWavelet(const WaveletArgs& args) {
       objects.back()["vertices"] = m.vertexCount();
       objects.back()["triangles"] = m.triangleCount();
       objects.back()["albedo"] = {m.albedo.x, m.albedo.y, m.albedo.z};
-      bake::PackObject o;
-      o.name = m.name;
-      o.worldFromObject = m.worldFromObject;
-      o.albedo = m.albedo;
-      o.positions = m.positions;
-      o.normals = m.normals;
-      o.indices = m.indices;
+      bake::PackObject o = bake::packObjectOf(m);
       o.albedoInTransfer = false;  // mono transport (ρ = 1) × the row albedo
       o.hasWavelet = true;
       o.wavelet = std::move(t.transport);

@@ -370,13 +370,7 @@ core::Expected<SceneBakeOutcome> bakeScene(const SceneDesc& scene,
       std::vector<PackObject> packObjects;
       for (std::size_t t = 0; t < targetPartIdx.size(); ++t) {
         const MeshObject& m = sceneParts[targetPartIdx[t]];
-        PackObject o;
-        o.name = m.name;
-        o.worldFromObject = m.worldFromObject;
-        o.albedo = m.albedo;
-        o.positions = m.positions;
-        o.normals = m.normals;
-        o.indices = m.indices;
+        PackObject o = packObjectOf(m);
         if (sh) {
           o.transferOrder = std::uint32_t(prt.order);
           o.transferChannels = std::uint32_t(prt.channels);

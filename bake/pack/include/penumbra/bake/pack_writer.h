@@ -8,6 +8,7 @@
 // pack in place.
 #pragma once
 
+#include <penumbra/bake/scene_mesh.h>
 #include <penumbra/core/status.h>
 #include <penumbra/core/wavelet_sparse.h>
 #include <penumbra/runtime/pack.h>
@@ -53,6 +54,19 @@ struct PackObject {
   std::uint32_t imageWidth = 0, imageHeight = 0;
   bool waveletDithered = false;
 };
+
+// A pack object holding `mesh`'s name, world transform, albedo and geometry, without transfer: what
+// every bake starts from before it adds its SH or wavelet data.
+inline PackObject packObjectOf(const MeshObject& mesh) {
+  PackObject o;
+  o.name = mesh.name;
+  o.worldFromObject = mesh.worldFromObject;
+  o.albedo = mesh.albedo;
+  o.positions = mesh.positions;
+  o.normals = mesh.normals;
+  o.indices = mesh.indices;
+  return o;
+}
 
 class PackBuilder {
  public:
