@@ -32,6 +32,12 @@ if(TARGET penumbra_gl)
   penumbra_embed_shaders(penumbra_gl "penumbra::gl::shaders" ${shaders})
 endif()
 
+# The scene layer a game embeds (penumbra/scene/scene.h): baked scenes drawn through gl.
+penumbra_glob_library(penumbra_scene scene)
+if(TARGET penumbra_scene)
+  target_link_libraries(penumbra_scene PUBLIC penumbra_gl penumbra_runtime penumbra_core)
+endif()
+
 # Headless EGL context (surfaceless Mesa here, any GPU driver elsewhere): tools and tests only.
 penumbra_glob_library(penumbra_gl_headless gl_headless)
 if(TARGET penumbra_gl_headless)

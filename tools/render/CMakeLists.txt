@@ -7,12 +7,12 @@ if(NOT (TARGET penumbra_gl AND TARGET penumbra_gl_headless AND TARGET penumbra_i
   return()
 endif()
 set(dir "${CMAKE_CURRENT_SOURCE_DIR}/src")
-add_library(penumbra_render_scene STATIC "${dir}/camera.cpp" "${dir}/render_scene.cpp"
+add_library(penumbra_render_scene STATIC "${dir}/render_scene.cpp"
                                          "${dir}/prt_render_scene.cpp" "${dir}/image_output.cpp"
                                          "${dir}/wavelet_lighting.cpp"
                                          "${dir}/wavelet_render_scene.cpp")
 target_include_directories(penumbra_render_scene PUBLIC "${dir}")
-target_link_libraries(penumbra_render_scene PUBLIC penumbra_gl penumbra_runtime penumbra_import penumbra_core
+target_link_libraries(penumbra_render_scene PUBLIC penumbra_scene penumbra_gl penumbra_runtime penumbra_import penumbra_core
                                             PRIVATE penumbra_io penumbra_env penumbra_stb_impl penumbra_stb)
 
 add_executable(penumbra-render "${dir}/main.cpp")

@@ -3,6 +3,7 @@
 #include "cli_common.h"
 
 #include <penumbra/bake/env_loader.h>
+#include <penumbra/core/rotation.h>
 #include <penumbra/core/sh.h>
 #include <penumbra/core/sh_convert.h>
 #include <penumbra/core/sh_irradiance.h>
@@ -30,13 +31,6 @@ struct IrradianceArgs {
 };
 
 // Rotation about +Y by `deg` (right-handed): a light at direction d moves to R·d.
-glm::dmat3 rotationY(double deg) {
-  const double a = deg * glm::pi<double>() / 180.0;
-  const double c = std::cos(a), s = std::sin(a);
-  // Column-major: columns are the images of x, y, z.
-  return glm::dmat3(glm::dvec3(c, 0, -s), glm::dvec3(0, 1, 0), glm::dvec3(s, 0, c));
-}
-
 nlohmann::json conventionJson(const core::EnvironmentMap& env) {
   nlohmann::json c;
   c["basis"] =
@@ -75,7 +69,7 @@ int runIrradiance(const IrradianceArgs& args) {
   core::ShProjectionStats projStats;
   std::vector<glm::dvec3> radiance = core::projectEnvironment(*env, args.order, &projStats);
   if (args.rotateYDeg != 0) {
-    const core::ShRotation rot(args.order, rotationY(args.rotateYDeg));
+    const core::ShRotation rot(args.order, core::rotationAboutY(args.rotateYDeg));
     std::vector<double> channel(radiance.size());
     for (int c = 0; c < 3; ++c) {
       for (std::size_t i = 0; i < radiance.size(); ++i) channel[i] = radiance[i][c];

@@ -9,6 +9,7 @@
 #include <penumbra/bake/atomic_file.h>
 #include <penumbra/bake/env_loader.h>
 #include <penumbra/bake/exr_writer.h>
+#include <penumbra/core/rotation.h>
 #include <penumbra/core/sh_projection.h>
 #include <penumbra/core/wavelet_cube.h>
 #include <penumbra/runtime/lighting.h>
@@ -48,12 +49,6 @@ bool endsWith(const std::string& s, const std::string& suffix) {
     if (std::tolower(static_cast<unsigned char>(c)) != suffix[i]) return false;
   }
   return true;
-}
-
-glm::dmat3 rotationY(double deg) {
-  const double a = deg * glm::pi<double>() / 180.0;
-  const double c = std::cos(a), s = std::sin(a);
-  return glm::dmat3(glm::dvec3(c, 0, -s), glm::dvec3(0, 1, 0), glm::dvec3(s, 0, c));
 }
 
 void appendNumber(std::string* out, double v) {
@@ -183,7 +178,7 @@ int runRelight(const RelightArgs& args) {
   core::Expected<runtime::Lighting> lighting =
       runtime::Lighting::Builder()
           .radiance(order, core::projectEnvironment(*env, order))
-          .rotation(rotationY(args.rotateYDeg))
+          .rotation(core::rotationAboutY(args.rotateYDeg))
           .build();
   if (!lighting) return reportFailure(lighting.status());
 

@@ -1,6 +1,8 @@
 // 64-bit FNV-1a (Fowler, Noll & Vo; IETF draft-eastlake-fnv) over bytes and files.
 #include <penumbra/bake/content_hash.h>
 
+#include <penumbra/core/hash.h>
+
 #include <cstdio>
 #include <fstream>
 #include <vector>
@@ -8,13 +10,7 @@
 namespace penumbra::bake {
 
 ContentHash& ContentHash::bytes(const void* data, std::size_t size) {
-  const auto* p = static_cast<const unsigned char*>(data);
-  std::uint64_t h = h_;
-  for (std::size_t i = 0; i < size; ++i) {
-    h ^= p[i];
-    h *= 1099511628211ull;
-  }
-  h_ = h;
+  h_ = core::fnv1a64(data, size, h_);
   return *this;
 }
 

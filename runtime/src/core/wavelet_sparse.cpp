@@ -22,6 +22,27 @@ std::size_t WaveletTransport::matrixBytes() const {
          runNnzBegin.size() * sizeof(std::uint64_t) + lightRunBegin.size() * sizeof(std::uint64_t);
 }
 
+WaveletTransportView viewOf(const WaveletTransport& t) {
+  WaveletTransportView v;
+  v.faceSize = t.faceSize;
+  v.rows = t.rows;
+  v.quantized = t.quantized;
+  v.bits = t.bits;
+  v.lights = t.lights();
+  v.runs = t.runs();
+  v.nonZeros = t.nonZeros();
+  v.lightRunBegin = t.lightRunBegin.data();
+  v.runBlock = t.runBlock.data();
+  v.runScale = t.quantized ? t.runScale.data() : nullptr;
+  v.runNnzBegin = t.runNnzBegin.data();
+  v.rowInBlock = t.rowInBlock.data();
+  v.qvalue = t.quantized ? t.qvalue.data() : nullptr;
+  v.fvalue = t.quantized ? nullptr : t.fvalue.data();
+  v.columnNorm = t.columnNorm.data();
+  v.albedo = t.albedo.data();
+  return v;
+}
+
 namespace {
 // One finished block: its non-empty lights in increasing order with their runs.
 struct BlockRuns {

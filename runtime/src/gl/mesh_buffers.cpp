@@ -11,22 +11,30 @@ namespace penumbra::gl {
 core::Expected<MeshBuffers> MeshBuffers::create(const std::vector<glm::vec3>& positions,
                                                 const std::vector<glm::vec3>& normals,
                                                 const std::vector<std::uint32_t>& indices) {
-  if (positions.empty() || indices.empty()) {
-    return core::Status::invalid("mesh has no vertices or no triangles");
-  }
   if (normals.size() != positions.size()) {
     return core::Status::invalid("mesh has " + std::to_string(positions.size()) +
                                  " positions but " + std::to_string(normals.size()) + " normals");
   }
-  if (indices.size() % 3 != 0) {
-    return core::Status::invalid("mesh index count " + std::to_string(indices.size()) +
+  return create(positions.empty() ? nullptr : &positions[0].x,
+                normals.empty() ? nullptr : &normals[0].x, positions.size(), indices.data(),
+                indices.size());
+}
+
+core::Expected<MeshBuffers> MeshBuffers::create(const float* positions, const float* normals,
+                                                std::size_t vertices, const std::uint32_t* indices,
+                                                std::size_t indexCount) {
+  if (vertices == 0 || indexCount == 0) {
+    return core::Status::invalid("mesh has no vertices or no triangles");
+  }
+  if (indexCount % 3 != 0) {
+    return core::Status::invalid("mesh index count " + std::to_string(indexCount) +
                                  " is not a multiple of 3");
   }
-  for (std::size_t i = 0; i < indices.size(); ++i) {
-    if (indices[i] >= positions.size()) {
+  for (std::size_t i = 0; i < indexCount; ++i) {
+    if (indices[i] >= vertices) {
       return core::Status::invalid("mesh index " + std::to_string(indices[i]) + " at " +
                                    std::to_string(i) + " is out of range (" +
-                                   std::to_string(positions.size()) + " vertices)");
+                                   std::to_string(vertices) + " vertices)");
     }
   }
   MeshBuffers m;
@@ -34,25 +42,25 @@ core::Expected<MeshBuffers> MeshBuffers::create(const std::vector<glm::vec3>& po
   glGenBuffers(2, m.vbo_);
   glGenBuffers(1, &m.ibo_);
   glBindVertexArray(m.vao_);
-  const std::vector<glm::vec3>* streams[2] = {&positions, &normals};
+  const float* streams[2] = {positions, normals};
   const unsigned locations[2] = {kPositionAttribute, kNormalAttribute};
   for (int s = 0; s < 2; ++s) {
     glBindBuffer(GL_ARRAY_BUFFER, m.vbo_[s]);
-    glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(streams[s]->size() * sizeof(glm::vec3)),
-                 streams[s]->data(), GL_STATIC_DRAW);
+    glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(vertices * sizeof(glm::vec3)), streams[s],
+                 GL_STATIC_DRAW);
     glEnableVertexAttribArray(locations[s]);
     glVertexAttribPointer(locations[s], 3, GL_FLOAT, GL_FALSE, sizeof(glm::vec3), nullptr);
   }
   glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, m.ibo_);  // recorded in the VAO
-  glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(indices.size() * sizeof(std::uint32_t)),
-               indices.data(), GL_STATIC_DRAW);
+  glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(indexCount * sizeof(std::uint32_t)), indices,
+               GL_STATIC_DRAW);
   glBindVertexArray(0);
   glBindBuffer(GL_ARRAY_BUFFER, 0);
-  m.vertexCount_ = positions.size();
-  m.indexCount_ = indices.size();
+  m.vertexCount_ = vertices;
+  m.indexCount_ = indexCount;
   if (glGetError() == GL_OUT_OF_MEMORY) {
     return core::Status::internal("out of GPU memory uploading a mesh of " +
-                                  std::to_string(positions.size()) + " vertices");
+                                  std::to_string(vertices) + " vertices");
   }
   return m;
 }

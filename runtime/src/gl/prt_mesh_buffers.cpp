@@ -6,6 +6,7 @@
 
 #include <epoxy/gl.h>
 
+#include <algorithm>
 #include <climits>
 #include <cmath>
 #include <string>
@@ -15,35 +16,52 @@
 namespace penumbra::gl {
 namespace {
 
-core::Status invalid(const runtime::PrtObject& o, const std::string& what) {
-  return core::Status::invalid("PRT object '" + o.name + "': " + what);
+core::Status invalid(const PrtMeshSource& o, const std::string& what) {
+  return core::Status::invalid("PRT object '" + std::string(o.name) + "': " + what);
 }
 
 }  // namespace
 
 core::Expected<PrtMeshBuffers> PrtMeshBuffers::create(const runtime::PrtObject& o) {
-  const std::size_t vertices = o.positions.size();
-  if (vertices == 0 || o.indices.empty()) return invalid(o, "no vertices or no triangles");
-  if (o.indices.size() % 3 != 0)
-    return invalid(o,
-                   "index count " + std::to_string(o.indices.size()) + " is not a multiple of 3");
-  for (std::size_t i = 0; i < o.indices.size(); ++i) {
+  const std::size_t row = std::size_t(o.order) * std::size_t(std::max(o.order, 0)) *
+                          std::size_t(std::max(o.channels, 0));
+  PrtMeshSource src;
+  src.name = o.name;
+  src.positions = o.positions.empty() ? nullptr : &o.positions[0].x;
+  src.vertices = o.positions.size();
+  src.indices = o.indices.data();
+  src.indexCount = o.indices.size();
+  src.order = o.order;
+  src.channels = o.channels;
+  src.transfer = o.transfer.data();
+  src.outputScale = o.outputScale();
+  const bool shapeOk = src.vertices > 0 && src.indexCount > 0 && o.order >= 1 &&
+                       o.order <= core::kMaxShOrder && (o.channels == 1 || o.channels == 3);
+  if (shapeOk && o.transfer.size() != src.vertices * row)
+    return invalid(src, std::to_string(o.transfer.size()) + " transfer values for " +
+                            std::to_string(src.vertices) + " vertices (expected " +
+                            std::to_string(src.vertices * row) + ")");
+  return create(src);
+}
+
+core::Expected<PrtMeshBuffers> PrtMeshBuffers::create(const PrtMeshSource& o) {
+  const std::size_t vertices = o.vertices;
+  if (vertices == 0 || o.indexCount == 0) return invalid(o, "no vertices or no triangles");
+  if (o.indexCount % 3 != 0)
+    return invalid(o, "index count " + std::to_string(o.indexCount) + " is not a multiple of 3");
+  for (std::size_t i = 0; i < o.indexCount; ++i) {
     if (o.indices[i] >= vertices)
       return invalid(o, "index " + std::to_string(o.indices[i]) + " at " + std::to_string(i) +
                             " is out of range (" + std::to_string(vertices) + " vertices)");
   }
-  if (o.order < 1 || o.order > runtime::kMaxLightingOrder)
+  if (o.order < 1 || o.order > core::kMaxShOrder)
     return invalid(o, "SH order " + std::to_string(o.order) + " is outside 1..8");
   if (o.channels != 1 && o.channels != 3)
     return invalid(o, std::to_string(o.channels) + " transfer channels (expected 1 or 3)");
   const std::size_t coeffs = std::size_t(core::shCount(o.order));
   const std::size_t row = coeffs * std::size_t(o.channels);
-  if (o.transfer.size() != vertices * row)
-    return invalid(o, std::to_string(o.transfer.size()) + " transfer values for " +
-                          std::to_string(vertices) + " vertices (expected " +
-                          std::to_string(vertices * row) + ")");
-  for (float t : o.transfer)
-    if (!std::isfinite(t)) return invalid(o, "non-finite transfer value");
+  for (std::size_t i = 0; i < vertices * row; ++i)
+    if (!std::isfinite(o.transfer[i])) return invalid(o, "non-finite transfer value");
 
   const std::size_t groups = (coeffs + 3) / 4;
   const std::size_t texelsPerVertex = groups * std::size_t(o.channels);
@@ -61,8 +79,7 @@ core::Expected<PrtMeshBuffers> PrtMeshBuffers::create(const runtime::PrtObject& 
   const std::size_t floatsPerVertex = texelsPerVertex * 4;
   std::vector<float> packed(vertices * floatsPerVertex, 0.0f);
   for (std::size_t v = 0; v < vertices; ++v) {
-    std::copy(o.transfer.begin() + std::ptrdiff_t(v * row),
-              o.transfer.begin() + std::ptrdiff_t((v + 1) * row),
+    std::copy(o.transfer + v * row, o.transfer + (v + 1) * row,
               packed.begin() + std::ptrdiff_t(v * floatsPerVertex));
   }
 
@@ -74,13 +91,13 @@ core::Expected<PrtMeshBuffers> PrtMeshBuffers::create(const runtime::PrtObject& 
   glGenTextures(1, &m.texture_);
   glBindVertexArray(m.vao_);
   glBindBuffer(GL_ARRAY_BUFFER, m.positions_);
-  glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(vertices * sizeof(glm::vec3)), o.positions.data(),
+  glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(vertices * sizeof(glm::vec3)), o.positions,
                GL_STATIC_DRAW);
   glEnableVertexAttribArray(0);  // kPositionAttribute (mesh_buffers.h)
   glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(glm::vec3), nullptr);
   glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, m.indices_);  // recorded in the VAO
-  glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(o.indices.size() * sizeof(std::uint32_t)),
-               o.indices.data(), GL_STATIC_DRAW);
+  glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(o.indexCount * sizeof(std::uint32_t)), o.indices,
+               GL_STATIC_DRAW);
   glBindVertexArray(0);
   glBindBuffer(GL_ARRAY_BUFFER, 0);
 
@@ -94,12 +111,12 @@ core::Expected<PrtMeshBuffers> PrtMeshBuffers::create(const runtime::PrtObject& 
 
   m.order_ = o.order;
   m.channels_ = o.channels;
-  m.outputScale_ = o.outputScale();
+  m.outputScale_ = o.outputScale;
   m.vertexCount_ = vertices;
-  m.indexCount_ = o.indices.size();
+  m.indexCount_ = o.indexCount;
   if (glGetError() == GL_OUT_OF_MEMORY)
-    return core::Status::internal("out of GPU memory uploading PRT object '" + o.name + "' (" +
-                                  std::to_string(vertices) + " vertices)");
+    return core::Status::internal("out of GPU memory uploading PRT object '" + std::string(o.name) +
+                                  "' (" + std::to_string(vertices) + " vertices)");
   return m;
 }
 

@@ -35,16 +35,25 @@ const char* streamModeName(StreamMode m) {
 core::Expected<StreamedColorMesh> StreamedColorMesh::create(
     const std::vector<glm::vec3>& positions, const std::vector<std::uint32_t>& indices,
     StreamMode mode) {
-  if (positions.empty() || indices.empty())
+  return create(positions.empty() ? nullptr : &positions[0].x, positions.size(), indices.data(),
+                indices.size(), mode);
+}
+
+core::Expected<StreamedColorMesh> StreamedColorMesh::create(const float* positions,
+                                                            std::size_t vertices,
+                                                            const std::uint32_t* indices,
+                                                            std::size_t indexCount,
+                                                            StreamMode mode) {
+  if (vertices == 0 || indexCount == 0)
     return core::Status::invalid("streamed mesh has no vertices or no triangles");
-  if (indices.size() % 3 != 0)
-    return core::Status::invalid("streamed mesh index count " + std::to_string(indices.size()) +
+  if (indexCount % 3 != 0)
+    return core::Status::invalid("streamed mesh index count " + std::to_string(indexCount) +
                                  " is not a multiple of 3");
-  for (std::size_t i = 0; i < indices.size(); ++i) {
-    if (indices[i] >= positions.size())
+  for (std::size_t i = 0; i < indexCount; ++i) {
+    if (indices[i] >= vertices)
       return core::Status::invalid("streamed mesh index " + std::to_string(indices[i]) + " at " +
                                    std::to_string(i) + " is out of range (" +
-                                   std::to_string(positions.size()) + " vertices)");
+                                   std::to_string(vertices) + " vertices)");
   }
   const bool storage = hasBufferStorage();
   if (mode == StreamMode::kPersistent && !storage)
@@ -54,16 +63,16 @@ core::Expected<StreamedColorMesh> StreamedColorMesh::create(
 
   StreamedColorMesh m;
   m.mode_ = mode;
-  m.vertexCount_ = positions.size();
-  m.indexCount_ = indices.size();
-  const GLsizeiptr regionBytes = GLsizeiptr(positions.size() * sizeof(glm::vec3));
+  m.vertexCount_ = vertices;
+  m.indexCount_ = indexCount;
+  const GLsizeiptr regionBytes = GLsizeiptr(vertices * sizeof(glm::vec3));
   glGenVertexArrays(1, &m.vao_);
   glGenBuffers(1, &m.positions_);
   glGenBuffers(1, &m.colors_);
   glGenBuffers(1, &m.indices_);
   glBindVertexArray(m.vao_);
   glBindBuffer(GL_ARRAY_BUFFER, m.positions_);
-  glBufferData(GL_ARRAY_BUFFER, regionBytes, positions.data(), GL_STATIC_DRAW);
+  glBufferData(GL_ARRAY_BUFFER, regionBytes, positions, GL_STATIC_DRAW);
   glEnableVertexAttribArray(0);  // kPositionAttribute (mesh_buffers.h)
   glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(glm::vec3), nullptr);
 
@@ -73,19 +82,19 @@ core::Expected<StreamedColorMesh> StreamedColorMesh::create(
     m.mapped_ = glMapBufferRange(GL_ARRAY_BUFFER, 0, regionBytes * kRegions, kPersistentFlags);
     if (m.mapped_) std::memset(m.mapped_, 0, std::size_t(regionBytes) * kRegions);
   } else {
-    const std::vector<glm::vec3> zeros(positions.size(), glm::vec3(0.0f));
+    const std::vector<glm::vec3> zeros(vertices, glm::vec3(0.0f));
     glBufferData(GL_ARRAY_BUFFER, regionBytes, zeros.data(), GL_STREAM_DRAW);
   }
   glEnableVertexAttribArray(kColorAttribute);
   glVertexAttribPointer(kColorAttribute, 3, GL_FLOAT, GL_FALSE, sizeof(glm::vec3), nullptr);
   glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, m.indices_);
-  glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(indices.size() * sizeof(std::uint32_t)),
-               indices.data(), GL_STATIC_DRAW);
+  glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(indexCount * sizeof(std::uint32_t)), indices,
+               GL_STATIC_DRAW);
   glBindVertexArray(0);
   glBindBuffer(GL_ARRAY_BUFFER, 0);
   if (glGetError() == GL_OUT_OF_MEMORY || (mode == StreamMode::kPersistent && !m.mapped_))
     return core::Status::internal("could not allocate/map the colour stream of a mesh of " +
-                                  std::to_string(positions.size()) + " vertices");
+                                  std::to_string(vertices) + " vertices");
   return m;
 }
 

@@ -1,8 +1,9 @@
-// LightingSpectrum: SH band energies by Parseval (Ramamoorthi & Hanrahan 2001's A_l attenuation
-// for diffuse exit radiance) and Haar coefficient energies in selection order (Ng et al. 2003).
+// LightingSpectrum: SH band energies by Parseval on the stored radiance SH (Ramamoorthi & Hanrahan
+// 2001's A_l attenuation for diffuse exit radiance) and Haar coefficient energies in selection
+// order (Ng et al. 2003).
 #include <penumbra/core/haar2d.h>
+#include <penumbra/core/hash.h>
 #include <penumbra/core/sh.h>
-#include <penumbra/core/sh_projection.h>
 #include <penumbra/runtime/lighting_spectrum.h>
 
 #include <algorithm>
@@ -14,137 +15,50 @@
 namespace penumbra::runtime {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr int kMaxTailBand = 65535;
-
-bool finiteImage(const core::ImageRgb& img) {
-  for (float v : img.rgb)
-    if (!std::isfinite(v)) return false;
-  return true;
-}
-
-// Σ_texels |L|²·ΔΩ in double, rows in order.
-double squaredIntegral(const core::EnvironmentMap& env) {
-  double sum = 0;
-  if (env.kind == core::EnvironmentMap::Kind::kEquirect) {
-    const core::ImageRgb& im = env.equirect;
-    for (int j = 0; j < im.height; ++j) {
-      double row = 0;
-      for (int i = 0; i < im.width; ++i) {
-        const float* p = &im.rgb[(std::size_t(j) * im.width + i) * 3];
-        const double e = double(p[0]) * p[0] + double(p[1]) * p[1] + double(p[2]) * p[2];
-        if (e != 0)
-          row += e * core::equirectTexelSolidAngle(env.mapping, im.width, im.height, i, j);
-      }
-      sum += row;
-    }
-  } else {
-    const int n = env.cubeSize();
-    for (int f = 0; f < 6; ++f)
-      for (int j = 0; j < n; ++j)
-        for (int i = 0; i < n; ++i) {
-          const float* p = &env.faces[f].rgb[(std::size_t(j) * n + i) * 3];
-          const double e = double(p[0]) * p[0] + double(p[1]) * p[1] + double(p[2]) * p[2];
-          if (e != 0) sum += e * core::cubeTexelSolidAngle(n, i, j);
-        }
-  }
-  return sum;
-}
-
-// Splat every source texel whole into the cube texel its centre falls in: ∫L is kept exactly
-// and a one-texel light stays one texel (bilinear resampling would miss or smear it). Only used
-// when every source texel is smaller than every cube texel, so no cube texel is left empty.
-core::EnvironmentMap splatEquirectToCube(const core::EnvironmentMap& env, int n) {
-  const core::ImageRgb& im = env.equirect;
-  std::vector<double> acc(core::cubeWaveletCount(n) * 3, 0.0);
-  for (int j = 0; j < im.height; ++j)
-    for (int i = 0; i < im.width; ++i) {
-      const float* p = &im.rgb[(std::size_t(j) * im.width + i) * 3];
-      if (p[0] == 0 && p[1] == 0 && p[2] == 0) continue;
-      const glm::dvec3 d = core::equirectTexelDirection(env.mapping, im.width, im.height, i, j);
-      const double w = core::equirectTexelSolidAngle(env.mapping, im.width, im.height, i, j);
-      double u = 0, v = 0;
-      const int f = int(core::cubeFaceOf(d, &u, &v));
-      const int x = std::clamp(int(std::floor((u + 1) * 0.5 * n)), 0, n - 1);
-      const int y = std::clamp(int(std::floor((v + 1) * 0.5 * n)), 0, n - 1);
-      double* a = &acc[(std::size_t(f) * n * n + std::size_t(y) * n + x) * 3];
-      for (int c = 0; c < 3; ++c) a[c] += double(p[c]) * w;
-    }
-  core::EnvironmentMap cube;
-  cube.kind = core::EnvironmentMap::Kind::kCube;
-  cube.source = env.source;
-  for (int f = 0; f < 6; ++f) {
-    cube.faces[f] = core::ImageRgb(n, n);
-    for (int y = 0; y < n; ++y)
-      for (int x = 0; x < n; ++x) {
-        const double inv = 1.0 / core::cubeTexelSolidAngle(n, x, y);
-        const double* a = &acc[(std::size_t(f) * n * n + std::size_t(y) * n + x) * 3];
-        float* o = &cube.faces[f].rgb[(std::size_t(y) * n + x) * 3];
-        for (int c = 0; c < 3; ++c) o[c] = float(a[c] * inv);
-      }
-  }
-  return cube;
-}
-
-core::EnvironmentMap lightingCube(const core::EnvironmentMap& env, int n) {
-  if (env.kind == core::EnvironmentMap::Kind::kCube) {
-    if (env.cubeSize() == n) return env;
-    const int s = env.cubeSize();
-    return lightingCube(core::cubeToEquirect(env, 4 * s, 2 * s, 2), n);
-  }
-  const core::ImageRgb& im = env.equirect;
-  double maxSource = 0;
-  for (int j = 0; j < im.height; ++j)
-    maxSource = std::max(maxSource, core::equirectTexelSolidAngle(env.mapping, im.width, im.height,
-                                                                  im.width / 2, j));
-  if (maxSource <= 0.5 * core::cubeTexelSolidAngle(n, 0, 0)) return splatEquirectToCube(env, n);
-  return core::equirectToCube(env, n, 4);
-}
-
-std::uint64_t fnv(std::uint64_t h, const void* data, std::size_t bytes) {
-  const auto* p = static_cast<const unsigned char*>(data);
-  for (std::size_t i = 0; i < bytes; ++i) {
-    h ^= p[i];
-    h *= 1099511628211ull;
-  }
-  return h;
-}
 
 }  // namespace
 
 core::Expected<LightingSpectrum> LightingSpectrum::compute(const core::EnvironmentMap& env,
                                                            const LightingSpectrumOptions& o) {
-  const std::string name = env.source.empty() ? std::string("lighting") : env.source;
-  if (o.maxShOrder < 1 || o.maxShOrder > 8)
+  core::EnvironmentLightingSettings settings;
+  settings.order = std::clamp(o.maxShOrder, 1, core::kMaxShOrder);
+  settings.window = core::ShWindow::kNone;
+  settings.cubeFaceSize = o.waveletFaceSize;
+  settings.threads = o.threads;
+  auto lighting = core::computeEnvironmentLighting(env, settings);
+  if (!lighting) return lighting.status();
+  lighting->name = env.source;
+  return compute(*lighting, glm::dmat3(1.0), o);
+}
+
+core::Expected<LightingSpectrum> LightingSpectrum::compute(const core::EnvironmentLighting& l,
+                                                           const glm::dmat3& rotation,
+                                                           const LightingSpectrumOptions& o) {
+  const std::string name = l.name.empty() ? std::string("lighting") : l.name;
+  if (o.maxShOrder < 1 || o.maxShOrder > core::kMaxShOrder)
     return core::Status::invalid(name + ": SH order " + std::to_string(o.maxShOrder) +
                                  " outside 1..8");
-  if (!core::isHaarSize(o.waveletFaceSize))
+  if (!core::isHaarSize(o.waveletFaceSize) || o.waveletFaceSize > l.cubeFaceSize())
     return core::Status::invalid(name + ": wavelet face size " + std::to_string(o.waveletFaceSize) +
-                                 " is not a power of two in 1..1024");
+                                 " is not a power of two up to the lighting cube's " +
+                                 std::to_string(l.cubeFaceSize()));
   if (o.priority == core::WaveletPriority::kTransport)
     return core::Status::invalid(
         name + ": the transport priority is per object; use kArea or kUnweighted");
-  if (env.kind == core::EnvironmentMap::Kind::kEquirect) {
-    if (env.equirect.empty()) return core::Status::invalid(name + ": empty environment map");
-    if (!finiteImage(env.equirect))
-      return core::Status::invalid(name + ": non-finite texels in the environment map");
-  } else {
-    if (env.faces[0].empty()) return core::Status::invalid(name + ": empty cube map");
-    for (const auto& f : env.faces)
-      if (f.width != env.cubeSize() || f.height != env.cubeSize() || !finiteImage(f))
-        return core::Status::invalid(name + ": cube faces unequal, non-square or non-finite");
-  }
+  if (core::Status st = core::validateEnvironmentLighting(l); !st) return st;
 
   LightingSpectrum s;
   // ---- SH: Parseval on the map itself ----
+  // Band energies are rotation invariant: the unrotated radiance SH serve every rotation.
   const int n8 = o.maxShOrder;
-  const std::vector<glm::dvec3> coeffs = core::projectEnvironment(env, n8, nullptr, o.threads);
+  const std::vector<glm::dvec3>& coeffs = l.radiance;
   s.bandEnergy_.assign(std::size_t(n8), 0.0);
   for (int i = 0; i < n8 * n8; ++i) {
     const glm::dvec3& c = coeffs[std::size_t(i)];
     s.bandEnergy_[std::size_t(core::shBand(i))] += c.x * c.x + c.y * c.y + c.z * c.z;
   }
-  s.total_ = squaredIntegral(env);
+  s.total_ = l.totalEnergy;
 
   // a_l = A_l/π by the ratio recurrence of sh_irradiance.h's closed form (even l >= 2:
   // a_l = 2(−1)^(l/2−1)/((l+2)(l−1)) · g_l, g_l = C(l, l/2)/2^l, g_{l+2} = g_l (l+1)/(l+2)).
@@ -200,7 +114,7 @@ core::Expected<LightingSpectrum> LightingSpectrum::compute(const core::Environme
   // ---- wavelets ----
   const int n = o.waveletFaceSize;
   s.priority_ = o.priority;
-  s.cube_ = lightingCube(env, n);
+  s.cube_ = core::lightingCube(l.cube, n, rotation);
   auto wav = core::cubeHaarForwardRgb(s.cube_);
   if (!wav) return wav.status();
   s.wavelets_ = std::move(*wav);
@@ -231,16 +145,16 @@ core::Expected<LightingSpectrum> LightingSpectrum::compute(const core::Environme
   s.waveletTotal_ = suffix[0];
   s.residual_.assign(suffix.begin(), suffix.begin() + std::ptrdiff_t(maxTerms) + 1);
 
-  std::uint64_t h = 1469598103934665603ull;
-  h = fnv(h, &s.total_, sizeof s.total_);
-  h = fnv(h, s.bandEnergy_.data(), s.bandEnergy_.size() * sizeof(double));
-  h = fnv(h, &s.waveletTotal_, sizeof s.waveletTotal_);
-  h = fnv(h, s.wavelets_.r.data(), lights * sizeof(float));
-  h = fnv(h, s.wavelets_.g.data(), lights * sizeof(float));
-  h = fnv(h, s.wavelets_.b.data(), lights * sizeof(float));
+  std::uint64_t h = core::kFnv1aOffset;
+  h = core::fnv1a64(&s.total_, sizeof s.total_, h);
+  h = core::fnv1a64(s.bandEnergy_.data(), s.bandEnergy_.size() * sizeof(double), h);
+  h = core::fnv1a64(&s.waveletTotal_, sizeof s.waveletTotal_, h);
+  h = core::fnv1a64(s.wavelets_.r.data(), lights * sizeof(float), h);
+  h = core::fnv1a64(s.wavelets_.g.data(), lights * sizeof(float), h);
+  h = core::fnv1a64(s.wavelets_.b.data(), lights * sizeof(float), h);
   const int pr = int(o.priority);
-  h = fnv(h, &pr, sizeof pr);
-  h = fnv(h, &maxTerms, sizeof maxTerms);
+  h = core::fnv1a64(&pr, sizeof pr, h);
+  h = core::fnv1a64(&maxTerms, sizeof maxTerms, h);
   s.fingerprint_ = h == 0 ? 1 : h;  // 0 means "no cache" in PathState
   return s;
 }

@@ -54,12 +54,17 @@ bool sameChoice(const Option& o, const PathState& s) {
 const char* lightingPathName(LightingPath p) { return p == LightingPath::kSh ? "sh" : "wavelet"; }
 
 WaveletObjectInfo describeWaveletTransport(const core::WaveletTransport& t) {
+  return describeWaveletTransport(core::viewOf(t));
+}
+
+WaveletObjectInfo describeWaveletTransport(const core::WaveletTransportView& t) {
   WaveletObjectInfo info;
   info.faceSize = t.faceSize;
   info.rows = t.rows;
-  info.columnNorm = t.columnNorm;
-  info.density = t.density();
-  const std::size_t lights = t.lights();
+  const std::size_t lights = t.lights;
+  info.columnNorm.assign(t.columnNorm, t.columnNorm + lights);
+  const double cells = double(t.rows) * double(lights);
+  info.density = cells > 0 ? double(t.nonZeros) / cells : 0.0;
   info.lightNonZeros.resize(lights);
   for (std::size_t j = 0; j < lights; ++j)
     info.lightNonZeros[j] =

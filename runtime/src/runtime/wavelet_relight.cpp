@@ -3,8 +3,6 @@
 // Approximation", SIGGRAPH 2003, sections 5–6).
 #include <penumbra/runtime/wavelet_relight.h>
 
-#include "wavelet_pool.h"
-
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #include <xmmintrin.h>
@@ -14,7 +12,6 @@
 #include <cassert>
 #include <chrono>
 #include <cstdint>
-#include <functional>
 #include <string>
 
 namespace penumbra::runtime {
@@ -110,8 +107,9 @@ void accumulateFull(const std::vector<FullRun>& runs, float* __restrict dense) {
 }  // namespace
 
 struct WaveletRelighter::Impl {
-  const core::WaveletTransport& t;
-  detail::WaveletPool pool;
+  core::WaveletTransportView t;
+  core::JobSystem* jobs;  // null: the default pool
+  int parts;
   core::CubeWaveletsRgb lighting;
   std::vector<float> supportTexels;
   std::vector<float> priority;
@@ -126,16 +124,19 @@ struct WaveletRelighter::Impl {
   };
   std::vector<Scratch> scratch;  // one per thread: nothing shared while the product runs
 
-  Impl(const core::WaveletTransport& transport, int threads)
-      : t(transport), pool(threads), supportTexels(core::cubeSupportTexels(transport.faceSize)) {
-    scratch.resize(std::size_t(pool.size()));
+  Impl(const core::WaveletTransportView& transport, core::JobSystem* j, int p)
+      : t(transport),
+        jobs(j),
+        parts(p),
+        supportTexels(core::cubeSupportTexels(transport.faceSize)) {
+    scratch.resize(std::size_t(parts));
   }
 
   void productPart(int part, const std::vector<std::uint32_t>& terms, float* out) {
     const std::uint32_t blocks = t.blocks();
-    const std::uint32_t parts = std::uint32_t(pool.size());
-    const std::uint32_t first = std::uint32_t(std::uint64_t(blocks) * part / parts);
-    const std::uint32_t last = std::uint32_t(std::uint64_t(blocks) * (part + 1) / parts);
+    const std::uint32_t first = std::uint32_t(std::uint64_t(blocks) * part / std::uint32_t(parts));
+    const std::uint32_t last =
+        std::uint32_t(std::uint64_t(blocks) * (part + 1) / std::uint32_t(parts));
     Scratch& s = scratch[std::size_t(part)];
     s.nnz = s.runs = s.fullNnz = 0;
     if (first == last) return;
@@ -147,9 +148,9 @@ struct WaveletRelighter::Impl {
     s.coef.resize(3 * k);
     for (std::size_t i = 0; i < k; ++i) {
       const std::uint32_t j = terms[i];
-      const auto b = t.runBlock.begin() + std::ptrdiff_t(t.lightRunBegin[j]);
-      const auto e = t.runBlock.begin() + std::ptrdiff_t(t.lightRunBegin[j + 1]);
-      s.cursor[i] = std::uint64_t(std::lower_bound(b, e, first) - t.runBlock.begin());
+      const std::uint32_t* b = t.runBlock + t.lightRunBegin[j];
+      const std::uint32_t* e = t.runBlock + t.lightRunBegin[j + 1];
+      s.cursor[i] = std::uint64_t(std::lower_bound(b, e, first) - t.runBlock);
       s.end[i] = t.lightRunBegin[j + 1];
       s.coef[3 * i] = lighting.r[j];
       s.coef[3 * i + 1] = lighting.g[j];
@@ -157,8 +158,8 @@ struct WaveletRelighter::Impl {
     }
     float* sparse = s.sparse.data();
     float* dense = s.dense.data();
-    const std::uint8_t* rows = t.rowInBlock.data();
-    const float* alb = t.albedo.data();
+    const std::uint8_t* rows = t.rowInBlock;
+    const float* alb = t.albedo;
     for (std::uint32_t block = first; block < last; ++block) {
       std::fill(sparse, sparse + kRows * 4, 0.0f);
       s.full.clear();
@@ -178,8 +179,8 @@ struct WaveletRelighter::Impl {
         // (Integer addresses: a prefetch hint never faults, and no pointer leaves its array.)
         if (h + 1 < s.end[i]) {
           const std::uintptr_t nv =
-              t.quantized ? reinterpret_cast<std::uintptr_t>(t.qvalue.data()) + e1
-                          : reinterpret_cast<std::uintptr_t>(t.fvalue.data()) + e1 * sizeof(float);
+              t.quantized ? reinterpret_cast<std::uintptr_t>(t.qvalue) + e1
+                          : reinterpret_cast<std::uintptr_t>(t.fvalue) + e1 * sizeof(float);
           const std::uintptr_t ni = reinterpret_cast<std::uintptr_t>(rows) + e1;
           for (std::uintptr_t line = 0; line < 4; ++line) {
             _mm_prefetch(reinterpret_cast<const char*>(nv + 64 * line), _MM_HINT_T0);
@@ -189,14 +190,14 @@ struct WaveletRelighter::Impl {
 #endif
         if (e1 - e0 == kRows) {
           s.fullNnz += kRows;
-          s.full.push_back({t.quantized ? static_cast<const void*>(t.qvalue.data() + e0)
-                                        : static_cast<const void*>(t.fvalue.data() + e0),
+          s.full.push_back({t.quantized ? static_cast<const void*>(t.qvalue + e0)
+                                        : static_cast<const void*>(t.fvalue + e0),
                             {c[0], c[1], c[2]}});
         } else {
           if (t.quantized)
-            accumulateSparse(sparse, rows + e0, t.qvalue.data() + e0, e1 - e0, c);
+            accumulateSparse(sparse, rows + e0, t.qvalue + e0, e1 - e0, c);
           else
-            accumulateSparse(sparse, rows + e0, t.fvalue.data() + e0, e1 - e0, c);
+            accumulateSparse(sparse, rows + e0, t.fvalue + e0, e1 - e0, c);
         }
       }
       const std::size_t row0 = std::size_t(block) * kRows;
@@ -220,11 +221,15 @@ struct WaveletRelighter::Impl {
   }
 };
 
-WaveletRelighter::WaveletRelighter(const core::WaveletTransport& transport, int threads) {
-  int n = threads > 0 ? threads : int(std::thread::hardware_concurrency());
-  // Each thread owns at least one block.
+WaveletRelighter::WaveletRelighter(const core::WaveletTransport& transport, int parts)
+    : WaveletRelighter(core::viewOf(transport), nullptr, parts) {}
+
+WaveletRelighter::WaveletRelighter(const core::WaveletTransportView& transport,
+                                   core::JobSystem* jobs, int parts) {
+  int n = parts > 0 ? parts : (jobs ? *jobs : core::defaultJobSystem()).concurrency();
+  // Each part owns at least one block.
   n = std::max(1, std::min<int>(n, int(std::max<std::uint32_t>(1, transport.blocks()))));
-  impl_ = std::make_unique<Impl>(transport, n);
+  impl_ = std::make_unique<Impl>(transport, jobs, n);
   impl_->lighting.n = transport.faceSize;
   const std::size_t lights = core::cubeWaveletCount(transport.faceSize);
   impl_->lighting.r.assign(lights, 0.0f);
@@ -257,9 +262,8 @@ WaveletFrameStats WaveletRelighter::relight(const WaveletRelightOptions& options
   const auto t0 = std::chrono::steady_clock::now();
   Impl& m = *impl_;
   const float* weights = options.priority == core::WaveletPriority::kArea ? m.supportTexels.data()
-                         : options.priority == core::WaveletPriority::kTransport
-                             ? m.t.columnNorm.data()
-                             : nullptr;
+                         : options.priority == core::WaveletPriority::kTransport ? m.t.columnNorm
+                                                                                 : nullptr;
   core::waveletPriorities(m.lighting, options.priority, weights, m.priority);
   m.selection =
       core::selectWaveletTerms(m.priority, options.terms, m.selection, options.hysteresis);
@@ -274,10 +278,9 @@ WaveletFrameStats WaveletRelighter::relightTerms(const std::vector<std::uint32_t
                                                  float* rgbOut) {
   Impl& m = *impl_;
   assert(std::is_sorted(terms.begin(), terms.end()) && "relightTerms(): terms must be increasing");
-  assert((terms.empty() || terms.back() < m.t.lights()) && "relightTerms(): light out of range");
+  assert((terms.empty() || terms.back() < m.t.lights) && "relightTerms(): light out of range");
   const auto t0 = std::chrono::steady_clock::now();
-  const std::function<void(int)> job = [&](int part) { m.productPart(part, terms, rgbOut); };
-  m.pool.run(job);
+  core::parallelFor(m.jobs, m.parts, [&](int part) { m.productPart(part, terms, rgbOut); });
   WaveletFrameStats s;
   s.terms = terms.size();
   std::uint64_t runs = 0, fullNnz = 0;
@@ -296,6 +299,6 @@ WaveletFrameStats WaveletRelighter::relightTerms(const std::vector<std::uint32_t
 }
 
 const std::vector<std::uint32_t>& WaveletRelighter::selection() const { return impl_->selection; }
-int WaveletRelighter::threads() const { return impl_->pool.size(); }
+int WaveletRelighter::threads() const { return impl_->parts; }
 
 }  // namespace penumbra::runtime

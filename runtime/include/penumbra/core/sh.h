@@ -19,6 +19,9 @@
 
 namespace penumbra::core {
 
+// The highest SH order (bands) any Penumbra file, shader or API takes: 8 bands, 64 coefficients.
+// Every other limit on the order (pack records, lighting, GL programs) is this one.
+inline constexpr int kMaxShOrder = 8;
 constexpr int kMaxFastShOrder = 5;  // closed forms exist for bands l <= 4
 
 constexpr int shIndex(int l, int m) { return l * (l + 1) + m; }

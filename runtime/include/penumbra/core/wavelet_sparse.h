@@ -60,6 +60,32 @@ struct WaveletTransport {
   std::size_t bytesPerNonZero() const { return quantized ? 2 : 5; }
 };
 
+// The same matrix as read-only arrays owned by someone else (a WaveletTransport, or a pack mapped
+// in memory: runtime::waveletTransportView): what the relighter reads, so a mapped pack is relit
+// in place without a copy. Counts as in WaveletTransport; runScale null unless quantized, qvalue
+// null unless quantized, fvalue null if quantized.
+struct WaveletTransportView {
+  int faceSize = 0;
+  std::uint32_t rows = 0;
+  bool quantized = true;
+  int bits = 8;
+  std::size_t lights = 0, runs = 0, nonZeros = 0;
+  const std::uint64_t* lightRunBegin = nullptr;  // lights + 1
+  const std::uint32_t* runBlock = nullptr;       // runs
+  const float* runScale = nullptr;               // runs
+  const std::uint64_t* runNnzBegin = nullptr;    // runs + 1
+  const std::uint8_t* rowInBlock = nullptr;      // non-zeros
+  const std::int8_t* qvalue = nullptr;           // non-zeros
+  const float* fvalue = nullptr;                 // non-zeros
+  const float* columnNorm = nullptr;             // lights
+  const float* albedo = nullptr;                 // rows · 3
+
+  std::uint32_t blocks() const { return (rows + kWaveletBlockRows - 1) / kWaveletBlockRows; }
+  std::size_t bytesPerNonZero() const { return quantized ? 2 : 5; }
+};
+// A view of `t` (which must outlive it).
+WaveletTransportView viewOf(const WaveletTransport& t);
+
 struct WaveletBuildOptions {
   bool quantize = true;          // false: keep float values (exact variant)
   QuantizeOptions quantization;  // bits, dither, seed

@@ -23,6 +23,11 @@ class MeshBuffers {
   static core::Expected<MeshBuffers> create(const std::vector<glm::vec3>& positions,
                                             const std::vector<glm::vec3>& normals,
                                             const std::vector<std::uint32_t>& indices);
+  // The same from arrays in place (e.g. a mapped pack): 3·vertices floats each, indexCount
+  // indices.
+  static core::Expected<MeshBuffers> create(const float* positions, const float* normals,
+                                            std::size_t vertices, const std::uint32_t* indices,
+                                            std::size_t indexCount);
 
   MeshBuffers(MeshBuffers&& other) noexcept;
   MeshBuffers& operator=(MeshBuffers&& other) noexcept;

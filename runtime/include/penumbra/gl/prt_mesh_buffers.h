@@ -20,8 +20,25 @@
 #include <glm/vec3.hpp>
 
 #include <cstddef>
+#include <cstdint>
+#include <string_view>
 
 namespace penumbra::gl {
+
+// What an upload reads, in place (a mapped pack, a PrtObject's vectors): positions 3·vertices
+// floats (object space), indexCount indices, transfer vertices·order²·channels floats in the pack
+// layout ((v·order² + k)·channels + c), and the per-channel factor on Σ L_i T_i.
+struct PrtMeshSource {
+  std::string_view name;
+  const float* positions = nullptr;
+  std::size_t vertices = 0;
+  const std::uint32_t* indices = nullptr;
+  std::size_t indexCount = 0;
+  int order = 0;
+  int channels = 0;
+  const float* transfer = nullptr;
+  glm::vec3 outputScale{1.0f};
+};
 
 class PrtMeshBuffers {
  public:
@@ -30,6 +47,7 @@ class PrtMeshBuffers {
   // transfer, texel count within GL_MAX_TEXTURE_BUFFER_SIZE. Invalid input naming the object
   // otherwise; internal when the driver runs out of memory. The object's data is copied.
   static core::Expected<PrtMeshBuffers> create(const runtime::PrtObject& object);
+  static core::Expected<PrtMeshBuffers> create(const PrtMeshSource& source);
 
   PrtMeshBuffers(PrtMeshBuffers&& other) noexcept;
   PrtMeshBuffers& operator=(PrtMeshBuffers&& other) noexcept;

@@ -38,6 +38,11 @@ class StreamedColorMesh {
   static core::Expected<StreamedColorMesh> create(const std::vector<glm::vec3>& positions,
                                                   const std::vector<std::uint32_t>& indices,
                                                   StreamMode mode = StreamMode::kAuto);
+  // The same from arrays in place (e.g. a mapped pack): 3·vertices floats, indexCount indices.
+  static core::Expected<StreamedColorMesh> create(const float* positions, std::size_t vertices,
+                                                  const std::uint32_t* indices,
+                                                  std::size_t indexCount,
+                                                  StreamMode mode = StreamMode::kAuto);
 
   StreamedColorMesh(StreamedColorMesh&& other) noexcept;
   StreamedColorMesh& operator=(StreamedColorMesh&& other) noexcept;

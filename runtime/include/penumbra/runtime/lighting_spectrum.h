@@ -6,14 +6,15 @@
 //   total           ∫ |L|² dω = Σ_texels |L|²·ΔΩ (exact texel solid angles, environment.h)
 //   band l          Σ_m |L_lm|² of the radiance SH (core::projectEnvironment, l = 0..maxOrder−1)
 //   SH residual(n)  total − Σ_{l<n} band l     (Parseval: what an order-n projection misses)
-// Wavelets: the lighting is put on a 6×N×N cube (N = options.waveletFaceSize; an equirect map
-// whose texels are all smaller than the cube's is SPLATTED texel by texel, which conserves ∫L
-// exactly and keeps a one-texel light one texel; coarser maps are resampled bilinearly), Haar-
-// transformed per face (core/wavelet_cube.h), and its terms ordered by the selection priority the
-// relighter will use (kUnweighted or kArea, core/wavelet_select.h; ties toward the lower index, so
-// the first k of the order are exactly core::selectWaveletTerms' k-set). The Haar basis is
-// orthonormal in texel space, so a coefficient's energy in steradian terms is |L̃_j|²·Ω̄_j with Ω̄_j
-// the mean texel solid angle over its support:
+// Everything comes from one core::EnvironmentLighting (core/environment_lighting.h): the SH band
+// energies from its order-8 radiance SH (rotation invariant), the total from its ∫|L|², and the
+// wavelet lighting from core::lightingCube(lighting.cube, N, rotation) — the very cube a relighter
+// given wavelets() lights with (N = options.waveletFaceSize), Haar-transformed per face
+// (core/wavelet_cube.h), and its terms ordered by the selection priority the relighter will use
+// (kUnweighted or kArea, core/wavelet_select.h; ties toward the lower index, so the first k of the
+// order are exactly core::selectWaveletTerms' k-set). The Haar basis is orthonormal in texel space,
+// so a coefficient's energy in steradian terms is |L̃_j|²·Ω̄_j with Ω̄_j the mean texel solid angle
+// over its support:
 //   wavelet total     Σ_j |L̃_j|²·Ω̄_j       (≈ ∫|L|² of the cube)
 //   wavelet residual(k) Σ_{j not in the first k} |L̃_j|²·Ω̄_j
 //
@@ -23,9 +24,12 @@
 #pragma once
 
 #include <penumbra/core/environment.h>
+#include <penumbra/core/environment_lighting.h>
 #include <penumbra/core/status.h>
 #include <penumbra/core/wavelet_cube.h>
 #include <penumbra/core/wavelet_select.h>
+
+#include <glm/mat3x3.hpp>
 
 #include <cstddef>
 #include <cstdint>
@@ -43,8 +47,14 @@ struct LightingSpectrumOptions {
 
 class LightingSpectrum {
  public:
-  // From a kEquirect or kCube map. Fails (invalid input) on an empty map, non-finite texels, a
-  // face size that is not a power of two in 1..1024, an order outside 1..8 or kTransport.
+  // Of `lighting` rotated by `rotation` (a light at d moves to R·d). Fails (invalid input) on
+  // lighting that fails core::validateEnvironmentLighting, a face size that is not a power of two
+  // up to the lighting's cube size, an order outside 1..8 or kTransport.
+  static core::Expected<LightingSpectrum> compute(const core::EnvironmentLighting& lighting,
+                                                  const glm::dmat3& rotation,
+                                                  const LightingSpectrumOptions& options = {});
+  // Of a map: core::computeEnvironmentLighting (order maxShOrder, no window, cube size N) then
+  // the above without rotation. For tools that hold a map rather than a baked environment.
   static core::Expected<LightingSpectrum> compute(const core::EnvironmentMap& env,
                                                   const LightingSpectrumOptions& options = {});
 

@@ -41,6 +41,7 @@ struct WaveletObjectInfo {
   std::vector<std::uint32_t> lightNonZeros;  // per light non-zeros stored; empty = unknown
   double density = 0;                        // non-zeros / (rows · lights), used when unknown
 };
+WaveletObjectInfo describeWaveletTransport(const core::WaveletTransportView& transport);
 WaveletObjectInfo describeWaveletTransport(const core::WaveletTransport& transport);
 
 struct ObjectCapabilities {

@@ -6,15 +6,17 @@
 // with L̃ the Haar transform of RAW texel radiance (no solid angle: ΔΩ is in T) — linear radiance
 // in the lighting's units, out as diffuse exit radiance in the same units.
 //
-// Threads: a small std::thread pool owned by the relighter; each thread owns a contiguous range of
-// 256-row blocks, so nothing is shared or atomic. Per block, terms are taken in increasing light
-// order; full runs (all 256 rows non-zero) are summed together in registers, partial runs are
-// scattered through their row indices, and each vertex gets (full sum + partial sum)·albedo — an
-// order fixed by the data, never by the partition, so the output is byte-identical at any thread
-// count. A relighter is used from one thread at a time.
+// Threads: the product is cut into `parts` contiguous ranges of 256-row blocks run as tasks of a
+// core::JobSystem (the game's, or the one shared default pool: a relighter never starts threads);
+// each part owns its rows and scratch, so nothing is shared or atomic. Per block, terms are taken
+// in increasing light order; full runs (all 256 rows non-zero) are summed together in registers,
+// partial runs are scattered through their row indices, and each vertex gets (full sum + partial
+// sum)·albedo — an order fixed by the data, never by the partition, so the output is byte-identical
+// at any thread count. A relighter is used from one thread at a time.
 #pragma once
 
 #include <penumbra/core/environment.h>
+#include <penumbra/core/job_system.h>
 #include <penumbra/core/status.h>
 #include <penumbra/core/wavelet_cube.h>
 #include <penumbra/core/wavelet_select.h>
@@ -44,8 +46,13 @@ struct WaveletFrameStats {
 
 class WaveletRelighter {
  public:
-  // `transport` must outlive the relighter. threads: 0 = std::thread::hardware_concurrency().
-  explicit WaveletRelighter(const core::WaveletTransport& transport, int threads = 0);
+  // Reads `transport` in place (e.g. a mapped pack: waveletTransportView); the arrays must outlive
+  // the relighter. jobs: null = core::defaultJobSystem(). parts: 0 = the job system's concurrency
+  // (results are byte-identical for any value).
+  WaveletRelighter(const core::WaveletTransportView& transport, core::JobSystem* jobs = nullptr,
+                   int parts = 0);
+  // A view of `transport`, which must outlive the relighter, on the default pool.
+  explicit WaveletRelighter(const core::WaveletTransport& transport, int parts = 0);
   ~WaveletRelighter();
   WaveletRelighter(const WaveletRelighter&) = delete;
   WaveletRelighter& operator=(const WaveletRelighter&) = delete;
@@ -63,7 +70,7 @@ class WaveletRelighter {
 
   // The terms used by the last relight() (increasing light index).
   const std::vector<std::uint32_t>& selection() const;
-  int threads() const;
+  int threads() const;  // parts the product is cut into
 
  private:
   struct Impl;

@@ -1,8 +1,8 @@
-// Content hashes for incremental scene bakes: a stable 64-bit FNV-1a hash (Fowler–Noll–Vo, offset
-// basis 14695981039346656037, prime 1099511628211) over bytes. Same bytes, same hash, on every
-// machine and run; file times never enter it.
+// Content hashes for incremental scene bakes: core::fnv1a64 (penumbra/core/hash.h) over bytes. Same
+// bytes, same hash, on every machine and run; file times never enter it.
 #pragma once
 
+#include <penumbra/core/hash.h>
 #include <penumbra/core/status.h>
 
 #include <cstddef>
@@ -21,7 +21,7 @@ class ContentHash {
   std::uint64_t value() const { return h_; }
 
  private:
-  std::uint64_t h_ = 14695981039346656037ull;
+  std::uint64_t h_ = core::kFnv1aOffset;
 };
 
 // FNV-1a of the file's bytes. Status::io naming the file when it cannot be read.

@@ -1,5 +1,6 @@
-// Pinhole cameras for penumbra-render: explicit ("eye=x,y,z;target=x,y,z;fov=deg[;up=x,y,z]") or
-// framed automatically around a world-space bounding box. World frame glTF's (+Y up).
+// Pinhole cameras of the scene layer (and of penumbra-render's --camera): explicit
+// ("eye=x,y,z;target=x,y,z;fov=deg[;up=x,y,z]") or framed automatically around a world-space
+// bounding box. World frame glTF's (+Y up).
 #pragma once
 
 #include <penumbra/core/status.h>
@@ -9,7 +10,7 @@
 
 #include <string>
 
-namespace penumbra::render {
+namespace penumbra::scene {
 
 struct Bounds {
   glm::dvec3 lo{1e300}, hi{-1e300};
@@ -24,6 +25,9 @@ struct Camera {
 
   glm::dmat4 view() const;
   glm::dmat4 projection(double aspect) const;
+  // Diameter in pixels of a sphere of `radius` at `centre` seen in a view `viewportHeight` pixels
+  // high (what the path chooser's screen-size rules take).
+  double projectedDiameter(const glm::dvec3& centre, double radius, int viewportHeight) const;
 };
 
 // Invalid input (naming the spec) for unknown keys, malformed numbers, eye == target or a field
@@ -35,4 +39,4 @@ void fitClipPlanes(Camera* c, const Bounds& scene);
 // convention), far enough that the sphere fits both fields of view with a 10% margin.
 Camera autoCamera(const Bounds& scene, double aspect, double fovYDeg = 40);
 
-}  // namespace penumbra::render
+}  // namespace penumbra::scene

@@ -1,5 +1,6 @@
-// Camera framing and parsing for penumbra-render (look-at + perspective, OpenGL clip space).
-#include "camera.h"
+// Camera framing and parsing for the scene layer and the tools (look-at + perspective, OpenGL
+// clip space).
+#include <penumbra/scene/camera.h>
 
 #include <glm/geometric.hpp>
 #include <glm/gtc/matrix_transform.hpp>
@@ -8,7 +9,7 @@
 #include <cstdlib>
 #include <sstream>
 
-namespace penumbra::render {
+namespace penumbra::scene {
 
 void Bounds::add(const glm::dvec3& p) {
   lo = glm::min(lo, p);
@@ -19,6 +20,13 @@ glm::dmat4 Camera::view() const { return glm::lookAt(eye, target, up); }
 
 glm::dmat4 Camera::projection(double aspect) const {
   return glm::perspective(glm::radians(fovYDeg), aspect, zNear, zFar);
+}
+
+double Camera::projectedDiameter(const glm::dvec3& centre, double radius,
+                                 int viewportHeight) const {
+  const double tanHalf = std::tan(glm::radians(fovYDeg) / 2);
+  const double dist = std::max(glm::length(eye - centre), 1e-9);
+  return 2.0 * radius / (2.0 * dist * tanHalf) * viewportHeight;
 }
 
 namespace {
@@ -103,4 +111,4 @@ Camera autoCamera(const Bounds& scene, double aspect, double fovYDeg) {
   return c;
 }
 
-}  // namespace penumbra::render
+}  // namespace penumbra::scene

@@ -1,0 +1,23 @@
+// The one hash function of Penumbra: 64-bit FNV-1a (Fowler, Noll & Vo; offset basis
+// 14695981039346656037, prime 1099511628211) over bytes. Stable on every machine and run: content
+// hashes of incremental bakes (bake/plan content_hash.h) and lighting fingerprints use it.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+namespace penumbra::core {
+
+inline constexpr std::uint64_t kFnv1aOffset = 14695981039346656037ull;
+
+// Continues the hash `h` over `size` bytes at `data` (start with kFnv1aOffset).
+inline std::uint64_t fnv1a64(const void* data, std::size_t size, std::uint64_t h = kFnv1aOffset) {
+  const auto* p = static_cast<const unsigned char*>(data);
+  for (std::size_t i = 0; i < size; ++i) {
+    h ^= p[i];
+    h *= 1099511628211ull;
+  }
+  return h;
+}
+
+}  // namespace penumbra::core
