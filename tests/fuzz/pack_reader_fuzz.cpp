@@ -1,8 +1,7 @@
-// libFuzzer entry point for the .pnb reader (runtime/src/runtime/pack_reader.cpp). Not built by
-// default. Build by hand, e.g.:
-//   clang++ -std=c++17 -g -O1 -fsanitize=fuzzer,address,undefined -Iruntime/include \
-//     tests/fuzz/pack_reader_fuzz.cpp runtime/src/runtime/pack_*.cpp -o pack_reader_fuzz
-//   ./pack_reader_fuzz -max_len=65536 corpus/   (seed corpus: small packs from PackBuilder)
+// libFuzzer entry point for the .pnb reader (runtime/src/runtime/pack_*.cpp). Built by
+// tests/fuzz/fuzz.cmake when the compiler is clang (tools/fuzz/run_fuzzers.sh), seeded with the
+// small packs of pack_fuzz_seeds.cpp; by hand:
+//   ./penumbra_fuzz_pack_reader -max_len=65536 corpus/
 // Both with and without payload checksums, so mutations reach the structural checks too.
 #include <penumbra/runtime/pack.h>
 

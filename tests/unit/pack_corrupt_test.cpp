@@ -14,6 +14,7 @@
 #include <random>
 #include <sstream>
 
+#include "runtime/pack_layout.h"
 #include "test_data.h"
 
 namespace {

@@ -17,6 +17,7 @@
 
 #include <unistd.h>
 
+#include "runtime/pack_layout.h"
 #include "test_data.h"
 
 namespace {

@@ -6,4 +6,5 @@ if(TARGET penumbra_wavelet_bake AND TARGET penumbra_env AND TARGET penumbra_impo
          penumbra_core LABELS unit)
   penumbra_add_gtest(wavelet_bake_pack_test SOURCES ${PENUMBRA_TEST_DIR}/wavelet_bake_pack_test.cpp
     LIBS penumbra_pack_writer penumbra_runtime penumbra_core LABELS unit)
+  target_include_directories(wavelet_bake_pack_test PRIVATE "${PROJECT_SOURCE_DIR}/runtime/src")
 endif()

@@ -11,6 +11,8 @@
 #include <cstring>
 #include <random>
 
+#include "runtime/pack_layout.h"
+
 namespace penumbra {
 namespace {
 

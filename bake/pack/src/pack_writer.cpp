@@ -2,6 +2,7 @@
 // streamed through the atomic file writer.
 #include <penumbra/bake/atomic_file.h>
 #include <penumbra/bake/pack_writer.h>
+#include <penumbra/core/sh.h>
 
 #include <Imath/half.h>
 #include <zlib.h>
@@ -13,10 +14,10 @@
 #include <functional>
 #include <limits>
 
+#include "runtime/pack_layout.h"
+
 namespace penumbra::bake {
 
-static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__,
-              "the pack writer assumes a little-endian host");
 static_assert(sizeof(glm::vec3) == 12, "glm::vec3 must be three packed floats");
 
 namespace pk = runtime::pack;
@@ -178,7 +179,7 @@ core::Status PackBuilder::addObject(PackObject o) {
       return core::Status::invalid(who + ": transfer values or channels given with SH order 0");
     }
   } else {
-    if (o.transferOrder > pk::kMaxOrder) {
+    if (o.transferOrder > std::uint32_t{core::kMaxShOrder}) {
       return core::Status::invalid(who + ": SH order " + std::to_string(o.transferOrder) +
                                    ", the pack stores orders 1..8");
     }
@@ -248,23 +249,23 @@ core::Status emitPack(const std::vector<ChunkSpec>& chunksIn, std::uint32_t mino
   std::string table(tableSize, '\0');
   for (std::size_t i = 0; i < chunks.size(); ++i) {
     const std::size_t e = i * pk::kChunkEntrySize;
-    put32(table, e, chunks[i].type);
-    put32(table, e + 4, static_cast<std::uint32_t>(chunks[i].element));
-    put64(table, e + 8, chunks[i].offset);
-    put64(table, e + 16, chunks[i].size);
-    put32(table, e + 24, chunks[i].crc);
-    put32(table, e + 28, chunks[i].count);
+    put32(table, e + pk::kEntryType, chunks[i].type);
+    put32(table, e + pk::kEntryFlags, static_cast<std::uint32_t>(chunks[i].element));
+    put64(table, e + pk::kEntryOffset, chunks[i].offset);
+    put64(table, e + pk::kEntrySize, chunks[i].size);
+    put32(table, e + pk::kEntryCrc, chunks[i].crc);
+    put32(table, e + pk::kEntryCount, chunks[i].count);
   }
   std::string header(pk::kHeaderSize, '\0');
-  std::memcpy(&header[0], pk::kMagic, 8);
-  put32(header, 8, pk::kVersionMajor);
-  put32(header, 12, minor);
-  put32(header, 16, static_cast<std::uint32_t>(chunks.size()));
-  put32(header, 20, 0);  // flags, reserved
-  put64(header, 24, pk::kHeaderSize);
-  put64(header, 32, fileSize);
-  put32(header, 40, zcrc(table.data(), table.size()));
-  put32(header, 60, zcrc(header.data(), 60));
+  std::memcpy(&header[pk::kHeaderMagic], pk::kMagic, 8);
+  put32(header, pk::kHeaderVersionMajor, pk::kVersionMajor);
+  put32(header, pk::kHeaderVersionMinor, minor);
+  put32(header, pk::kHeaderChunkCount, static_cast<std::uint32_t>(chunks.size()));
+  put32(header, pk::kHeaderFlags, 0);
+  put64(header, pk::kHeaderTableOffset, pk::kHeaderSize);
+  put64(header, pk::kHeaderFileSize, fileSize);
+  put32(header, pk::kHeaderTableCrc, zcrc(table.data(), table.size()));
+  put32(header, pk::kHeaderCrc, zcrc(header.data(), pk::kHeaderCrc));
 
   static const char kZeros[pk::kAlignment] = {};
   std::uint64_t written = 0;
@@ -311,31 +312,33 @@ core::Status PackBuilder::stream(
     const auto nv = static_cast<std::uint32_t>(o.positions.size());
     const auto nt = static_cast<std::uint32_t>(o.indices.size() / 3);
     const std::size_t r = i * pk::kObjectRecordSize;
-    put32(records, r + 0, static_cast<std::uint32_t>(strings.size()));
-    put32(records, r + 4, static_cast<std::uint32_t>(o.name.size()));
+    put32(records, r + pk::kObjectNameOffset, static_cast<std::uint32_t>(strings.size()));
+    put32(records, r + pk::kObjectNameLength, static_cast<std::uint32_t>(o.name.size()));
     strings += o.name;
-    put32(records, r + 8, nv);
-    put32(records, r + 12, nt);
-    put32(records, r + 16, o.transferOrder);
-    put32(records, r + 20, o.transferChannels);
-    put32(records, r + 24,
+    put32(records, r + pk::kObjectVertexCount, nv);
+    put32(records, r + pk::kObjectTriangleCount, nt);
+    put32(records, r + pk::kObjectOrder, o.transferOrder);
+    put32(records, r + pk::kObjectChannels, o.transferChannels);
+    put32(records, r + pk::kObjectStorage,
           o.transferOrder == 0 ? 0u : static_cast<std::uint32_t>(o.transferStorage));
-    put32(records, r + 28, o.albedoInTransfer ? pk::kObjectAlbedoInTransfer : 0u);
+    const std::uint32_t flags = (o.albedoInTransfer ? pk::kObjectFlagAlbedoInTransfer : 0u) |
+                                (o.hasWavelet ? pk::kObjectFlagWavelet : 0u);
+    put32(records, r + pk::kObjectFlags, flags);
     for (int c = 0; c < 4; ++c) {
       for (int row = 0; row < 4; ++row) {
         const double m = o.worldFromObject[c][row];
-        std::memcpy(&records[r + 32 + 8 * (4 * c + row)], &m, 8);
+        std::memcpy(&records[r + pk::kObjectWorldFromObject + 8 * (4 * c + row)], &m, 8);
       }
     }
     for (int c = 0; c < 3; ++c) {
       const float a = o.albedo[c];
-      std::memcpy(&records[r + 160 + 4 * c], &a, 4);
+      std::memcpy(&records[r + pk::kObjectAlbedo + 4 * c], &a, 4);
     }
     const auto first = static_cast<std::uint32_t>(chunks.size());
-    put32(records, r + 172, first);
-    put32(records, r + 176, first + 1);
-    put32(records, r + 180, first + 2);
-    put32(records, r + 184, o.transferOrder == 0 ? pk::kNoChunk : first + 3);
+    put32(records, r + pk::kObjectPositionsChunk, first);
+    put32(records, r + pk::kObjectNormalsChunk, first + 1);
+    put32(records, r + pk::kObjectIndicesChunk, first + 2);
+    put32(records, r + pk::kObjectTransferChunk, o.transferOrder == 0 ? pk::kNoChunk : first + 3);
     chunks.push_back({pk::kChunkPositions, pk::ElementType::kFloat32, nv, o.positions.data(),
                       o.positions.size() * sizeof(glm::vec3)});
     chunks.push_back({pk::kChunkNormals, pk::ElementType::kFloat32, nv, o.normals.data(),
@@ -357,58 +360,54 @@ core::Status PackBuilder::stream(
       anyWavelet = true;
       const core::WaveletTransport& t = o.wavelet;
       const std::uint32_t hIndex = static_cast<std::uint32_t>(chunks.size());
-      put32(records, r + 28,
-            (o.albedoInTransfer ? pk::kObjectAlbedoInTransfer : 0u) | pk::kObjectWavelet);
-      put32(records, r + 188, hIndex);
+      put32(records, r + pk::kObjectWaveletChunk, hIndex);
       waveletHeaders.emplace_back(pk::kWaveletHeaderSize, '\0');
       std::string& h = waveletHeaders.back();
       const std::uint64_t lights = t.lightRunBegin.size() - 1;
-      put32(h, 0, pk::kWaveletLayoutVersion);
-      put32(h, 4, static_cast<std::uint32_t>(t.faceSize));
-      put32(h, 8, t.rows);
-      put32(h, 12, static_cast<std::uint32_t>(o.waveletRows));
-      put32(h, 16, o.imageWidth);
-      put32(h, 20, o.imageHeight);
-      put32(h, 24, t.quantized ? 1u : 0u);
-      put32(h, 28, t.quantized ? static_cast<std::uint32_t>(t.bits) : 0u);
-      put32(h, 32, o.waveletDithered ? 1u : 0u);
-      put32(h, 36, static_cast<std::uint32_t>(core::kWaveletBlockRows));
-      put64(h, 40, lights);
-      put64(h, 48, t.runBlock.size());
-      put64(h, 56, t.rowInBlock.size());
+      put32(h, pk::kWvltLayout, pk::kWaveletLayoutVersion);
+      put32(h, pk::kWvltFaceSize, static_cast<std::uint32_t>(t.faceSize));
+      put32(h, pk::kWvltRows, t.rows);
+      put32(h, pk::kWvltRowKind, static_cast<std::uint32_t>(o.waveletRows));
+      put32(h, pk::kWvltWidth, o.imageWidth);
+      put32(h, pk::kWvltHeight, o.imageHeight);
+      put32(h, pk::kWvltValueType, t.quantized ? pk::kWaveletValueInt8 : pk::kWaveletValueFloat32);
+      put32(h, pk::kWvltBits, t.quantized ? static_cast<std::uint32_t>(t.bits) : 0u);
+      put32(h, pk::kWvltFlags, o.waveletDithered ? pk::kWaveletFlagDithered : 0u);
+      put32(h, pk::kWvltBlockRows, static_cast<std::uint32_t>(core::kWaveletBlockRows));
+      put64(h, pk::kWvltLights, lights);
+      put64(h, pk::kWvltRuns, t.runBlock.size());
+      put64(h, pk::kWvltNonZeros, t.rowInBlock.size());
       chunks.push_back({pk::kChunkWavelet, pk::ElementType::kBytes, 1, h.data(), h.size()});
       std::uint32_t next = hIndex + 1;
       const auto u32n = [](std::size_t v) { return static_cast<std::uint32_t>(v); };
-      const auto add = [&](int slot, std::uint32_t type, pk::ElementType et, std::size_t count,
+      const auto add = [&](std::size_t slot, pk::ElementType et, std::size_t count,
                            const void* data, std::size_t bytes) {
-        put32(h, 64 + 4 * slot, next++);
-        chunks.push_back({type, et, u32n(count), data, bytes});
+        put32(h, pk::kWvltChunks + 4 * slot, next++);
+        chunks.push_back({pk::kWaveletArrayTypes[slot], et, u32n(count), data, bytes});
       };
-      add(0, pk::kChunkWaveletRuns, pk::ElementType::kUint64, t.lightRunBegin.size(),
-          t.lightRunBegin.data(), t.lightRunBegin.size() * 8);
-      add(1, pk::kChunkWaveletBlocks, pk::ElementType::kUint32, t.runBlock.size(),
-          t.runBlock.data(), t.runBlock.size() * 4);
+      add(0, pk::ElementType::kUint64, t.lightRunBegin.size(), t.lightRunBegin.data(),
+          t.lightRunBegin.size() * 8);
+      add(1, pk::ElementType::kUint32, t.runBlock.size(), t.runBlock.data(), t.runBlock.size() * 4);
       if (t.quantized) {
-        add(2, pk::kChunkWaveletScales, pk::ElementType::kFloat32, t.runScale.size(),
-            t.runScale.data(), t.runScale.size() * 4);
+        add(pk::kWaveletSlotScales, pk::ElementType::kFloat32, t.runScale.size(), t.runScale.data(),
+            t.runScale.size() * 4);
       } else {
-        put32(h, 64 + 8, pk::kNoChunk);
+        put32(h, pk::kWvltChunks + 4 * pk::kWaveletSlotScales, pk::kNoChunk);
       }
-      add(3, pk::kChunkWaveletNnz, pk::ElementType::kUint64, t.runNnzBegin.size(),
-          t.runNnzBegin.data(), t.runNnzBegin.size() * 8);
-      add(4, pk::kChunkWaveletIndices, pk::ElementType::kBytes, t.rowInBlock.size(),
-          t.rowInBlock.data(), t.rowInBlock.size());
+      add(3, pk::ElementType::kUint64, t.runNnzBegin.size(), t.runNnzBegin.data(),
+          t.runNnzBegin.size() * 8);
+      add(4, pk::ElementType::kBytes, t.rowInBlock.size(), t.rowInBlock.data(),
+          t.rowInBlock.size());
       if (t.quantized) {
-        add(5, pk::kChunkWaveletValues, pk::ElementType::kInt8, t.qvalue.size(), t.qvalue.data(),
+        add(pk::kWaveletSlotValues, pk::ElementType::kInt8, t.qvalue.size(), t.qvalue.data(),
             t.qvalue.size());
       } else {
-        add(5, pk::kChunkWaveletValues, pk::ElementType::kFloat32, t.fvalue.size(), t.fvalue.data(),
+        add(pk::kWaveletSlotValues, pk::ElementType::kFloat32, t.fvalue.size(), t.fvalue.data(),
             t.fvalue.size() * 4);
       }
-      add(6, pk::kChunkWaveletNorms, pk::ElementType::kFloat32, t.columnNorm.size(),
-          t.columnNorm.data(), t.columnNorm.size() * 4);
-      add(7, pk::kChunkWaveletAlbedo, pk::ElementType::kFloat32, t.albedo.size(), t.albedo.data(),
-          t.albedo.size() * 4);
+      add(6, pk::ElementType::kFloat32, t.columnNorm.size(), t.columnNorm.data(),
+          t.columnNorm.size() * 4);
+      add(7, pk::ElementType::kFloat32, t.albedo.size(), t.albedo.data(), t.albedo.size() * 4);
       waveletJson = {{"cubeSize", t.faceSize},
                      {"rows", o.waveletRows == WaveletRows::kPixels ? "pixels" : "vertices"},
                      {"rowCount", t.rows},
@@ -436,14 +435,14 @@ core::Status PackBuilder::stream(
     return core::Status::invalid(
         "pack has too many objects or names for the format's 32-bit counts");
   }
-  meta["pack"] = {
-      {"format", "penumbra-pnb"},
-      {"version", std::to_string(pk::kVersionMajor) + "." +
-                      std::to_string(anyWavelet ? pk::kVersionMinor : pk::kVersionMinorBase)},
-      {"transferLayout", "(vertex*order^2 + k)*channels + c, k = l(l+1)+m"},
-      {"shBasis", "real orthonormal, Condon-Shortley phase included"},
-      {"transferQuantity", "exit radiance B = sum_k L_k T_k, T includes rho/pi"},
-      {"objects", list}};
+  meta["pack"] = {{"format", "penumbra-pnb"},
+                  {"version", std::to_string(pk::kVersionMajor) + "." +
+                                  std::to_string(anyWavelet ? pk::kVersionMinorWavelet
+                                                            : pk::kVersionMinorBase)},
+                  {"transferLayout", "(vertex*order^2 + k)*channels + c, k = l(l+1)+m"},
+                  {"shBasis", "real orthonormal, Condon-Shortley phase included"},
+                  {"transferQuantity", "exit radiance B = sum_k L_k T_k, T includes rho/pi"},
+                  {"objects", list}};
   if (anyWavelet) {
     meta["pack"]["waveletLayout"] =
         "light-major runs of 256-row blocks (core/wavelet_sparse.h); value = qvalue*runScale";
@@ -467,7 +466,7 @@ core::Status PackBuilder::stream(
   chunks[1].size = strings.size();
   chunks[1].count = static_cast<std::uint32_t>(strings.size());
   chunks[2].data = records.data();
-  return emitPack(chunks, anyWavelet ? pk::kVersionMinor : pk::kVersionMinorBase, emit);
+  return emitPack(chunks, anyWavelet ? pk::kVersionMinorWavelet : pk::kVersionMinorBase, emit);
 }
 
 core::Expected<std::string> PackBuilder::serialize() const {

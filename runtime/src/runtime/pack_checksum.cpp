@@ -1,10 +1,10 @@
 // CRC-32 (IEEE 802.3 polynomial, reflected, as zlib and PNG), slicing-by-8 (Kounavis & Berry,
 // "A Systematic Approach to Building High Performance Software-Based CRC Generators", 2005), and
 // IEEE 754 binary16 decoding for the pack reader.
-#include <penumbra/runtime/pack.h>
-
 #include <array>
 #include <cstring>
+
+#include "runtime/pack_layout.h"
 
 namespace penumbra::runtime::pack {
 namespace {
@@ -37,7 +37,7 @@ std::uint32_t crc32(const void* data, std::size_t size, std::uint32_t crc) {
   std::uint32_t c = ~crc;
   while (size >= 8) {
     std::uint32_t lo, hi;
-    std::memcpy(&lo, p, 4);  // little-endian host (static_assert in pack_reader.cpp)
+    std::memcpy(&lo, p, 4);  // little-endian host (static_assert in pack_layout.h)
     std::memcpy(&hi, p + 4, 4);
     lo ^= c;
     c = t[7][lo & 0xFFu] ^ t[6][(lo >> 8) & 0xFFu] ^ t[5][(lo >> 16) & 0xFFu] ^ t[4][lo >> 24] ^

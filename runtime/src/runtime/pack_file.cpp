@@ -11,6 +11,8 @@
 #include <cstring>
 #include <new>
 
+#include "runtime/pack_layout.h"
+
 namespace penumbra::runtime {
 
 struct PackFile::Storage {

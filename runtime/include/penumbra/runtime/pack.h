@@ -1,5 +1,6 @@
 // The .pnb pack file: baked objects (mesh + SH transfer) that the runtime relights. Byte layout in
-// docs/PACK_FORMAT.md; bake/pack (penumbra::bake::PackBuilder) writes it, this header reads it.
+// docs/PACK_FORMAT.md (named offsets: runtime/src/runtime/pack_layout.h, private to the reader and
+// the writer); bake/pack (penumbra::bake::PackBuilder) writes it, this header reads it.
 //
 // Reading validates everything before handing out a pointer: magic, version (the major must match,
 // a newer minor is accepted), sizes, header and chunk-table checksums, every chunk inside the file,
@@ -14,9 +15,8 @@
 //   (glTF frame: right-handed, +Y up, metres). Normals are unit length.
 // - Indices: triangle list, 3 per triangle, counter-clockwise front faces as imported.
 // - Transfer: exit radiance B_c = sum_k L_{k,c} T_{k,c} (DESIGN.md units: T includes ρ/π, the
-// cosine
-//   and visibility) with real orthonormal SH, index k = l(l+1)+m, Condon–Shortley phase included.
-//   Value of vertex v, coefficient k, channel c is at (v·order² + k)·channels + c. With
+//   cosine and visibility) with real orthonormal SH, index k = l(l+1)+m, Condon–Shortley phase
+//   included. Value of vertex v, coefficient k, channel c is at (v·order² + k)·channels + c. With
 //   albedoInTransfer false, T was baked for ρ = 1 and the caller multiplies B by `albedo` (the
 //   natural choice for one channel and a coloured albedo).
 // - Everything is little-endian; this reader only runs on little-endian hosts.
@@ -35,70 +35,6 @@
 #include <vector>
 
 namespace penumbra::runtime {
-
-// Format constants, shared with the writer. Offsets and meanings: docs/PACK_FORMAT.md.
-namespace pack {
-inline constexpr char kMagic[8] = {'P', 'N', 'M', 'B', 'R', 'P', 'A', 'K'};
-inline constexpr std::uint32_t kVersionMajor = 1;
-// The newest minor this code reads and writes. 1.1 adds the wavelet chunks; the writer stamps 1.0
-// on packs without wavelet transport (they are exactly 1.0 files) and 1.1 on packs with it.
-inline constexpr std::uint32_t kVersionMinor = 1;
-inline constexpr std::uint32_t kVersionMinorBase = 0;
-inline constexpr std::size_t kHeaderSize = 64;
-inline constexpr std::size_t kChunkEntrySize = 32;
-inline constexpr std::size_t kObjectRecordSize = 256;  // minimum; the stride is OBJS size / count
-inline constexpr std::size_t kAlignment = 64;          // of every chunk and of the chunk table
-inline constexpr std::uint32_t kNoChunk = 0xFFFFFFFFu;
-inline constexpr std::uint32_t kMaxOrder = 8;
-
-constexpr std::uint32_t fourcc(const char (&s)[5]) {
-  return std::uint32_t(std::uint8_t(s[0])) | std::uint32_t(std::uint8_t(s[1])) << 8 |
-         std::uint32_t(std::uint8_t(s[2])) << 16 | std::uint32_t(std::uint8_t(s[3])) << 24;
-}
-inline constexpr std::uint32_t kChunkMeta = fourcc("META");  // UTF-8 JSON
-inline constexpr std::uint32_t kChunkObjects = fourcc("OBJS");
-inline constexpr std::uint32_t kChunkStrings = fourcc("STRS");
-inline constexpr std::uint32_t kChunkPositions = fourcc("VPOS");
-inline constexpr std::uint32_t kChunkNormals = fourcc("VNRM");
-inline constexpr std::uint32_t kChunkIndices = fourcc("INDX");
-inline constexpr std::uint32_t kChunkTransfer = fourcc("TRSF");
-// 1.1: all-frequency wavelet transport of one object (docs/PACK_FORMAT.md, core/wavelet_sparse.h).
-inline constexpr std::uint32_t kChunkWavelet = fourcc("WVLT");         // 128-byte header
-inline constexpr std::uint32_t kChunkWaveletRuns = fourcc("WRUN");     // u64 lightRunBegin
-inline constexpr std::uint32_t kChunkWaveletBlocks = fourcc("WBLK");   // u32 runBlock
-inline constexpr std::uint32_t kChunkWaveletScales = fourcc("WSCL");   // f32 runScale
-inline constexpr std::uint32_t kChunkWaveletNnz = fourcc("WNZB");      // u64 runNnzBegin
-inline constexpr std::uint32_t kChunkWaveletIndices = fourcc("WIDX");  // u8 rowInBlock
-inline constexpr std::uint32_t kChunkWaveletValues = fourcc("WVAL");   // i8 qvalue or f32 fvalue
-inline constexpr std::uint32_t kChunkWaveletNorms = fourcc("WNRM");    // f32 columnNorm
-inline constexpr std::uint32_t kChunkWaveletAlbedo = fourcc("WALB");   // f32 rows × 3
-inline constexpr std::size_t kWaveletHeaderSize = 128;
-inline constexpr std::uint32_t kWaveletLayoutVersion = 1;
-
-// Chunk flags, low 8 bits: the element type of the payload. Bits 8..31 are reserved (written 0,
-// ignored on read so a newer minor version can use them).
-enum class ElementType : std::uint32_t {
-  kBytes = 0,
-  kFloat32 = 1,
-  kFloat16 = 2,
-  kUint32 = 3,
-  kUint64 = 4,  // 1.1
-  kInt8 = 5,    // 1.1
-};
-inline constexpr std::uint32_t kElementTypeMask = 0xFFu;
-
-// Object record flags.
-inline constexpr std::uint32_t kObjectAlbedoInTransfer = 1u << 0;
-// 1.1: the record's u32 at offset 188 is the chunk index of the object's WVLT header.
-inline constexpr std::uint32_t kObjectWavelet = 1u << 1;
-
-// CRC-32 (IEEE 802.3, reflected polynomial 0xEDB88320, as zlib's crc32()). Pass the previous
-// result as `crc` to continue over several pieces.
-std::uint32_t crc32(const void* data, std::size_t size, std::uint32_t crc = 0);
-
-// IEEE 754 binary16 bits to float (exact: every half is a float).
-float halfToFloat(std::uint16_t bits);
-}  // namespace pack
 
 enum class TransferStorage : std::uint32_t { kFloat32 = 0, kFloat16 = 1 };
 
@@ -147,8 +83,8 @@ struct PackObjectInfo {
   std::uint32_t channels = 0;  // 1 or 3; 0 = no transfer
   TransferStorage storage = TransferStorage::kFloat32;
   bool albedoInTransfer = false;  // see the header comment
-  double worldFromObject[16] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};  // column-major
-                                                                                  // (glm::dmat4)
+  // Column-major (glm::dmat4 memory order: element [4·column + row]).
+  double worldFromObject[16] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
   float albedo[3] = {0, 0, 0};  // linear diffuse reflectance ρ per channel
 
   bool hasWavelet = false;  // 1.1: see PackView::wavelet()

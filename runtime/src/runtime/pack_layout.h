@@ -1,0 +1,158 @@
+// The byte layout of the .pnb pack format: the one description that the reader
+// (runtime/src/runtime/pack_*.cpp) and the writer (bake/pack) both use. docs/PACK_FORMAT.md
+// explains every field; this header gives each one its offset, so neither side spells a number
+// twice. Private to the two of them (and their tests): users of the reader see
+// penumbra/runtime/pack.h.
+//
+// Offsets are bytes from the start of their structure (header, chunk-table entry, record, chunk
+// header); every structure is little-endian with no host padding, f64 fields 8-byte aligned.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+namespace penumbra::runtime::pack {
+
+// Reader and writer copy fields with memcpy: the host's byte order must be the file's.
+static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__,
+              "the pack code assumes a little-endian host");
+static_assert(sizeof(float) == 4 && sizeof(double) == 8, "IEEE float and double expected");
+
+inline constexpr char kMagic[8] = {'P', 'N', 'M', 'B', 'R', 'P', 'A', 'K'};
+inline constexpr std::uint32_t kVersionMajor = 1;
+// The newest minor this code reads and writes. A writer stamps the oldest minor that holds what it
+// writes, so a pack without the newer chunks is exactly an older file: 1.0 (mesh and SH transfer),
+// 1.1 (adds the wavelet chunks).
+inline constexpr std::uint32_t kVersionMinor = 1;
+inline constexpr std::uint32_t kVersionMinorBase = 0;
+inline constexpr std::uint32_t kVersionMinorWavelet = 1;
+
+inline constexpr std::size_t kAlignment = 64;  // of every chunk and of the chunk table
+inline constexpr std::uint32_t kNoChunk = 0xFFFFFFFFu;
+
+constexpr std::uint32_t fourcc(const char (&s)[5]) {
+  return std::uint32_t(std::uint8_t(s[0])) | std::uint32_t(std::uint8_t(s[1])) << 8 |
+         std::uint32_t(std::uint8_t(s[2])) << 16 | std::uint32_t(std::uint8_t(s[3])) << 24;
+}
+
+// ---- Header, at offset 0 ------------------------------------------------------------------------
+inline constexpr std::size_t kHeaderSize = 64;
+inline constexpr std::size_t kHeaderMagic = 0;          // u8[8]
+inline constexpr std::size_t kHeaderVersionMajor = 8;   // u32
+inline constexpr std::size_t kHeaderVersionMinor = 12;  // u32
+inline constexpr std::size_t kHeaderChunkCount = 16;    // u32
+inline constexpr std::size_t kHeaderFlags = 20;         // u32, reserved: 0
+inline constexpr std::size_t kHeaderTableOffset = 24;   // u64
+inline constexpr std::size_t kHeaderFileSize = 32;      // u64
+inline constexpr std::size_t kHeaderTableCrc = 40;      // u32
+inline constexpr std::size_t kHeaderReserved = 44;      // u8[16]: 0
+inline constexpr std::size_t kHeaderCrc = 60;           // u32, CRC-32 of bytes [0, kHeaderCrc)
+static_assert(kHeaderReserved + 16 == kHeaderCrc && kHeaderCrc + 4 == kHeaderSize);
+static_assert(kHeaderTableOffset % 8 == 0 && kHeaderFileSize % 8 == 0);
+
+// ---- Chunk table entry --------------------------------------------------------------------------
+inline constexpr std::size_t kChunkEntrySize = 32;
+inline constexpr std::size_t kEntryType = 0;    // u32 fourcc
+inline constexpr std::size_t kEntryFlags = 4;   // u32: low 8 bits the ElementType
+inline constexpr std::size_t kEntryOffset = 8;  // u64
+inline constexpr std::size_t kEntrySize = 16;   // u64
+inline constexpr std::size_t kEntryCrc = 24;    // u32
+inline constexpr std::size_t kEntryCount = 28;  // u32
+static_assert(kEntryCount + 4 == kChunkEntrySize && kEntryOffset % 8 == 0 && kEntrySize % 8 == 0);
+
+// Chunk flags, low 8 bits: the element type of the payload. Bits 8..31 are reserved (written 0,
+// ignored on read so a newer minor version can use them).
+enum class ElementType : std::uint32_t {
+  kBytes = 0,
+  kFloat32 = 1,
+  kFloat16 = 2,
+  kUint32 = 3,
+  kUint64 = 4,  // 1.1
+  kInt8 = 5,    // 1.1
+};
+inline constexpr std::uint32_t kElementTypeMask = 0xFFu;
+
+// ---- Chunk types --------------------------------------------------------------------------------
+inline constexpr std::uint32_t kChunkMeta = fourcc("META");  // UTF-8 JSON
+inline constexpr std::uint32_t kChunkObjects = fourcc("OBJS");
+inline constexpr std::uint32_t kChunkStrings = fourcc("STRS");
+inline constexpr std::uint32_t kChunkPositions = fourcc("VPOS");
+inline constexpr std::uint32_t kChunkNormals = fourcc("VNRM");
+inline constexpr std::uint32_t kChunkIndices = fourcc("INDX");
+inline constexpr std::uint32_t kChunkTransfer = fourcc("TRSF");
+// 1.1: all-frequency wavelet transport of one object (core/wavelet_sparse.h).
+inline constexpr std::uint32_t kChunkWavelet = fourcc("WVLT");         // kWaveletHeaderSize bytes
+inline constexpr std::uint32_t kChunkWaveletRuns = fourcc("WRUN");     // u64 lightRunBegin
+inline constexpr std::uint32_t kChunkWaveletBlocks = fourcc("WBLK");   // u32 runBlock
+inline constexpr std::uint32_t kChunkWaveletScales = fourcc("WSCL");   // f32 runScale
+inline constexpr std::uint32_t kChunkWaveletNnz = fourcc("WNZB");      // u64 runNnzBegin
+inline constexpr std::uint32_t kChunkWaveletIndices = fourcc("WIDX");  // u8 rowInBlock
+inline constexpr std::uint32_t kChunkWaveletValues = fourcc("WVAL");   // i8 qvalue or f32 fvalue
+inline constexpr std::uint32_t kChunkWaveletNorms = fourcc("WNRM");    // f32 columnNorm
+inline constexpr std::uint32_t kChunkWaveletAlbedo = fourcc("WALB");   // f32 rows × 3
+
+// ---- Object record (OBJS): kObjectRecordSize bytes in 1.0, the stride is OBJS size / count ------
+inline constexpr std::size_t kObjectRecordSize = 256;  // the minimum stride
+inline constexpr std::size_t kObjectNameOffset = 0;    // u32 into STRS
+inline constexpr std::size_t kObjectNameLength = 4;    // u32
+inline constexpr std::size_t kObjectVertexCount = 8;   // u32
+inline constexpr std::size_t kObjectTriangleCount = 12;
+inline constexpr std::size_t kObjectOrder = 16;            // u32 SH order, 0 = no transfer
+inline constexpr std::size_t kObjectChannels = 20;         // u32
+inline constexpr std::size_t kObjectStorage = 24;          // u32 TransferStorage
+inline constexpr std::size_t kObjectFlags = 28;            // u32, kObjectFlag* bits
+inline constexpr std::size_t kObjectWorldFromObject = 32;  // f64[16], column-major
+inline constexpr std::size_t kObjectAlbedo = 160;          // f32[3]
+inline constexpr std::size_t kObjectPositionsChunk = 172;  // u32 chunk index of VPOS
+inline constexpr std::size_t kObjectNormalsChunk = 176;    // VNRM
+inline constexpr std::size_t kObjectIndicesChunk = 180;    // INDX
+inline constexpr std::size_t kObjectTransferChunk = 184;   // TRSF or kNoChunk
+inline constexpr std::size_t kObjectWaveletChunk = 188;    // 1.1: WVLT when kObjectFlagWavelet
+inline constexpr std::size_t kObjectReserved = 192;        // u8[64]: 0
+static_assert(kObjectWorldFromObject % 8 == 0 && kObjectWorldFromObject + 16 * 8 == kObjectAlbedo);
+static_assert(kObjectAlbedo + 3 * 4 == kObjectPositionsChunk);
+static_assert(kObjectReserved + 64 == kObjectRecordSize && kObjectRecordSize % 8 == 0);
+
+inline constexpr std::uint32_t kObjectFlagAlbedoInTransfer = 1u << 0;
+inline constexpr std::uint32_t kObjectFlagWavelet = 1u << 1;  // 1.1
+
+// ---- Wavelet transport header (WVLT, 1.1) -------------------------------------------------------
+inline constexpr std::size_t kWaveletHeaderSize = 128;
+inline constexpr std::uint32_t kWaveletLayoutVersion = 1;
+inline constexpr std::size_t kWvltLayout = 0;      // u32
+inline constexpr std::size_t kWvltFaceSize = 4;    // u32 N
+inline constexpr std::size_t kWvltRows = 8;        // u32 R
+inline constexpr std::size_t kWvltRowKind = 12;    // u32 WaveletRows
+inline constexpr std::size_t kWvltWidth = 16;      // u32 (pixel rows)
+inline constexpr std::size_t kWvltHeight = 20;     // u32 (pixel rows)
+inline constexpr std::size_t kWvltValueType = 24;  // u32 kWaveletValue*
+inline constexpr std::size_t kWvltBits = 28;       // u32
+inline constexpr std::size_t kWvltFlags = 32;      // u32 kWaveletFlag*
+inline constexpr std::size_t kWvltBlockRows = 36;  // u32, core::kWaveletBlockRows
+inline constexpr std::size_t kWvltLights = 40;     // u64 L
+inline constexpr std::size_t kWvltRuns = 48;       // u64 H
+inline constexpr std::size_t kWvltNonZeros = 56;   // u64 Z
+inline constexpr std::size_t kWvltChunks = 64;     // u32[kWaveletArrayCount] chunk indices
+inline constexpr std::size_t kWvltReserved = 96;   // u8[32]: 0
+inline constexpr std::size_t kWaveletArrayCount = 8;
+static_assert(kWvltLights % 8 == 0 && kWvltChunks + 4 * kWaveletArrayCount == kWvltReserved);
+static_assert(kWvltReserved + 32 == kWaveletHeaderSize);
+
+inline constexpr std::uint32_t kWaveletValueFloat32 = 0;
+inline constexpr std::uint32_t kWaveletValueInt8 = 1;
+inline constexpr std::uint32_t kWaveletFlagDithered = 1u << 0;
+// The arrays in kWvltChunks order (also PackView's order).
+inline constexpr std::uint32_t kWaveletArrayTypes[kWaveletArrayCount] = {
+    kChunkWaveletRuns,    kChunkWaveletBlocks, kChunkWaveletScales, kChunkWaveletNnz,
+    kChunkWaveletIndices, kChunkWaveletValues, kChunkWaveletNorms,  kChunkWaveletAlbedo};
+inline constexpr std::size_t kWaveletSlotScales = 2;  // kNoChunk for float values
+inline constexpr std::size_t kWaveletSlotValues = 5;
+
+// CRC-32 (IEEE 802.3, reflected polynomial 0xEDB88320, as zlib's crc32()). Pass the previous
+// result as `crc` to continue over several pieces.
+std::uint32_t crc32(const void* data, std::size_t size, std::uint32_t crc = 0);
+
+// IEEE 754 binary16 bits to float (exact: every half is a float).
+float halfToFloat(std::uint16_t bits);
+
+}  // namespace penumbra::runtime::pack
