@@ -9,11 +9,13 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <functional>
 #include <limits>
 
+#include "pack_chunks.h"
 #include "runtime/pack_layout.h"
 
 namespace penumbra::bake {
@@ -21,6 +23,9 @@ namespace penumbra::bake {
 static_assert(sizeof(glm::vec3) == 12, "glm::vec3 must be three packed floats");
 
 namespace pk = runtime::pack;
+using pack_chunks::ChunkSpec;
+using pack_chunks::put32;
+using pack_chunks::put64;
 
 namespace {
 
@@ -35,19 +40,6 @@ std::uint32_t zcrc(const void* data, std::size_t size) {
   }
   return static_cast<std::uint32_t>(crc);
 }
-
-void put32(std::string& s, std::size_t off, std::uint32_t v) { std::memcpy(&s[off], &v, 4); }
-void put64(std::string& s, std::size_t off, std::uint64_t v) { std::memcpy(&s[off], &v, 8); }
-
-struct ChunkSpec {
-  std::uint32_t type;
-  pk::ElementType element;
-  std::uint32_t count;
-  const void* data;
-  std::size_t size;
-  std::uint64_t offset = 0;
-  std::uint32_t crc = 0;
-};
 
 std::uint64_t alignUp(std::uint64_t v) {
   return (v + pk::kAlignment - 1) / pk::kAlignment * pk::kAlignment;
@@ -430,15 +422,27 @@ core::Status PackBuilder::stream(
                     {"albedoInTransfer", o.albedoInTransfer}});
     if (o.hasWavelet) list.back()["wavelet"] = waveletJson;
   }
+  // 1.2: the environment and the scene manifest, after every object's chunks.
+  pack_chunks::StringTable stringTable(strings);
+  std::string environmentHeader;
+  std::array<std::string, 5> sceneStorage;
+  nlohmann::json environmentJson, sceneJson;
+  if (environment_) {
+    environmentJson = pack_chunks::appendEnvironment(environment_->lighting, environment_->cube,
+                                                     stringTable, environmentHeader, chunks);
+  }
+  if (scene_) sceneJson = pack_chunks::appendScene(*scene_, stringTable, sceneStorage, chunks);
+  const std::uint32_t minor = environment_ || scene_ ? pk::kVersionMinorScene
+                              : anyWavelet           ? pk::kVersionMinorWavelet
+                                                     : pk::kVersionMinorBase;
+
   if (chunks.size() > std::numeric_limits<std::uint32_t>::max() ||
       strings.size() > std::numeric_limits<std::uint32_t>::max()) {
     return core::Status::invalid(
         "pack has too many objects or names for the format's 32-bit counts");
   }
   meta["pack"] = {{"format", "penumbra-pnb"},
-                  {"version", std::to_string(pk::kVersionMajor) + "." +
-                                  std::to_string(anyWavelet ? pk::kVersionMinorWavelet
-                                                            : pk::kVersionMinorBase)},
+                  {"version", std::to_string(pk::kVersionMajor) + "." + std::to_string(minor)},
                   {"transferLayout", "(vertex*order^2 + k)*channels + c, k = l(l+1)+m"},
                   {"shBasis", "real orthonormal, Condon-Shortley phase included"},
                   {"transferQuantity", "exit radiance B = sum_k L_k T_k, T includes rho/pi"},
@@ -449,6 +453,8 @@ core::Status PackBuilder::stream(
     meta["pack"]["waveletQuantity"] =
         "B_c = albedo_c(row) * sum_j Ltilde_{j,c} Ttilde_j, Ttilde = Haar(V max(n.w,0) dOmega/pi)";
   }
+  if (environment_) meta["pack"]["environment"] = environmentJson;
+  if (scene_) meta["pack"]["scene"] = sceneJson;
   std::string metaText;
   try {
     metaText = meta.dump(2);
@@ -466,7 +472,7 @@ core::Status PackBuilder::stream(
   chunks[1].size = strings.size();
   chunks[1].count = static_cast<std::uint32_t>(strings.size());
   chunks[2].data = records.data();
-  return emitPack(chunks, anyWavelet ? pk::kVersionMinorWavelet : pk::kVersionMinorBase, emit);
+  return emitPack(chunks, minor, emit);
 }
 
 core::Expected<std::string> PackBuilder::serialize() const {

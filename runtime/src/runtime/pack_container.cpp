@@ -1,6 +1,6 @@
 // The container stages of the .pnb reader (docs/PACK_FORMAT.md, checks 1 to 4 and 6): header,
-// chunk table, overlaps and padding, CRC-32s, and binding a record's chunk index to its chunk; then
-// run(), which puts every stage in order.
+// chunk table, overlaps and padding, CRC-32s, binding a record's chunk index to its chunk and its
+// strings to STRS; then run(), which puts every stage in order.
 #include <algorithm>
 #include <cstdio>
 #include <cstring>
@@ -102,7 +102,7 @@ core::Status PackParser::parseChunkTable() {
                 hex32(u32(pack::kHeaderTableCrc)) + "; file corrupt");
   }
   chunks_.resize(chunkCount_);
-  std::size_t objsCount = 0, strsCount = 0, metaCount = 0;
+  std::size_t objsCount = 0, strsCount = 0, metaCount = 0, envCount = 0, sceneCount = 0;
   for (std::size_t i = 0; i < chunkCount_; ++i) {
     const std::uint64_t e = tableOffset_ + i * pack::kChunkEntrySize;
     Chunk& c = chunks_[i];
@@ -194,6 +194,49 @@ core::Status PackParser::parseChunkTable() {
           return wrongType("5 (int8) or 1 (float32)");
         }
         break;
+      case pack::kChunkEnvironment:
+        if (et != pack::ElementType::kBytes) return wrongType("0 (bytes)");
+        if (c.size != pack::kEnvhSize || c.count != 1) {
+          return fail(chunkLabel(i) + " holds " + std::to_string(c.size) + " bytes, count " +
+                      std::to_string(c.count) + " (expected one 128-byte header); file corrupt");
+        }
+        break;
+      case pack::kChunkEnvironmentRadiance:
+      case pack::kChunkEnvironmentWindowed:
+        if (et != pack::ElementType::kFloat64) return wrongType("6 (float64)");
+        if (c.size != std::uint64_t{c.count} * pack::kShCoefficientBytes) return sizeMismatch(24);
+        break;
+      case pack::kChunkEnvironmentWindow:
+        if (et != pack::ElementType::kFloat64) return wrongType("6 (float64)");
+        if (c.size != std::uint64_t{c.count} * 8) return sizeMismatch(8);
+        break;
+      case pack::kChunkEnvironmentCube:
+        if (et != pack::ElementType::kFloat32) return wrongType("1 (float32)");
+        if (c.size != std::uint64_t{c.count} * pack::kCubeTexelBytes) return sizeMismatch(12);
+        break;
+      case pack::kChunkScene:
+        if (et != pack::ElementType::kBytes) return wrongType("0 (bytes)");
+        if (c.size != pack::kScnhSize || c.count != 1) {
+          return fail(chunkLabel(i) + " holds " + std::to_string(c.size) + " bytes, count " +
+                      std::to_string(c.count) + " (expected one 64-byte header); file corrupt");
+        }
+        break;
+      case pack::kChunkSceneUnits:
+      case pack::kChunkSceneEnvironments:
+      case pack::kChunkSceneObjects:
+      case pack::kChunkSceneParts: {
+        if (et != pack::ElementType::kBytes) return wrongType("0 (bytes)");
+        const std::size_t record = c.type == pack::kChunkSceneUnits          ? pack::kSuntSize
+                                   : c.type == pack::kChunkSceneEnvironments ? pack::kSenvSize
+                                   : c.type == pack::kChunkSceneObjects      ? pack::kSobjSize
+                                                                             : pack::kSprtSize;
+        if (c.size != std::uint64_t{c.count} * record) {
+          return fail(chunkLabel(i) + " holds " + std::to_string(c.size) + " bytes for " +
+                      std::to_string(c.count) + " records of " + std::to_string(record) +
+                      " bytes; file corrupt");
+        }
+        break;
+      }
       default:
         break;  // unknown chunk types (a newer minor version) are bounds- and CRC-checked only
     }
@@ -210,12 +253,22 @@ core::Status PackParser::parseChunkTable() {
     } else if (c.type == pack::kChunkMeta) {
       ++metaCount;
       metaChunk_ = i;
+    } else if (c.type == pack::kChunkEnvironment) {
+      ++envCount;
+      envChunk_ = i;
+    } else if (c.type == pack::kChunkScene) {
+      ++sceneCount;
+      sceneChunk_ = i;
     }
   }
   if (objsCount != 1 || strsCount != 1 || metaCount > 1) {
     return fail("has " + std::to_string(objsCount) + " OBJS, " + std::to_string(strsCount) +
                 " STRS and " + std::to_string(metaCount) +
                 " META chunks; expected exactly one OBJS and STRS and at most one META");
+  }
+  if (envCount > 1 || sceneCount > 1) {
+    return fail("has " + std::to_string(envCount) + " ENVH and " + std::to_string(sceneCount) +
+                " SCNH chunks; expected at most one environment and one scene manifest");
   }
   return core::Status::ok();
 }
@@ -293,6 +346,24 @@ core::Status PackParser::bindChunk(std::uint32_t index, std::uint32_t expectedTy
   return core::Status::ok();
 }
 
+core::Status PackParser::readString(std::uint64_t field, bool required, const std::string& who,
+                                    const char* what, std::string_view& out) const {
+  const Chunk& strs = chunks_[strsChunk_];
+  const std::uint32_t offset = u32(field + pack::kStringOffset);
+  const std::uint32_t length = u32(field + pack::kStringLength);
+  if ((required && length == 0) || std::uint64_t{offset} + length > strs.size) {
+    return fail(who + " has its " + what + " at bytes " + std::to_string(offset) + "+" +
+                std::to_string(length) + ", outside the " + std::to_string(strs.size) +
+                "-byte string chunk (or empty); file corrupt");
+  }
+  if (length == 0 && offset != 0) {
+    return fail(who + " has an empty " + what + " at offset " + std::to_string(offset) +
+                " (empty strings are at 0); file corrupt");
+  }
+  out = std::string_view(reinterpret_cast<const char*>(d_ + strs.offset + offset), length);
+  return core::Status::ok();
+}
+
 core::Expected<PackView> PackParser::run() {
   if (reinterpret_cast<std::uintptr_t>(d_) % 4 != 0) {
     return core::Status::usage("pack " + label_ +
@@ -302,23 +373,27 @@ core::Expected<PackView> PackParser::run() {
   if (core::Status s = parseHeader(); !s) return s;
   if (core::Status s = parseChunkTable(); !s) return s;
   if (core::Status s = checkOverlaps(); !s) return s;
-  // The chunks the object table is made of first, so a flipped byte in them reads as corruption.
-  if (core::Status s = verifyCrc(objsChunk_); !s) return s;
-  if (core::Status s = verifyCrc(strsChunk_); !s) return s;
-  if (metaChunk_ != SIZE_MAX) {
-    if (core::Status s = verifyCrc(metaChunk_); !s) return s;
+  // The chunks the tables are made of first, so a flipped byte in them reads as corruption (the
+  // scene's record tables are verified by parseScene once it has found them).
+  for (std::size_t i : {objsChunk_, strsChunk_, metaChunk_, envChunk_, sceneChunk_}) {
+    if (i == SIZE_MAX) continue;
+    if (core::Status s = verifyCrc(i); !s) return s;
   }
   PackView view;
   if (core::Status s = parseObjects(view); !s) return s;
+  if (core::Status s = parseEnvironment(view); !s) return s;
+  if (core::Status s = parseScene(view); !s) return s;
   for (std::size_t i = 0; i < chunks_.size(); ++i) {
     if (core::Status s = verifyCrc(i); !s) return s;
   }
   if (core::Status s = checkContents(view); !s) return s;
+  if (core::Status s = checkEnvironmentContents(view); !s) return s;
   if (metaChunk_ != SIZE_MAX) {
     const Chunk& m = chunks_[metaChunk_];
     view.metadata_ = std::string_view(reinterpret_cast<const char*>(d_ + m.offset),
                                       static_cast<std::size_t>(m.size));
   }
+  view.headerCrc_ = u32(pack::kHeaderCrc);
   view.versionMajor_ = versionMajor_;
   view.versionMinor_ = versionMinor_;
   view.size_ = n_;

@@ -8,6 +8,8 @@
 // header); every structure is little-endian with no host padding, f64 fields 8-byte aligned.
 #pragma once
 
+#include <penumbra/core/sh.h>
+
 #include <cstddef>
 #include <cstdint>
 
@@ -22,10 +24,11 @@ inline constexpr char kMagic[8] = {'P', 'N', 'M', 'B', 'R', 'P', 'A', 'K'};
 inline constexpr std::uint32_t kVersionMajor = 1;
 // The newest minor this code reads and writes. A writer stamps the oldest minor that holds what it
 // writes, so a pack without the newer chunks is exactly an older file: 1.0 (mesh and SH transfer),
-// 1.1 (adds the wavelet chunks).
-inline constexpr std::uint32_t kVersionMinor = 1;
+// 1.1 (adds the wavelet chunks), 1.2 (adds environment lighting and the scene manifest).
+inline constexpr std::uint32_t kVersionMinor = 2;
 inline constexpr std::uint32_t kVersionMinorBase = 0;
 inline constexpr std::uint32_t kVersionMinorWavelet = 1;
+inline constexpr std::uint32_t kVersionMinorScene = 2;
 
 inline constexpr std::size_t kAlignment = 64;  // of every chunk and of the chunk table
 inline constexpr std::uint32_t kNoChunk = 0xFFFFFFFFu;
@@ -67,8 +70,9 @@ enum class ElementType : std::uint32_t {
   kFloat32 = 1,
   kFloat16 = 2,
   kUint32 = 3,
-  kUint64 = 4,  // 1.1
-  kInt8 = 5,    // 1.1
+  kUint64 = 4,   // 1.1
+  kInt8 = 5,     // 1.1
+  kFloat64 = 6,  // 1.2
 };
 inline constexpr std::uint32_t kElementTypeMask = 0xFFu;
 
@@ -90,6 +94,18 @@ inline constexpr std::uint32_t kChunkWaveletIndices = fourcc("WIDX");  // u8 row
 inline constexpr std::uint32_t kChunkWaveletValues = fourcc("WVAL");   // i8 qvalue or f32 fvalue
 inline constexpr std::uint32_t kChunkWaveletNorms = fourcc("WNRM");    // f32 columnNorm
 inline constexpr std::uint32_t kChunkWaveletAlbedo = fourcc("WALB");   // f32 rows × 3
+// 1.2: one environment's lighting (core::EnvironmentLighting), at most one per pack.
+inline constexpr std::uint32_t kChunkEnvironment = fourcc("ENVH");          // kEnvhSize bytes
+inline constexpr std::uint32_t kChunkEnvironmentRadiance = fourcc("ESHR");  // f64 RGB × 64
+inline constexpr std::uint32_t kChunkEnvironmentWindowed = fourcc("ESHW");  // f64 RGB × order²
+inline constexpr std::uint32_t kChunkEnvironmentWindow = fourcc("EWIN");    // f64 × order
+inline constexpr std::uint32_t kChunkEnvironmentCube = fourcc("ECUB");      // f32 RGB × 6·S²
+// 1.2: a baked scene's manifest, at most one per pack.
+inline constexpr std::uint32_t kChunkScene = fourcc("SCNH");              // kScnhSize bytes
+inline constexpr std::uint32_t kChunkSceneUnits = fourcc("SUNT");         // kSuntSize records
+inline constexpr std::uint32_t kChunkSceneEnvironments = fourcc("SENV");  // kSenvSize records
+inline constexpr std::uint32_t kChunkSceneObjects = fourcc("SOBJ");       // kSobjSize records
+inline constexpr std::uint32_t kChunkSceneParts = fourcc("SPRT");         // kSprtSize records
 
 // ---- Object record (OBJS): kObjectRecordSize bytes in 1.0, the stride is OBJS size / count ------
 inline constexpr std::size_t kObjectRecordSize = 256;  // the minimum stride
@@ -147,6 +163,97 @@ inline constexpr std::uint32_t kWaveletArrayTypes[kWaveletArrayCount] = {
     kChunkWaveletIndices, kChunkWaveletValues, kChunkWaveletNorms,  kChunkWaveletAlbedo};
 inline constexpr std::size_t kWaveletSlotScales = 2;  // kNoChunk for float values
 inline constexpr std::size_t kWaveletSlotValues = 5;
+
+// ---- Environment lighting header (ENVH, 1.2) ---------------------------------------------------
+// Strings are (u32 offset, u32 length) pairs into STRS.
+inline constexpr std::size_t kEnvhSize = 128;
+inline constexpr std::uint32_t kEnvhLayoutVersion = 1;
+inline constexpr std::size_t kEnvhLayout = 0;          // u32
+inline constexpr std::size_t kEnvhName = 4;            // string
+inline constexpr std::size_t kEnvhSource = 12;         // string
+inline constexpr std::size_t kEnvhOrder = 20;          // u32 n, 1..kMaxShOrder
+inline constexpr std::size_t kEnvhRadianceOrder = 24;  // u32, kMaxShOrder
+inline constexpr std::size_t kEnvhWindowMode = 28;     // u32 core::ShWindow
+inline constexpr std::size_t kEnvhWindowShape = 32;    // u32 core::ShWindow, not kAuto
+inline constexpr std::size_t kEnvhCubeFaceSize = 36;   // u32 S
+inline constexpr std::size_t kEnvhWindowWidth = 40;    // f64
+inline constexpr std::size_t kEnvhMinIrradiance = 48;  // f64
+inline constexpr std::size_t kEnvhTotalEnergy = 56;    // f64
+inline constexpr std::size_t kEnvhChunks = 64;         // u32[kEnvhArrayCount] chunk indices
+inline constexpr std::size_t kEnvhReserved = 80;       // u8[48]: 0
+inline constexpr std::size_t kEnvhArrayCount = 4;
+static_assert(kEnvhWindowWidth % 8 == 0 && kEnvhMinIrradiance % 8 == 0 &&
+              kEnvhTotalEnergy % 8 == 0);
+static_assert(kEnvhChunks + 4 * kEnvhArrayCount == kEnvhReserved &&
+              kEnvhReserved + 48 == kEnvhSize);
+inline constexpr std::uint32_t kEnvhArrayTypes[kEnvhArrayCount] = {
+    kChunkEnvironmentRadiance, kChunkEnvironmentWindowed, kChunkEnvironmentWindow,
+    kChunkEnvironmentCube};
+inline constexpr std::uint32_t kEnvironmentRadianceOrder = core::kMaxShOrder;
+inline constexpr std::uint32_t kEnvironmentMaxFaceSize = 1024;
+inline constexpr std::size_t kShCoefficientBytes = 3 * 8;  // ESHR, ESHW: r g b doubles
+inline constexpr std::size_t kCubeTexelBytes = 3 * 4;      // ECUB: r g b floats
+
+// ---- Scene manifest header (SCNH, 1.2) ----------------------------------------------------------
+inline constexpr std::size_t kScnhSize = 64;
+inline constexpr std::uint32_t kScnhLayoutVersion = 1;
+inline constexpr std::size_t kScnhLayout = 0;             // u32
+inline constexpr std::size_t kScnhName = 4;               // string (may be empty)
+inline constexpr std::size_t kScnhUnitCount = 12;         // u32
+inline constexpr std::size_t kScnhSeed = 16;              // u64
+inline constexpr std::size_t kScnhEnvironmentCount = 24;  // u32
+inline constexpr std::size_t kScnhObjectCount = 28;       // u32
+inline constexpr std::size_t kScnhPartCount = 32;         // u32
+inline constexpr std::size_t kScnhChunks = 36;    // u32[kScnhTableCount]: SUNT SENV SOBJ SPRT
+inline constexpr std::size_t kScnhReserved = 52;  // u8[12]: 0
+inline constexpr std::size_t kScnhTableCount = 4;
+static_assert(kScnhSeed % 8 == 0 && kScnhChunks + 4 * kScnhTableCount == kScnhReserved);
+static_assert(kScnhReserved + 12 == kScnhSize);
+inline constexpr std::uint32_t kScnhTableTypes[kScnhTableCount] = {
+    kChunkSceneUnits, kChunkSceneEnvironments, kChunkSceneObjects, kChunkSceneParts};
+
+// SUNT: one bake unit (its own pack file in the scene directory).
+inline constexpr std::size_t kSuntSize = 24;
+inline constexpr std::size_t kSuntId = 0;          // string
+inline constexpr std::size_t kSuntKind = 8;        // u32 SceneUnitKind
+inline constexpr std::size_t kSuntFile = 12;       // string: a plain file name
+inline constexpr std::size_t kSuntHeaderCrc = 20;  // u32: the unit file's u32 at kHeaderCrc
+static_assert(kSuntHeaderCrc + 4 == kSuntSize);
+
+// SENV: one environment of the scene.
+inline constexpr std::size_t kSenvSize = 24;
+inline constexpr std::size_t kSenvName = 0;       // string
+inline constexpr std::size_t kSenvSource = 8;     // string
+inline constexpr std::size_t kSenvUnit = 16;      // u32 index into SUNT
+inline constexpr std::size_t kSenvReserved = 20;  // u32: 0
+static_assert(kSenvReserved + 4 == kSenvSize);
+
+// SOBJ: one scene object; its parts are SPRT[firstPart, firstPart + partCount).
+inline constexpr std::size_t kSobjSize = 128;
+inline constexpr std::size_t kSobjName = 0;             // string
+inline constexpr std::size_t kSobjFlags = 8;            // u32 kSobjFlag*
+inline constexpr std::size_t kSobjInstanceOf = 12;      // string, length 0 (offset 0) = none
+inline constexpr std::size_t kSobjShUnit = 20;          // u32 index into SUNT or kNoSceneUnit
+inline constexpr std::size_t kSobjWaveletUnit = 24;     // u32
+inline constexpr std::size_t kSobjMeshUnit = 28;        // u32
+inline constexpr std::size_t kSobjFirstPart = 32;       // u32
+inline constexpr std::size_t kSobjPartCount = 36;       // u32
+inline constexpr std::size_t kSobjBakedFromWorld = 40;  // f64[9], column-major (glm::dmat3)
+inline constexpr std::size_t kSobjReserved = 112;       // u8[16]: 0
+static_assert(kSobjBakedFromWorld % 8 == 0 && kSobjBakedFromWorld + 9 * 8 == kSobjReserved);
+static_assert(kSobjReserved + 16 == kSobjSize);
+inline constexpr std::uint32_t kSobjFlagHero = 1u << 0;
+
+// SPRT: one mesh part of an object.
+inline constexpr std::size_t kSprtSize = 144;
+inline constexpr std::size_t kSprtName = 0;              // string
+inline constexpr std::size_t kSprtPackObject = 8;        // string: the object's name in its packs
+inline constexpr std::size_t kSprtWorldFromObject = 16;  // f64[16], column-major (glm::dmat4)
+static_assert(kSprtWorldFromObject % 8 == 0 && kSprtWorldFromObject + 16 * 8 == kSprtSize);
+
+// A string field: u32 offset into STRS, then u32 length.
+inline constexpr std::size_t kStringOffset = 0;
+inline constexpr std::size_t kStringLength = 4;
 
 // CRC-32 (IEEE 802.3, reflected polynomial 0xEDB88320, as zlib's crc32()). Pass the previous
 // result as `crc` to continue over several pieces.

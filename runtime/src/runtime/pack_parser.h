@@ -1,7 +1,8 @@
 // The validating .pnb reader's private parser (docs/PACK_FORMAT.md, "What the reader checks"). One
 // PackParser walks one buffer through the stages in run(), each stage in its own file:
 // pack_container.cpp (header, chunk table, overlaps, checksums, chunk binding), pack_objects.cpp
-// (object table and contents), pack_wavelet.cpp (WVLT). Every offset, size and count is checked
+// (object table and contents), pack_wavelet.cpp (WVLT), pack_environment.cpp (ENVH),
+// pack_scene.cpp (SCNH). Every offset, size and count is checked
 // against the buffer before it is used, in 64-bit arithmetic that cannot overflow, so adversarial
 // bytes (tests/fuzz/pack_reader_fuzz.cpp) yield an error, never an out-of-bounds read.
 #pragma once
@@ -68,6 +69,10 @@ class PackParser {
     return v;
   }
   std::string chunkLabel(std::size_t i) const;
+  // The (u32 offset, u32 length) string at `field` (pack_layout.h kString*), inside STRS. Empty
+  // strings are at offset 0 and refused when `required`. `who` and `what` name it in the message.
+  core::Status readString(std::uint64_t field, bool required, const std::string& who,
+                          const char* what, std::string_view& out) const;
 
   // pack_container.cpp
   core::Status parseHeader();
@@ -84,6 +89,11 @@ class PackParser {
                             PackView::Object& o);
   core::Status checkWaveletContents(std::size_t object, const PackView::Object& o,
                                     const std::string& owner);
+  // pack_environment.cpp
+  core::Status parseEnvironment(PackView& view);
+  core::Status checkEnvironmentContents(const PackView& view);
+  // pack_scene.cpp
+  core::Status parseScene(PackView& view);
 
   const unsigned char* d_;
   std::size_t n_;
@@ -98,6 +108,7 @@ class PackParser {
   // Per object: WVLT + the arrays.
   std::vector<std::array<std::size_t, 1 + pack::kWaveletArrayCount>> waveletChunkOf_;
   std::size_t objsChunk_ = 0, strsChunk_ = 0, metaChunk_ = SIZE_MAX;
+  std::size_t envChunk_ = SIZE_MAX, sceneChunk_ = SIZE_MAX;  // ENVH, SCNH (at most one each)
 };
 
 }  // namespace penumbra::runtime

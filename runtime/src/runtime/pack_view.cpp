@@ -1,5 +1,6 @@
 // PackView's accessors (penumbra/runtime/pack.h): spans into the validated buffer, the transfer
-// widened from IEEE binary16 on request, and copies of the wavelet transport.
+// widened from IEEE binary16 on request, and copies of the wavelet transport and of the
+// environment lighting.
 #include <penumbra/runtime/pack.h>
 
 #include <cstring>
@@ -94,6 +95,41 @@ core::WaveletTransport PackView::copyWaveletTransport(std::size_t i) const {
   t.columnNorm.assign(a.columnNorm.begin(), a.columnNorm.end());
   t.albedo.assign(a.albedo.begin(), a.albedo.end());
   return t;
+}
+
+core::EnvironmentLighting PackView::environment() const {
+  core::EnvironmentLighting l;
+  if (!environment_) return l;
+  const Environment& e = *environment_;
+  const auto coefficients = [](const unsigned char* p, std::size_t count) {
+    std::vector<glm::dvec3> v(count);
+    static_assert(sizeof(glm::dvec3) == pack::kShCoefficientBytes, "dvec3 is three doubles");
+    std::memcpy(v.data(), p, count * sizeof(glm::dvec3));
+    return v;
+  };
+  const std::size_t n = static_cast<std::size_t>(e.order);
+  l.name = std::string(e.name);
+  l.source = std::string(e.source);
+  l.order = e.order;
+  l.radiance = coefficients(
+      e.radiance, std::size_t{pack::kEnvironmentRadianceOrder} * pack::kEnvironmentRadianceOrder);
+  l.windowed = coefficients(e.windowed, n * n);
+  l.window.mode = e.mode;
+  l.window.shape = e.shape;
+  l.window.width = e.width;
+  l.window.minIrradiance = e.minIrradiance;
+  l.window.factors.resize(n);
+  std::memcpy(l.window.factors.data(), e.factors, n * sizeof(double));
+  l.totalEnergy = e.totalEnergy;
+  l.cube.kind = core::EnvironmentMap::Kind::kCube;
+  l.cube.source = l.source;
+  const std::size_t faceFloats = std::size_t(e.faceSize) * std::size_t(e.faceSize) * 3;
+  for (std::size_t f = 0; f < 6; ++f) {
+    l.cube.faces[f] = core::ImageRgb(e.faceSize, e.faceSize);
+    std::memcpy(l.cube.faces[f].rgb.data(), e.cube + f * faceFloats * sizeof(float),
+                faceFloats * sizeof(float));
+  }
+  return l;
 }
 
 }  // namespace penumbra::runtime

@@ -1,14 +1,16 @@
-// The .pnb pack file: baked objects (mesh + SH transfer) that the runtime relights. Byte layout in
-// docs/PACK_FORMAT.md (named offsets: runtime/src/runtime/pack_layout.h, private to the reader and
-// the writer); bake/pack (penumbra::bake::PackBuilder) writes it, this header reads it.
+// The .pnb pack file: baked objects (mesh + SH transfer, wavelet transport) that the runtime
+// relights, environment lighting and scene manifests (1.2). Byte layout in docs/PACK_FORMAT.md
+// (named offsets: runtime/src/runtime/pack_layout.h, private to the reader and the writer);
+// bake/pack (penumbra::bake::PackBuilder) writes it, this header reads it.
 //
 // Reading validates everything before handing out a pointer: magic, version (the major must match,
 // a newer minor is accepted), sizes, header and chunk-table checksums, every chunk inside the file,
 // 64-byte aligned and non-overlapping, payload CRC-32s, counts consistent between the object table
 // and the chunks, every index < vertex count, names inside the string chunk, SH order in 1..8,
-// finite floats. Any failure is a Status::invalid (bad bytes) or Status::io (cannot read the file)
-// whose message names the pack and what is wrong. No exceptions; adversarial bytes never make the
-// reader touch memory outside the buffer.
+// finite floats, and the environment and scene records (docs/PACK_FORMAT.md). Any failure is a
+// Status::invalid (bad bytes) or Status::io (cannot read the file) whose message names the pack and
+// what is wrong. No exceptions; adversarial bytes never make the reader touch memory outside the
+// buffer.
 //
 // Conventions of the data handed out (the writer's contract):
 // - Positions and normals are object space, x y z per vertex; worldFromObject maps object to world
@@ -22,6 +24,7 @@
 // - Everything is little-endian; this reader only runs on little-endian hosts.
 #pragma once
 
+#include <penumbra/core/environment_lighting.h>
 #include <penumbra/core/status.h>
 #include <penumbra/core/wavelet_sparse.h>
 
@@ -95,6 +98,67 @@ struct PackObjectInfo {
   std::size_t transferValueCount() const { return transferRowSize() * vertexCount; }
 };
 
+// ---- 1.2: the scene manifest --------------------------------------------------------------------
+// The binary form of a `penumbra-bake scene` manifest (docs/SCENE.md): the bake units (one pack
+// file each, in the same directory), the environments, the objects and their mesh parts. Strings
+// are views into the pack's buffer; indices are into the view's vectors.
+
+// What a bake unit's file holds.
+enum class SceneUnitKind : std::uint32_t {
+  kEnvironment = 0,     // an environment's lighting
+  kMesh = 1,            // meshes alone (irradiance-only objects)
+  kShadowed = 2,        // SH PRT transfer with shadows
+  kInterreflected = 3,  // SH PRT transfer with shadows and interreflections
+  kWavelet = 4,         // all-frequency wavelet transport (heroes)
+};
+inline constexpr std::uint32_t kNoSceneUnit = 0xFFFFFFFFu;  // an object without that unit
+
+struct SceneUnitRecord {
+  std::string_view id;  // unique, non-empty, e.g. "wuson.interreflected"
+  SceneUnitKind kind = SceneUnitKind::kMesh;
+  std::string_view file;  // a plain file name (no directory) in the scene's directory
+  // The unit file's header CRC (PackView::headerCrc(): the u32 at offset 60, which covers the chunk
+  // table and so every payload CRC): identifies the file without hashing it.
+  std::uint32_t headerCrc = 0;
+};
+
+struct SceneEnvironmentRecord {
+  std::string_view name;    // unique, non-empty
+  std::string_view source;  // the map it was baked from, non-empty
+  std::uint32_t unit = 0;   // index of its kEnvironment unit
+};
+
+struct ScenePartRecord {
+  std::string_view name;        // non-empty
+  std::string_view packObject;  // its name in the object's unit packs, non-empty
+  // Object → world of this object (an instance's own), column-major (glm::dmat4), finite.
+  double worldFromObject[16] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
+};
+
+struct SceneObjectRecord {
+  std::string_view name;        // unique, non-empty
+  std::string_view instanceOf;  // the prototype object's name; empty unless an instance
+  bool hero = false;
+  // World directions → the bake's (a proper rotation, column-major glm::dmat3): light an instance
+  // with radiance SH rotated by its transpose. Identity for objects with their own bake.
+  double bakedFromWorld[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+  // Indices into units, or kNoSceneUnit; at least one is set. shUnit is kShadowed or
+  // kInterreflected, waveletUnit kWavelet (heroes only), meshUnit kMesh.
+  std::uint32_t shUnit = kNoSceneUnit, waveletUnit = kNoSceneUnit, meshUnit = kNoSceneUnit;
+  // parts[firstPart, firstPart + partCount), partCount >= 1; the objects' ranges follow each other
+  // in order and cover every part once.
+  std::uint32_t firstPart = 0, partCount = 0;
+};
+
+struct SceneManifestView {
+  std::string_view name;  // the scene's name (may be empty)
+  std::uint64_t seed = 0;
+  std::vector<SceneUnitRecord> units;
+  std::vector<SceneEnvironmentRecord> environments;
+  std::vector<SceneObjectRecord> objects;
+  std::vector<ScenePartRecord> parts;
+};
+
 struct PackOptions {
   // Payload CRC-32s cost one pass over the file. The structure (bounds, counts, indices, finite
   // values) is always checked, so skipping them never makes reading unsafe, only blind to bit rot.
@@ -162,6 +226,24 @@ class PackView {
   // when the pack has none. Not parsed here.
   std::string_view metadataJson() const { return metadata_; }
 
+  // The header's CRC-32 (the u32 at offset 60). It covers the chunk table, which holds every
+  // payload's CRC, so it identifies the file's contents (SceneUnitRecord::headerCrc).
+  std::uint32_t headerCrc() const { return headerCrc_; }
+
+  // 1.2: the pack's environment lighting (ENVH chunks), validated on parse like everything else and
+  // by core::validateEnvironmentLighting. environment() builds a copy (the cube is 6·S² RGB
+  // texels); an empty EnvironmentLighting when the pack has none. environmentName() is the same
+  // name without the copy (a view into the buffer; empty when none). The cube's `source` is set to
+  // `source`.
+  bool hasEnvironment() const { return environment_.has_value(); }
+  std::string_view environmentName() const {
+    return environment_ ? environment_->name : std::string_view();
+  }
+  core::EnvironmentLighting environment() const;
+
+  // 1.2: the scene manifest (SCNH chunks), or null when the pack has none.
+  const SceneManifestView* scene() const { return scene_ ? &*scene_ : nullptr; }
+
  private:
   struct Object {
     PackObjectInfo info;
@@ -176,10 +258,25 @@ class PackView {
     assert(i < objects_.size() && "PackView: object index out of range");
     return objects_[i];
   }
+  // The ENVH fields, with the arrays left in the buffer until environment() copies them.
+  struct Environment {
+    std::string_view name, source;
+    int order = 0;
+    core::ShWindow mode = core::ShWindow::kNone, shape = core::ShWindow::kNone;
+    double width = 0, minIrradiance = 0, totalEnergy = 0;
+    int faceSize = 0;
+    const unsigned char* radiance = nullptr;  // ESHR, EWIN, ESHW, ECUB payloads
+    const unsigned char* factors = nullptr;
+    const unsigned char* windowed = nullptr;
+    const unsigned char* cube = nullptr;
+  };
   friend class PackParser;
 
   std::vector<Object> objects_;
   std::string_view metadata_;
+  std::optional<Environment> environment_;
+  std::optional<SceneManifestView> scene_;
+  std::uint32_t headerCrc_ = 0;
   std::uint32_t versionMajor_ = 0;
   std::uint32_t versionMinor_ = 0;
   std::size_t size_ = 0;

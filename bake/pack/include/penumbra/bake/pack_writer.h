@@ -1,28 +1,34 @@
 // Writing .pnb packs (layout: docs/PACK_FORMAT.md; reader: penumbra/runtime/pack.h).
 //
-// Collect objects and a metadata JSON document, then write(): the file is assembled in a fixed
-// order (header, chunk table, META, STRS, OBJS, then per object VPOS VNRM INDX TRSF and the wavelet
-// chunks WVLT WRUN WBLK WSCL WNZB WIDX WVAL WNRM WALB when present), every chunk
-// 64-byte aligned with zeroed padding, no timestamps in the binary part, so identical input gives
-// a byte-identical file. The output goes through writeFileAtomic: a failed write leaves the old
-// pack in place.
+// Collect objects, an environment's lighting, a scene manifest and a metadata JSON document, then
+// write(): the file is assembled in a fixed order (header, chunk table, META, STRS, OBJS, then per
+// object VPOS VNRM INDX TRSF and the wavelet chunks WVLT WRUN WBLK WSCL WNZB WIDX WVAL WNRM WALB
+// when present, then ENVH ESHR ESHW EWIN ECUB, then SCNH SUNT SENV SOBJ SPRT), every chunk 64-byte
+// aligned with zeroed padding, no timestamps in the binary part, so identical input gives a
+// byte-identical file. The version is the oldest that holds the content: 1.0, 1.1 with wavelet
+// transport, 1.2 with an environment or a scene. The output goes through writeFileAtomic: a failed
+// write leaves the old pack in place.
 #pragma once
 
 #include <penumbra/bake/scene_mesh.h>
+#include <penumbra/core/environment_lighting.h>
 #include <penumbra/core/status.h>
 #include <penumbra/core/wavelet_sparse.h>
 #include <penumbra/runtime/pack.h>
 
+#include <glm/mat3x3.hpp>
 #include <glm/mat4x4.hpp>
 #include <glm/vec3.hpp>
 
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
 namespace penumbra::bake {
 
+using runtime::SceneUnitKind;
 using runtime::TransferStorage;
 using runtime::WaveletRows;
 
@@ -68,6 +74,55 @@ inline PackObject packObjectOf(const MeshObject& mesh) {
   return o;
 }
 
+// ---- Scene manifest (format 1.2) ----------------------------------------------------------------
+// The binary form of `penumbra-bake scene`'s manifest (docs/SCENE.md, docs/PACK_FORMAT.md "Scene
+// manifest"); the reader hands it out as runtime::SceneManifestView. Names and ids are non-empty
+// and have no NUL byte; the rules PackBuilder::setScene checks are listed there.
+inline constexpr std::uint32_t kNoUnit = runtime::kNoSceneUnit;
+
+// One bake unit: its own pack file in the scene directory.
+struct PackSceneUnit {
+  std::string id;  // unique, e.g. "wuson.interreflected"
+  SceneUnitKind kind = SceneUnitKind::kMesh;
+  std::string file;  // a plain file name: no '/' or '\', not "." or ".."
+  // The unit file's header CRC: the u32 at offset 60 of that pack (runtime::PackView::headerCrc()).
+  std::uint32_t headerCrc = 0;
+};
+
+struct PackSceneEnvironment {
+  std::string name;        // unique
+  std::string source;      // the map it was baked from
+  std::uint32_t unit = 0;  // index into units, a kEnvironment unit
+};
+
+// A mesh part of an object (a glTF node with several primitives has several).
+struct PackScenePart {
+  std::string name;
+  std::string packObject;           // its name in the object's unit packs
+  glm::dmat4 worldFromObject{1.0};  // object → world of this object (an instance's own), finite
+};
+
+struct PackSceneObject {
+  std::string name;  // unique
+  bool hero = false;
+  std::string instanceOf;  // another object's name (the prototype), or empty
+  // World → bake directions, a proper rotation (RᵀR = I, det = 1 within 1e-6); identity unless an
+  // instance. The runtime lights an instance with SH rotated by its transpose.
+  glm::dmat3 bakedFromWorld{1.0};
+  // Indices into units, or kNoUnit; at least one set. shUnit: kShadowed or kInterreflected;
+  // waveletUnit: kWavelet, heroes only; meshUnit: kMesh.
+  std::uint32_t shUnit = kNoUnit, waveletUnit = kNoUnit, meshUnit = kNoUnit;
+  std::vector<PackScenePart> parts;  // at least one
+};
+
+struct PackSceneDesc {
+  std::string name;
+  std::uint64_t seed = 0;
+  std::vector<PackSceneUnit> units;
+  std::vector<PackSceneEnvironment> environments;
+  std::vector<PackSceneObject> objects;
+};
+
 class PackBuilder {
  public:
   // Validates the object (sizes, index range, finite values, names unique, float16 range: |T| <=
@@ -79,6 +134,18 @@ class PackBuilder {
   // Status::invalid when it is not a JSON object. Without a call the metadata is just the "pack"
   // key.
   core::Status setMetadataJson(const std::string& json);
+
+  // Format 1.2: the pack's environment lighting (ENVH ESHR ESHW EWIN ECUB), as
+  // core::computeEnvironmentLighting made it with name and source set. Validated as the reader
+  // validates it (runtime::pack::validateEnvironment: core::validateEnvironmentLighting, non-empty
+  // name and source, a window shape that is none, hann or lanczos, faces of S²·3 floats);
+  // Status::invalid naming the environment otherwise. A second call replaces the first.
+  core::Status setEnvironment(core::EnvironmentLighting lighting);
+
+  // Format 1.2: the pack's scene manifest (SCNH SUNT SENV SOBJ SPRT); such a pack normally holds
+  // no objects. Validated as the reader validates it (runtime::pack::validateScene):
+  // Status::invalid naming the record otherwise. A second call replaces the first.
+  core::Status setScene(PackSceneDesc scene);
 
   std::size_t objectCount() const { return objects_.size(); }
 
@@ -94,7 +161,14 @@ class PackBuilder {
   };
   core::Status stream(const std::function<core::Status(const void*, std::size_t)>& emit) const;
 
+  struct StoredEnvironment {
+    core::EnvironmentLighting lighting;  // without the cube's texels, which are in `cube`
+    std::vector<float> cube;             // ECUB: the six faces one after the other
+  };
+
   std::vector<Stored> objects_;
+  std::optional<StoredEnvironment> environment_;
+  std::optional<PackSceneDesc> scene_;
   std::string metadataSource_ = "{}";
 };
 

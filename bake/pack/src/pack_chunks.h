@@ -1,0 +1,63 @@
+// The pack writer's private pieces (docs/PACK_FORMAT.md): a chunk as it will be laid out, the
+// little-endian field writers, the 1.2 string table, and the builders of the environment and scene
+// chunks (pack_environment_scene.cpp) that PackBuilder::stream() appends after the objects'.
+#pragma once
+
+#include <penumbra/bake/pack_writer.h>
+#include <penumbra/core/environment_lighting.h>
+
+#include <nlohmann/json.hpp>
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <cstring>
+#include <functional>
+#include <map>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "runtime/pack_layout.h"
+
+namespace penumbra::bake::pack_chunks {
+
+// One chunk: its table entry, and the payload bytes owned by the caller until the pack is emitted.
+struct ChunkSpec {
+  std::uint32_t type;
+  runtime::pack::ElementType element;
+  std::uint32_t count;
+  const void* data;
+  std::size_t size;
+  std::uint64_t offset = 0;
+  std::uint32_t crc = 0;
+};
+
+inline void put32(std::string& s, std::size_t off, std::uint32_t v) { std::memcpy(&s[off], &v, 4); }
+inline void put64(std::string& s, std::size_t off, std::uint64_t v) { std::memcpy(&s[off], &v, 8); }
+
+// The strings of the 1.2 records, appended to STRS after the object names, each distinct text
+// stored once however many records name it (in first-use order, so the bytes are deterministic).
+class StringTable {
+ public:
+  explicit StringTable(std::string& strs) : strs_(strs) {}
+  // Writes the (offset, length) string field at `field` of `record`; empty text is (0, 0).
+  void put(std::string& record, std::size_t field, std::string_view text);
+
+ private:
+  std::string& strs_;
+  std::map<std::string, std::uint32_t, std::less<>> offsets_;
+};
+
+// Appends ENVH ESHR ESHW EWIN ECUB for `lighting` (validated; its texels face after face in
+// `cube`), the header's bytes kept in `header`. Returns the environment's META summary.
+nlohmann::json appendEnvironment(const core::EnvironmentLighting& lighting,
+                                 const std::vector<float>& cube, StringTable& strings,
+                                 std::string& header, std::vector<ChunkSpec>& chunks);
+
+// Appends SCNH SUNT SENV SOBJ SPRT for `scene` (validated), their bytes kept in `storage`. Returns
+// the scene's META summary.
+nlohmann::json appendScene(const PackSceneDesc& scene, StringTable& strings,
+                           std::array<std::string, 5>& storage, std::vector<ChunkSpec>& chunks);
+
+}  // namespace penumbra::bake::pack_chunks
