@@ -1,9 +1,12 @@
 // Writes a few small, valid .pnb packs (PackBuilder) as the pack reader fuzzer's seed corpus: one
-// float32 mono object, one float16 RGB object, two objects with metadata, one without transfer.
+// float32 mono object, one float16 RGB object, two objects with metadata, one without transfer, and
+// the 1.2 chunks: an environment's lighting (order 2, 2×2 cube faces) and a scene manifest.
 #include <penumbra/bake/pack_writer.h>
+#include <penumbra/core/environment_lighting.h>
 
 #include <cstdio>
 #include <string>
+#include <utility>
 
 namespace {
 
@@ -23,15 +26,65 @@ penumbra::bake::PackObject tetrahedron(const std::string& name, std::uint32_t or
   return o;
 }
 
+int write(const std::string& path, const penumbra::bake::PackBuilder& b) {
+  const auto s = b.write(path);
+  if (!s) std::fprintf(stderr, "%s\n", s.message().c_str());
+  return s ? 0 : 1;
+}
+
 int writeOne(const std::string& path, std::initializer_list<penumbra::bake::PackObject> objects,
              const char* meta) {
   penumbra::bake::PackBuilder b;
   for (const auto& o : objects)
     if (!b.addObject(o)) return 1;
   if (meta && !b.setMetadataJson(meta)) return 1;
-  const auto s = b.write(path);
-  if (!s) std::fprintf(stderr, "%s\n", s.message().c_str());
-  return s ? 0 : 1;
+  return write(path, b);
+}
+
+// Order 2 (window factors 1 and 1/2), faces 2×2: small enough for the fuzzer's 64 KiB inputs.
+penumbra::core::EnvironmentLighting smallLighting() {
+  penumbra::core::EnvironmentLighting l;
+  l.name = "sky";
+  l.source = "sky.hdr";
+  l.order = 2;
+  for (int i = 0; i < 64; ++i) l.radiance.push_back({1.0 / (1 + i), 0.5, 0.25 * (i % 3)});
+  l.window.mode = penumbra::core::ShWindow::kHann;
+  l.window.shape = penumbra::core::ShWindow::kHann;
+  l.window.width = 2;
+  l.window.factors = {1.0, 0.5};
+  for (int i = 0; i < 4; ++i) l.windowed.push_back(l.radiance[i] * (i == 0 ? 1.0 : 0.5));
+  l.totalEnergy = 3;
+  l.cube.kind = penumbra::core::EnvironmentMap::Kind::kCube;
+  for (auto& f : l.cube.faces) {
+    f = penumbra::core::ImageRgb(2, 2);
+    for (std::size_t k = 0; k < f.rgb.size(); ++k) f.rgb[k] = 0.1f * float(k);
+  }
+  return l;
+}
+
+// Two objects (one an instance), three units, one environment.
+penumbra::bake::PackSceneDesc smallScene() {
+  using penumbra::bake::SceneUnitKind;
+  penumbra::bake::PackSceneDesc d;
+  d.name = "seed";
+  d.seed = 7;
+  d.units = {{"env.sky", SceneUnitKind::kEnvironment, "env.sky.pnb", 1},
+             {"a.shadowed", SceneUnitKind::kShadowed, "a.shadowed.pnb", 2},
+             {"a.wavelet", SceneUnitKind::kWavelet, "a.wavelet.pnb", 3}};
+  d.environments = {{"sky", "maps/sky.hdr", 0}};
+  penumbra::bake::PackSceneObject a;
+  a.name = "a";
+  a.hero = true;
+  a.shUnit = 1;
+  a.waveletUnit = 2;
+  a.parts = {{"a", "a", glm::dmat4(1.0)}, {"a/1", "a/1", glm::dmat4(2.0)}};
+  penumbra::bake::PackSceneObject b;
+  b.name = "b";
+  b.instanceOf = "a";
+  b.shUnit = 1;
+  b.parts = {{"b", "a", glm::dmat4(1.0)}};
+  d.objects = {a, b};
+  return d;
 }
 
 }  // namespace
@@ -54,5 +107,15 @@ int main(int argc, char** argv) {
                   R"({"tool":"seed","kind":"sh-prt"})");
   bad += writeOne(dir + "/mesh_only.pnb", {tetrahedron("m", 0, 0, TransferStorage::kFloat32)},
                   nullptr);
+  {
+    penumbra::bake::PackBuilder b;
+    bad += b.setEnvironment(smallLighting()) ? 0 : 1;
+    bad += write(dir + "/environment.pnb", b);
+  }
+  {
+    penumbra::bake::PackBuilder b;
+    bad += b.setScene(smallScene()) ? 0 : 1;
+    bad += write(dir + "/scene.pnb", b);
+  }
   return bad ? 1 : 0;
 }

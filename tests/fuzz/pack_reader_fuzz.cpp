@@ -33,6 +33,21 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       (void)view->findObject(view->object(i).name);
     }
     for (char c : view->metadataJson()) sink = sink + c;
+    if (view->hasEnvironment()) {
+      const penumbra::core::EnvironmentLighting l = view->environment();
+      for (const auto& f : l.cube.faces) {
+        for (float x : f.rgb) sink = sink + x;
+      }
+      sink = sink + float(l.radiance.size() + l.windowed.size() + l.window.factors.size());
+    }
+    if (const penumbra::runtime::SceneManifestView* m = view->scene()) {
+      for (const auto& u : m->units) sink = sink + u.id.back() + u.file.back();
+      for (const auto& e : m->environments) sink = sink + e.name.back() + e.source.back();
+      for (const auto& o : m->objects) {
+        sink = sink + m->parts[o.firstPart + o.partCount - 1].name.back() + o.instanceOf.size();
+      }
+      for (const auto& p : m->parts) sink = sink + p.packObject.back();
+    }
   }
   return 0;
 }

@@ -4,6 +4,9 @@ penumbra_add_gtest(pack_roundtrip_test SOURCES ${PENUMBRA_TEST_DIR}/pack_roundtr
   LIBS penumbra_pack_writer penumbra_runtime ZLIB::ZLIB Imath::Imath LABELS unit)
 penumbra_add_gtest(pack_corrupt_test SOURCES ${PENUMBRA_TEST_DIR}/pack_corrupt_test.cpp
   LIBS penumbra_pack_writer penumbra_runtime ZLIB::ZLIB LABELS unit)
+# Format 1.2: environment lighting and scene manifest chunks.
+penumbra_add_gtest(pack_scene_test SOURCES ${PENUMBRA_TEST_DIR}/pack_scene_test.cpp
+  LIBS penumbra_pack_writer penumbra_runtime penumbra_core ZLIB::ZLIB LABELS unit)
 # The tests check the private layout header's CRC-32 and half decoding against zlib and Imath.
 foreach(t pack_roundtrip_test pack_corrupt_test)
   target_include_directories(${t} PRIVATE "${PROJECT_SOURCE_DIR}/runtime/src")

@@ -261,6 +261,82 @@ TEST(PackRoundTrip, LayoutMatchesTheDocumentedOffsets) {
   EXPECT_EQ(rd32(s, objs + 2 * 256 + 184), pk::kNoChunk);  // third has no transfer
 }
 
+// Deterministic packs (exact binary fractions only, no random distributions) whose bytes are
+// pinned below: a 1.0 pack (float32 and float16 transfer, an object without transfer) and a 1.1
+// pack (a hand-made quantized wavelet transport).
+PackObject fixedTetrahedron(const std::string& name, std::uint32_t order, std::uint32_t channels,
+                            TransferStorage storage) {
+  PackObject o;
+  o.name = name;
+  o.worldFromObject[3] = glm::dvec4(0.5, -1.25, 2.0, 1.0);
+  o.albedo = {0.75f, 0.5f, 0.25f};
+  o.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  o.normals = {{-0.5f, -0.5f, -0.5f}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  o.indices = {0, 2, 1, 0, 1, 3, 0, 3, 2, 1, 2, 3};
+  o.transferOrder = order;
+  o.transferChannels = channels;
+  o.transferStorage = storage;
+  o.transfer.resize(order ? o.positions.size() * order * order * channels : 0);
+  for (std::size_t i = 0; i < o.transfer.size(); ++i) {
+    o.transfer[i] = static_cast<float>(i % 37) / 64.0f - 0.25f;
+  }
+  return o;
+}
+
+// Face size 1 (6 lights), 4 vertex rows, one run per light in block 0.
+penumbra::core::WaveletTransport fixedWavelet() {
+  penumbra::core::WaveletTransport t;
+  t.faceSize = 1;
+  t.rows = 4;
+  t.quantized = true;
+  t.bits = 8;
+  t.lightRunBegin = {0, 1, 2, 3, 4, 5, 6};
+  t.runBlock = {0, 0, 0, 0, 0, 0};
+  t.runNnzBegin = {0, 1, 3, 4, 6, 8, 9};
+  t.rowInBlock = {0, 1, 3, 2, 0, 3, 1, 2, 3};
+  t.qvalue = {127, -5, 64, 1, -127, 33, 2, -2, 100};
+  t.runScale = {0.5f, 0.25f, 0.125f, 1.0f, 2.0f, 0.0625f};
+  t.columnNorm = {1.0f, 0.5f, 0.25f, 0.75f, 0.0f, 2.0f};
+  t.albedo = {0.5f, 0.5f, 0.5f, 0.25f, 0.5f, 0.75f, 1.0f, 0.0f, 0.5f, 0.125f, 0.25f, 0.375f};
+  return t;
+}
+
+std::string fixedPack(bool wavelet) {
+  PackBuilder b;
+  EXPECT_TRUE(b.addObject(fixedTetrahedron("mono", 2, 1, TransferStorage::kFloat32)).isOk());
+  EXPECT_TRUE(b.addObject(fixedTetrahedron("rgb-half", 3, 3, TransferStorage::kFloat16)).isOk());
+  PackObject mesh = fixedTetrahedron("mesh", 0, 0, TransferStorage::kFloat32);
+  if (wavelet) {
+    mesh.hasWavelet = true;
+    mesh.wavelet = fixedWavelet();
+  }
+  EXPECT_TRUE(b.addObject(std::move(mesh)).isOk());
+  EXPECT_TRUE(b.setMetadataJson(R"({"tool": "golden", "settings": {"order": 3}})").isOk());
+  auto bytes = b.serialize();
+  EXPECT_TRUE(bytes.hasValue()) << bytes.status().message();
+  return bytes.hasValue() ? *bytes : std::string();
+}
+
+// The bytes of packs without 1.2 content are those the 1.1 writer produced (sizes and zlib CRC-32s
+// recorded from it, commit e91aac1): adding chunk types changed no older file.
+TEST(PackRoundTrip, PacksWithoutNewChunksAreByteIdenticalToEarlierWriters) {
+  const std::string base = fixedPack(false), wavelet = fixedPack(true);
+  EXPECT_EQ(rd32(base, 12), 0u);     // 1.0
+  EXPECT_EQ(rd32(wavelet, 12), 1u);  // 1.1
+  EXPECT_EQ(base.size(), 3184u);
+  EXPECT_EQ(zlibCrc(base.data(), base.size()), 0x8c57ea04u);
+  EXPECT_EQ(wavelet.size(), 4656u);
+  EXPECT_EQ(zlibCrc(wavelet.data(), wavelet.size()), 0x039e60deu);
+  for (const std::string* s : {&base, &wavelet}) {
+    AlignedBytes buf(*s);
+    auto view = PackView::parse(buf.p, buf.n, "golden");
+    ASSERT_TRUE(view.hasValue()) << view.status().message();
+    EXPECT_FALSE(view->hasEnvironment());
+    EXPECT_EQ(view->scene(), nullptr);
+    EXPECT_EQ(view->headerCrc(), rd32(*s, 60));
+  }
+}
+
 std::string readFile(const std::string& path) {
   std::ifstream f(path, std::ios::binary);
   return std::string(std::istreambuf_iterator<char>(f), {});
