@@ -5,6 +5,8 @@
 #   ./build.sh asan    build the Asan type (AddressSanitizer + UBSan) and run every test under it
 #   ./build.sh debug   build Debug and run every test
 #   ./build.sh bench   build Release and run the benchmarks (see docs/PERFORMANCE.md)
+#   ./build.sh package build Release, install it into a temporary prefix, build samples/ against
+#                      it alone, and build the runtime alone with -fno-exceptions (EMBEDDING.md)
 #   ./build.sh fuzz [SECONDS]  build the libFuzzer targets with clang in build/fuzz and run each
 #                      SECONDS (default 15; docs/RELIABILITY.md)
 #   ./build.sh deps    only install the Debian packages
@@ -85,6 +87,11 @@ case "$cmd" in
     install_deps
     JOBS="$jobs" tools/fuzz/run_fuzzers.sh "${2:-15}"
     ;;
+  package)
+    install_deps
+    configure_and_build Release build/release
+    tools/ci/check_package.sh build/release
+    ;;
   bench)
     install_deps
     configure_and_build Release build/release
@@ -93,7 +100,7 @@ case "$cmd" in
     done
     ;;
   *)
-    sed -n '2,11p' "$0" >&2
+    sed -n '2,13p' "$0" >&2
     exit 1
     ;;
 esac

@@ -1,6 +1,5 @@
-# Every dependency is a Debian 12 package (see third_party_notes/). build.sh installs them.
-find_package(glm REQUIRED)
-find_package(Threads REQUIRED)
+# The bake, the programs and the tests: every dependency a Debian 12 package (third_party_notes/).
+# build.sh installs them. The runtime's own are in PenumbraRuntimeDependencies.cmake.
 find_package(TBB REQUIRED)
 find_package(OpenEXR 3 REQUIRED)
 find_package(Imath REQUIRED)
@@ -9,9 +8,6 @@ find_package(CLI11 REQUIRED)
 find_package(embree 3 REQUIRED)
 find_package(draco REQUIRED)
 find_package(OpenMesh REQUIRED)
-find_package(PkgConfig REQUIRED)
-pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy)
-pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl)
 find_package(glfw3 3.3 REQUIRED)
 
 # stb (header-only, Debian puts it under /usr/include/stb).

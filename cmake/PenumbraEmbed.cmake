@@ -12,7 +12,13 @@ function(penumbra_embed_shaders target ns)
     set(out "${CMAKE_CURRENT_BINARY_DIR}/embedded/${name}.cpp")
     set(deps "${abs}" "${PROJECT_SOURCE_DIR}/cmake/EmbedFile.cmake")
     set(validate "")
-    if(GLSLANG_VALIDATOR)
+    if(GLSLANG_VALIDATOR AND name MATCHES "\\.glsl$")
+      # An include for engines' own programs: validated as a vertex shader behind a #version.
+      set(wrapped "${CMAKE_CURRENT_BINARY_DIR}/embedded/${name}.vert")
+      set(validate COMMAND "${CMAKE_COMMAND}" -DIN=${abs} -DOUT=${wrapped}
+                           -P "${PROJECT_SOURCE_DIR}/cmake/WrapGlsl.cmake"
+                   COMMAND "${GLSLANG_VALIDATOR}" "${wrapped}")
+    elseif(GLSLANG_VALIDATOR)
       set(validate COMMAND "${GLSLANG_VALIDATOR}" "${abs}")
     endif()
     add_custom_command(

@@ -1,9 +1,11 @@
-# editor/: penumbra-editor (GLFW + Dear ImGui). Debian's libimgui.a provides the core; the GLFW and
-# OpenGL 3 backends are compiled here from Debian's example sources so the OpenGL one uses
-# libepoxy (IMGUI_IMPL_OPENGL_LOADER_CUSTOM, epoxy/gl.h forced in) instead of its own gl3w loader.
-if(NOT (TARGET penumbra_render_scene AND TARGET penumbra_env AND IMGUI_LIBRARY AND IMGUI_INCLUDE_DIR
+# editor/: penumbra-editor (GLFW + Dear ImGui), drawing through the scene layer (penumbra_scene) like
+# a game. Debian's libimgui.a provides the core; the GLFW and OpenGL 3 backends are compiled here
+# from Debian's example sources so the OpenGL one uses libepoxy (IMGUI_IMPL_OPENGL_LOADER_CUSTOM,
+# epoxy/gl.h forced in) instead of its own gl3w loader.
+if(NOT (TARGET penumbra_scene AND TARGET penumbra_env AND TARGET penumbra_import
+        AND TARGET penumbra_pack_writer AND IMGUI_LIBRARY AND IMGUI_INCLUDE_DIR
         AND EXISTS "${IMGUI_BACKEND_DIR}/imgui_impl_opengl3.cpp"))
-  message(STATUS "penumbra-editor: Dear ImGui or penumbra-render's scene library missing; not built")
+  message(STATUS "penumbra-editor: Dear ImGui or a Penumbra library is missing; not built")
   return()
 endif()
 
@@ -17,5 +19,6 @@ target_link_libraries(penumbra_imgui_backends PUBLIC "${IMGUI_LIBRARY}" glfw Pkg
 
 file(GLOB srcs CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp")
 add_executable(penumbra-editor ${srcs})
-target_link_libraries(penumbra-editor PRIVATE penumbra_render_scene penumbra_imgui_backends penumbra_stb
-                                              penumbra_env penumbra_core CLI11::CLI11)
+target_link_libraries(penumbra-editor PRIVATE penumbra_scene penumbra_imgui_backends penumbra_stb
+                                              penumbra_env penumbra_import penumbra_pack_writer
+                                              penumbra_core CLI11::CLI11)

@@ -1,10 +1,8 @@
 # penumbra-bake: the pipeline CLI. One file per subcommand, registered in main.cpp.
 file(GLOB srcs CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp")
 add_executable(penumbra-bake ${srcs})
-target_link_libraries(penumbra-bake PRIVATE penumbra_core penumbra_runtime penumbra_env penumbra_import
-                                            penumbra_transfer penumbra_wavelet_bake penumbra_pack_writer penumbra_io CLI11::CLI11
-                                            nlohmann_json::nlohmann_json)
-if(TARGET penumbra_plan)
-  target_link_libraries(penumbra-bake PRIVATE penumbra_plan)
-endif()
+target_link_libraries(penumbra-bake PRIVATE penumbra_core penumbra_runtime penumbra_env
+                                            penumbra_import penumbra_transfer penumbra_wavelet_bake
+                                            penumbra_pack_writer penumbra_io penumbra_plan
+                                            CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(penumbra-bake PRIVATE PENUMBRA_VERSION="${PROJECT_VERSION}")

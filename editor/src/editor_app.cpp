@@ -2,9 +2,9 @@
 // orbit/pan/zoom camera gestures, screenshots of the offscreen view and lat-long previews.
 #include "editor_app.h"
 
-#include "image_output.h"
-
+#include <penumbra/bake/image_writer.h>
 #include <penumbra/core/environment.h>
+#include <penumbra/core/rotation.h>
 #include <penumbra/core/sh.h>
 
 #include <glm/ext/scalar_constants.hpp>
@@ -56,8 +56,9 @@ core::Status EditorApp::openScene(const std::string& path) {
   reframe();
   previewDirty_ = true;
   if (!env.empty()) return openEnvironment(env);  // keep the map across scenes
-  // A baked scene lights itself with its first environment's map unless a map is loaded.
-  if (!scene_->defaultEnvironment().empty()) return openEnvironment(scene_->defaultEnvironment());
+  // A baked scene lights itself with its first baked environment unless a map is loaded.
+  if (!scene_->defaultEnvironment().empty())
+    return scene_->setBakedEnvironment(scene_->defaultEnvironment());
   return core::Status::ok();
 }
 
@@ -111,7 +112,7 @@ void EditorApp::reframe() {
   if (!scene_ || !settings_.autoCamera) return;
   // penumbra-render's --camera auto with its default --fov 40.
   settings_.camera =
-      render::autoCamera(scene_->bounds(), double(viewWidth()) / double(viewHeight()), 40);
+      scene::autoCamera(scene_->bounds(), double(viewWidth()) / double(viewHeight()), 40);
 }
 
 core::Status EditorApp::renderView() {
@@ -143,12 +144,13 @@ core::Status EditorApp::screenshot(const std::string& path) {
   const gl::RgbaImage image = view_->readColor();
   std::string e = std::filesystem::path(path).extension().string();
   std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return std::tolower(c); });
-  return e == ".exr" ? render::writeLinearExr(path, image)
-                     : render::writePng(path, image, settings_.tone);
+  return e == ".exr" ? bake::writeLinearExrRgba(path, image.width, image.height, image.rgba)
+                     : bake::writePngRgb8(path, image.width, image.height,
+                                          gl::toneMapToSrgb8(image, settings_.tone));
 }
 
 void EditorApp::orbit(double dx, double dy) {
-  render::Camera& c = settings_.camera;
+  scene::Camera& c = settings_.camera;
   settings_.autoCamera = false;
   const double k = glm::pi<double>() / double(std::max(viewHeight(), 1));  // half a turn per height
   glm::dvec3 offset = c.eye - c.target;
@@ -158,11 +160,11 @@ void EditorApp::orbit(double dx, double dy) {
   // Stop short of the poles: looking along up makes the view matrix degenerate.
   if (std::abs(glm::dot(glm::normalize(pitched), glm::normalize(c.up))) < 0.995) offset = pitched;
   c.eye = c.target + offset;
-  render::fitClipPlanes(&c, scene_ ? scene_->bounds() : render::Bounds());
+  scene::fitClipPlanes(&c, scene_ ? scene_->bounds() : scene::Bounds());
 }
 
 void EditorApp::pan(double dx, double dy) {
-  render::Camera& c = settings_.camera;
+  scene::Camera& c = settings_.camera;
   settings_.autoCamera = false;
   const glm::dvec3 f = c.target - c.eye;
   const double perPixel = 2 * glm::length(f) * std::tan(glm::radians(c.fovYDeg) / 2) /
@@ -172,14 +174,14 @@ void EditorApp::pan(double dx, double dy) {
   const glm::dvec3 move = (-dx * right + dy * up) * perPixel;
   c.eye += move;
   c.target += move;
-  render::fitClipPlanes(&c, scene_ ? scene_->bounds() : render::Bounds());
+  scene::fitClipPlanes(&c, scene_ ? scene_->bounds() : scene::Bounds());
 }
 
 void EditorApp::zoom(double factor) {
-  render::Camera& c = settings_.camera;
+  scene::Camera& c = settings_.camera;
   settings_.autoCamera = false;
   c.eye = c.target + (c.eye - c.target) * std::clamp(factor, 1e-3, 1e3);
-  render::fitClipPlanes(&c, scene_ ? scene_->bounds() : render::Bounds());
+  scene::fitClipPlanes(&c, scene_ ? scene_->bounds() : scene::Bounds());
 }
 
 void EditorApp::rotateEnvironmentBy(double deg) {
@@ -192,6 +194,15 @@ core::Status EditorApp::execute(const ScriptCommand& c, int* waitFrames, bool* q
   double d = 0;
   if (c.name == "open") return atLine(c, openScene(a[0]));
   if (c.name == "env") return atLine(c, openEnvironment(a[0]));
+  if (c.name == "environment") {
+    if (!scene_) return atLine(c, core::Status::usage("open a scene first"));
+    previewDirty_ = true;
+    return atLine(c, scene_->setBakedEnvironment(a[0]));
+  }
+  if (c.name == "path") {
+    if (!scene_) return atLine(c, core::Status::usage("open a scene first"));
+    return atLine(c, scene_->setPolicy(a[0]));
+  }
   if (c.name == "rotate-y") {
     parseDouble(a[0], &settings_.rotateYDeg);
   } else if (c.name == "exposure") {
@@ -201,7 +212,7 @@ core::Status EditorApp::execute(const ScriptCommand& c, int* waitFrames, bool* q
       settings_.autoCamera = true;
       reframe();
     } else {
-      auto cam = render::parseCamera(a[0], scene_ ? scene_->bounds() : render::Bounds());
+      auto cam = scene::parseCamera(a[0], scene_ ? scene_->bounds() : scene::Bounds());
       if (!cam) return atLine(c, core::Status::usage(cam.status().message()));
       settings_.camera = *cam;
       settings_.autoCamera = false;
@@ -281,7 +292,7 @@ void EditorApp::refreshPreviews() {
     return;
   // World-frame lat-long (three.js mapping) of what lights the scene: L(Rᵀd) and its windowed SH.
   constexpr int kW = 192, kH = 96;
-  const glm::dmat3 rt = glm::transpose(rotationY(settings_.rotateYDeg));
+  const glm::dmat3 rt = glm::transpose(core::rotationAboutY(settings_.rotateYDeg));
   const int order = scene_->lightingOrder();
   const std::vector<glm::dvec3>& sh = scene_->lightingRadiance();
   gl::RgbaImage a, b;

@@ -35,6 +35,10 @@ std::string checkCommand(const ScriptCommand& c) {
   auto onOff = [](const std::string& w) { return w == "on" || w == "off"; };
   if (c.name == "open" || c.name == "env" || c.name == "accuracy") {
     return n == 1 ? "" : "takes one PATH";
+  } else if (c.name == "environment") {
+    return n == 1 ? "" : "takes one baked environment NAME";
+  } else if (c.name == "path") {
+    return n == 1 && (c.args[0] == "auto" || c.args[0] == "baked") ? "" : "takes auto|baked";
   } else if (c.name == "rotate-y" || c.name == "exposure") {
     return n == 1 && parseDouble(c.args[0], &d) ? "" : "takes one number";
   } else if (c.name == "camera") {

@@ -164,7 +164,7 @@ TEST(SceneCli, OutputIsIdenticalAtOneAndTwoThreads) {
         << name;
     ++compared;
   }
-  EXPECT_EQ(compared, 5u);  // manifest, env, pot.shadowed, pot.wavelet, box.shadowed
+  EXPECT_EQ(compared, 6u);  // manifest (.json, .pnb), env, pot.shadowed, pot.wavelet, box.shadowed
   fs::remove_all(dir);
 }
 

@@ -3,6 +3,7 @@
 // runs the rest of the suite.
 #pragma once
 
+#include <penumbra/gl/draw_state.h>
 #include <penumbra/gl_headless/headless_context.h>
 
 #include <gtest/gtest.h>
@@ -40,6 +41,16 @@ class GlTest : public ::testing::Test {
   void TearDown() override { context_.reset(); }
 
   std::optional<gl::HeadlessContext> context_;
+};
+
+// For tests that draw scene geometry: the opaque draw state a scene pass sets (gl/draw_state.h;
+// the shading classes leave it to their caller).
+class GlDrawTest : public GlTest {
+ protected:
+  void SetUp() override {
+    GlTest::SetUp();
+    if (context_) gl::applyDrawState(gl::kOpaqueState);
+  }
 };
 
 }  // namespace penumbra::test

@@ -117,7 +117,7 @@ struct ErrorStats {
   }
 };
 
-class IrradianceShadingTest : public test::GlTest {
+class IrradianceShadingTest : public test::GlDrawTest {
  protected:
   // Renders the tiles with `rate`, lighting (order, e, R), and compares against `reference(n)`
   // per pixel: per-fragment at the pixel's own normal; per-vertex against the barycentric mix

@@ -85,7 +85,7 @@ struct Errors {
   double maxRelToValue = 0;   // |gl − ref| / |ref|
 };
 
-class PrtShadingTest : public test::GlTest {
+class PrtShadingTest : public test::GlDrawTest {
  protected:
   // Draws `object` of `scene` as points with `lighting` and compares every pixel with `reference`
   // (B per vertex). Returns the worst errors; fails beyond `tolerance` of scale·Σ|L_i T_i|.

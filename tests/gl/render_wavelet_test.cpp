@@ -254,7 +254,7 @@ TEST_F(RenderWavelet, ImageMatchesRelightCsvRasterised) {
   std::filesystem::remove(exr);
 }
 
-// --rotate-y 90 on a map equals rotate 0 on the map with its columns shifted a quarter turn:
+// --rotate-y 90 on a map matches rotate 0 on the map with its columns shifted a quarter turn:
 // R·(1,0,0) = (0,0,-1), so the rotated map's texel at azimuth u shows the original's at u + 1/4.
 TEST_F(RenderWavelet, RotateYLooksUpRotatedDirections) {
   PENUMBRA_REQUIRE_DATA(env, "envmaps/royal_esplanade_1k.hdr");
@@ -286,8 +286,10 @@ TEST_F(RenderWavelet, RotateYLooksUpRotatedDirections) {
       "[ wavelet render ] rotate-y 90 vs shifted map: max |d| %.3g (scene mean %.3g); "
       "rotate 0 vs shifted: mean rel %.3g\n",
       diffRot, sum / ia.px.size(), diffNone / sum);
-  // The same cube texels either way (an exact quarter turn of whole columns): measured 0.
-  EXPECT_LT(diffRot, 1e-3 * sum / double(ia.px.size()));
+  // A rotation resamples the radiance cube (core::lightingCube, as a game does without the map),
+  // the shifted map is resampled onto the cube directly: the two differ by that resampling only,
+  // measured 2.3e-3 of the scene's mean at worst, 20× below the wrong-direction difference.
+  EXPECT_LT(diffRot, 5e-3 * sum / double(ia.px.size()));
   EXPECT_GT(diffNone / sum, 0.02);
   for (const auto& p : {shiftedPath, a, b, c}) std::filesystem::remove(p);
 }

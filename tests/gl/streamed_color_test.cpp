@@ -51,7 +51,7 @@ std::vector<float> frameColors(int frame) {
   return rgb;
 }
 
-class StreamedColorTest : public test::GlTest,
+class StreamedColorTest : public test::GlDrawTest,
                           public ::testing::WithParamInterface<gl::StreamMode> {};
 
 TEST_P(StreamedColorTest, LastFrameWinsAfterManyFrames) {

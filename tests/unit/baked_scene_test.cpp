@@ -2,6 +2,9 @@
 // against the manifest, the scene's own transforms and the packs; an instance relit through
 // worldFromBake() against closed-form unshadowed irradiance; bad or missing files → Status naming
 // the file.
+#include <penumbra/bake/env_loader.h>
+#include <penumbra/bake/pack_writer.h>
+#include <penumbra/core/environment_lighting.h>
 #include <penumbra/core/sh.h>
 #include <penumbra/runtime/baked_scene.h>
 #include <penumbra/runtime/lighting.h>
@@ -193,17 +196,31 @@ TEST_F(BakedSceneTest, CountsUnitsAndTransformsMatchManifestSceneAndPacks) {
       EXPECT_EQ(box.bakedFromWorld[c][k], c == k ? 1.0 : 0.0);
     }
 
-  // Environments: order 3 (the scene's highest PRT order) and the env files' coefficients.
+  // Environments: the lighting the one routine computes from each map (order 3, the scene's
+  // highest PRT order; a 6×64² cube: max(64, 2 × the hero's 8)), bit for bit.
+  const char* maps[2] = {kStudio, kCourtyard};
   for (std::size_t e = 0; e < 2; ++e) {
     const runtime::BakedEnvironment& env = scene->environment(e);
     EXPECT_EQ(env.name, manifest["environments"][e]["name"]);
     EXPECT_EQ(env.source, manifest["environments"][e]["source"]);
-    const json ej = readJson(env.file);
-    ASSERT_EQ(env.order, 3);
-    ASSERT_EQ(env.radiance.size(), ej["radiance_sh"].size());
-    for (std::size_t i = 0; i < env.radiance.size(); ++i)
-      for (int c = 0; c < 3; ++c)
-        EXPECT_EQ(env.radiance[i][c], ej["radiance_sh"][i][c].get<double>());
+    EXPECT_EQ(env.source, fs::path(maps[e]).filename().string());
+    bake::EnvLoadOptions lo;
+    lo.clampNegative = false;
+    auto map = bake::loadEnvironment(maps[e], lo, nullptr);
+    ASSERT_TRUE(map) << map.status().message();
+    core::EnvironmentLightingSettings ls;
+    ls.order = 3;
+    ls.cubeFaceSize = 64;
+    auto want = core::computeEnvironmentLighting(*map, ls);
+    ASSERT_TRUE(want);
+    const core::EnvironmentLighting& got = env.lighting;
+    ASSERT_EQ(got.order, 3);
+    EXPECT_EQ(got.radiance, want->radiance);
+    EXPECT_EQ(got.windowed, want->windowed);
+    EXPECT_EQ(got.window.factors, want->window.factors);
+    EXPECT_EQ(got.totalEnergy, want->totalEnergy);
+    ASSERT_EQ(got.cubeFaceSize(), 64);
+    for (int f = 0; f < 6; ++f) EXPECT_EQ(got.cube.faces[f].rgb, want->cube.faces[f].rgb);
   }
   EXPECT_EQ(scene->findEnvironment("courtyard"), std::optional<std::size_t>(1));
   EXPECT_FALSE(scene->findEnvironment("nope"));
@@ -246,7 +263,7 @@ TEST_F(BakedSceneTest, CountsUnitsAndTransformsMatchManifestSceneAndPacks) {
   EXPECT_LT(scene->worldMin().x, -10.0);
 
   // Opening the manifest path directly gives the same scene.
-  auto byFile = BakedScene::open((fs::path(out()) / "scene_manifest.json").string());
+  auto byFile = BakedScene::open((fs::path(out()) / "scene_manifest.pnb").string());
   ASSERT_TRUE(byFile) << byFile.status().message();
   EXPECT_EQ(byFile->objectCount(), 4u);
 }
@@ -264,14 +281,16 @@ TEST_F(BakedSceneTest, InstanceLitThroughWorldFromBakeMatchesClosedForm) {
   const runtime::PrtObject& po = prt->object(0);
   ASSERT_EQ(po.name, box2.parts[0].packObject);
   const runtime::BakedEnvironment& env = scene->environment(0);
-  auto lighting = runtime::Lighting::Builder().radiance(env.order, env.radiance).build();
+  const std::vector<glm::dvec3> radiance(env.lighting.radiance.begin(),
+                                         env.lighting.radiance.begin() + 9);
+  auto lighting = runtime::Lighting::Builder().radiance(3, radiance).build();
   ASSERT_TRUE(lighting);
   const double kA[3] = {M_PI, 2.0 * M_PI / 3.0, M_PI / 4.0};
   auto closedForm = [&](const glm::dvec3& n) {
     double y[9];
     core::shEvaluate(3, n, y);
     glm::dvec3 b(0.0);
-    for (int i = 0; i < 9; ++i) b += kA[core::shBand(i)] * env.radiance[std::size_t(i)] * y[i];
+    for (int i = 0; i < 9; ++i) b += kA[core::shBand(i)] * radiance[std::size_t(i)] * y[i];
     return glm::dvec3(0.6, 0.4, 0.2) / M_PI * b;
   };
   const glm::dmat3 a2(box2.parts[0].worldFromObject);
@@ -292,94 +311,115 @@ TEST_F(BakedSceneTest, InstanceLitThroughWorldFromBakeMatchesClosedForm) {
   EXPECT_GT(worstWrong, 1e-2 * scale) << "the transposed rotation should not match";
 }
 
+// The binary manifest as the bake wrote it, as a PackSceneDesc to change and write back.
+bake::PackSceneDesc descOf(const runtime::SceneManifestView& m) {
+  bake::PackSceneDesc d;
+  d.name = std::string(m.name);
+  d.seed = m.seed;
+  for (const auto& u : m.units)
+    d.units.push_back({std::string(u.id), u.kind, std::string(u.file), u.headerCrc});
+  for (const auto& e : m.environments)
+    d.environments.push_back({std::string(e.name), std::string(e.source), e.unit});
+  for (const auto& o : m.objects) {
+    bake::PackSceneObject bo;
+    bo.name = std::string(o.name);
+    bo.hero = o.hero;
+    bo.instanceOf = std::string(o.instanceOf);
+    std::copy(o.bakedFromWorld, o.bakedFromWorld + 9, &bo.bakedFromWorld[0][0]);
+    bo.shUnit = o.shUnit;
+    bo.waveletUnit = o.waveletUnit;
+    bo.meshUnit = o.meshUnit;
+    for (std::uint32_t k = 0; k < o.partCount; ++k) {
+      const auto& p = m.parts[o.firstPart + k];
+      bake::PackScenePart bp;
+      bp.name = std::string(p.name);
+      bp.packObject = std::string(p.packObject);
+      std::copy(p.worldFromObject, p.worldFromObject + 16, &bp.worldFromObject[0][0]);
+      bo.parts.push_back(bp);
+    }
+    d.objects.push_back(std::move(bo));
+  }
+  return d;
+}
+
 TEST_F(BakedSceneTest, MissingAndCorruptFilesGiveStatusNamingTheFile) {
   using core::ErrorClass;
   {
     auto s = BakedScene::open(dir_->file("nowhere"));
     ASSERT_FALSE(s);
     EXPECT_EQ(s.status().errorClass(), ErrorClass::kIo);
-    EXPECT_NE(s.status().message().find(dir_->file("nowhere") + ": no scene directory"),
-              std::string::npos)
+    EXPECT_NE(s.status().message().find(dir_->file("nowhere")), std::string::npos)
         << s.status().message();
   }
-  auto expectFails = [](const fs::path& d, ErrorClass cls, const std::string& fragment) {
-    auto s = BakedScene::open(d.string());
+  auto expectFails = [](const fs::path& d, ErrorClass cls, const std::string& fragment,
+                        const runtime::BakedSceneOptions& o = {}) {
+    auto s = BakedScene::open(d.string(), o);
     ASSERT_FALSE(s) << d;
     EXPECT_EQ(s.status().errorClass(), cls) << s.status().message();
     EXPECT_NE(s.status().message().find(fragment), std::string::npos) << s.status().message();
   };
-  auto editManifest = [](const fs::path& d, const std::function<void(json&)>& f) {
-    json m = readJson(d / "scene_manifest.json");
-    f(m);
-    std::ofstream(d / "scene_manifest.json") << m.dump();
+  auto editManifest = [](const fs::path& d, const std::function<void(bake::PackSceneDesc&)>& f) {
+    auto file = runtime::PackFile::open((d / "scene_manifest.pnb").string());
+    ASSERT_TRUE(file) << file.status().message();
+    bake::PackSceneDesc desc = descOf(*file->view().scene());
+    f(desc);
+    bake::PackBuilder b;
+    ASSERT_TRUE(b.setScene(desc));
+    ASSERT_TRUE(b.write((d / "scene_manifest.pnb").string()));
   };
+  runtime::BakedSceneOptions noCrc;
+  noCrc.verifyHeaderCrcs = false;
   {  // truncated manifest
     const fs::path d = copyOut("trunc");
-    const std::string text = readWholeFile((d / "scene_manifest.json").string());
-    std::ofstream(d / "scene_manifest.json") << text.substr(0, text.size() / 2);
-    expectFails(d, ErrorClass::kInvalidInput,
-                (d / "scene_manifest.json").string() + ": not valid JSON");
+    const std::string bytes = readWholeFile((d / "scene_manifest.pnb").string());
+    std::ofstream(d / "scene_manifest.pnb", std::ios::binary) << bytes.substr(0, bytes.size() / 2);
+    expectFails(d, ErrorClass::kInvalidInput, (d / "scene_manifest.pnb").string());
+  }
+  {  // a directory without a manifest
+    const fs::path d = copyOut("noman");
+    fs::remove(d / "scene_manifest.pnb");
+    expectFails(d, ErrorClass::kIo, "no scene_manifest.pnb there");
   }
   {  // a missing pack
     const fs::path d = copyOut("nopack");
     fs::remove(d / "box.shadowed.pnb");
     expectFails(d, ErrorClass::kIo, (d / "box.shadowed.pnb").string());
   }
-  {  // a flipped byte inside a pack: the content hash catches it, and without hashes the pack
-     // reader
+  {  // a flipped byte inside a pack: its payload CRC, with or without the header CRC check
     const fs::path d = copyOut("flip");
     std::string bytes = readWholeFile((d / "pot.shadowed.pnb").string());
     bytes[bytes.size() - 100] ^= 0x40;
     std::ofstream(d / "pot.shadowed.pnb", std::ios::binary) << bytes;
-    expectFails(d, ErrorClass::kInvalidInput, (d / "pot.shadowed.pnb").string() + ": content hash");
-    runtime::BakedSceneOptions noHash;
-    noHash.verifyContentHashes = false;
-    auto s = BakedScene::open(d.string(), noHash);
-    ASSERT_FALSE(s);
-    EXPECT_NE(s.status().message().find("pot.shadowed.pnb"), std::string::npos)
-        << s.status().message();
+    expectFails(d, ErrorClass::kInvalidInput, (d / "pot.shadowed.pnb").string());
+    expectFails(d, ErrorClass::kInvalidInput, (d / "pot.shadowed.pnb").string(), noCrc);
   }
-  {  // a rotation that is not one
-    const fs::path d = copyOut("rot");
-    editManifest(d, [](json& m) { m["objects"][2]["baked_from_world"][0] = 2.0; });
-    expectFails(d, ErrorClass::kInvalidInput,
-                "/objects/2/baked_from_world: is not a proper rotation");
+  {  // a valid pack from another bake in a unit's place: its header CRC differs
+    const fs::path d = copyOut("swap");
+    fs::copy_file(d / "box.shadowed.pnb", d / "pot.shadowed.pnb",
+                  fs::copy_options::overwrite_existing);
+    expectFails(d, ErrorClass::kInvalidInput, "header CRC differs");
+    // Without the check the pack is read and the missing pack object is what fails.
+    expectFails(d, ErrorClass::kInvalidInput, "'pot' is not in", noCrc);
   }
-  {  // an unknown unit, a missing key, a pack object that is not in its pack
-    const fs::path d = copyOut("unit");
-    editManifest(d, [](json& m) { m["objects"][1]["units"]["shadowed"] = "ghost.shadowed"; });
-    expectFails(d, ErrorClass::kInvalidInput,
-                "/objects/1/units/shadowed: no pack unit 'ghost.shadowed'");
-    editManifest(d, [](json& m) {
-      m["objects"][1]["units"]["shadowed"] = "box.shadowed";
-      m["objects"][0].erase("hero");
-    });
-    expectFails(d, ErrorClass::kInvalidInput, "/objects/0/hero: missing");
-    editManifest(d, [](json& m) {
-      m["objects"][0]["hero"] = true;
-      m["objects"][3]["parts"][0]["pack_object"] = "box";
-    });
-    expectFails(d, ErrorClass::kInvalidInput, "/objects/3/parts/0/pack_object: 'box' is not in");
-    editManifest(d, [](json& m) {  // escaping the directory
-      m["objects"][3]["parts"][0]["pack_object"] = "plain";
-      m["units"][2]["file"] = "../../etc/passwd";  // pot.shadowed
-    });
-    expectFails(d, ErrorClass::kInvalidInput, "is not a file name inside the scene directory");
-  }
-  {  // an env file with a wrong coefficient count (content hash off so the parse is reached)
+  {  // an environment file that holds no environment
     const fs::path d = copyOut("env");
-    json e = readJson(d / "env.studio.json");
-    e["radiance_sh"].erase(e["radiance_sh"].begin());
-    std::ofstream(d / "env.studio.json") << e.dump();
-    runtime::BakedSceneOptions noHash;
-    noHash.verifyContentHashes = false;
-    auto s = BakedScene::open(d.string(), noHash);
-    ASSERT_FALSE(s);
-    EXPECT_NE(s.status().message().find((d / "env.studio.json").string() +
-                                        ": /radiance_sh: must hold order²"),
-              std::string::npos)
-        << s.status().message();
-    expectFails(d, ErrorClass::kInvalidInput, (d / "env.studio.json").string() + ": content hash");
+    fs::copy_file(d / "box.shadowed.pnb", d / "env.studio.pnb",
+                  fs::copy_options::overwrite_existing);
+    expectFails(d, ErrorClass::kInvalidInput, "header CRC differs");
+    expectFails(d, ErrorClass::kInvalidInput,
+                (d / "env.studio.pnb").string() + ": holds no environment lighting", noCrc);
+  }
+  {  // a pack object that is not in its pack (named, or through another unit)
+    const fs::path d = copyOut("unit");
+    editManifest(d, [](bake::PackSceneDesc& m) { m.objects[3].parts[0].packObject = "box"; });
+    expectFails(d, ErrorClass::kInvalidInput, "object 'plain' part 'plain': 'box' is not in");
+    // The box's SH pack for the plain cube: it holds no 'plain'.
+    editManifest(d, [](bake::PackSceneDesc& m) {
+      m.objects[3].parts[0].packObject = "plain";
+      m.objects[3].meshUnit = bake::kNoUnit;
+      m.objects[3].shUnit = m.objects[1].shUnit;
+    });
+    expectFails(d, ErrorClass::kInvalidInput, "'plain' is not in");
   }
 }
 

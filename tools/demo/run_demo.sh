@@ -66,7 +66,12 @@ for obj in report.get("objects", []):
 PY
 echo "  $scene_dir/scene_report.json"
 echo "  Path each object takes under each map (runtime PathChooser, 5% budget, after hysteresis settles):"
-"$build/samples/scene_paths/penumbra-scene-paths" "$scene_dir" | sed 's/^/  /'
+"$build/tools/scene_paths/penumbra-scene-paths" "$scene_dir" | sed 's/^/  /'
+
+echo "  The scene drawn through the scene layer (what a game draws: samples/game_loop), sunrise map:"
+"$build/samples/game_loop/game_loop_headless" "$scene_dir" "$out/scene_sunrise.png" \
+  --environment sunrise --width 640 --height 480 --frames 20 | sed -n '1,5p' | sed 's/^/  /'
+echo "  $out/scene_sunrise.png"
 
 echo "== 5. All-frequency wavelets (Ng, Ramamoorthi & Hanrahan 2003) vs SH on a hero under a small sun =="
 # Blender's sunrise world: a sun of 32,744:1 holding 61% of the energy in 0.1% of the texels.

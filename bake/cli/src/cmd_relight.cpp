@@ -2,15 +2,17 @@
 // evaluated on the CPU (B = Σ L_i T_i, Sloan, Kautz & Snyder 2002) — the reference the GL path is
 // tested against, and a tool for pipelines. CSV rows: object,index,x,y,z,r,g,b (linear radiance;
 // x, y, z the stored object-space position). Wavelet packs (Ng, Ramamoorthi & Hanrahan 2003): the
-// map resampled to the pack's cube, Haar-transformed, top-K terms, sparse product; pixel rows give
-// x, y the pixel and z 0, or an EXR image with -o *.exr.
+// map through core::computeEnvironmentLighting and core::lightingCube (the lighting every program
+// relights with), Haar-transformed, top-K terms, sparse product; pixel rows give x, y the pixel
+// and z 0, or an EXR image with -o *.exr.
 #include "cli_common.h"
 
 #include <penumbra/bake/atomic_file.h>
 #include <penumbra/bake/env_loader.h>
 #include <penumbra/bake/exr_writer.h>
+#include <penumbra/core/environment_lighting.h>
+#include <penumbra/core/job_system.h>
 #include <penumbra/core/rotation.h>
-#include <penumbra/core/sh_projection.h>
 #include <penumbra/core/wavelet_cube.h>
 #include <penumbra/runtime/lighting.h>
 #include <penumbra/runtime/pack.h>
@@ -33,6 +35,7 @@ struct RelightArgs {
   std::string pack;
   std::string env;
   std::string layout = "auto";
+  std::string window = "none";
   double rotateYDeg = 0;
   std::string output;
   std::size_t terms = 0;
@@ -66,18 +69,6 @@ core::Status writeText(const std::string& path, const std::string& text) {
   return bake::writeFileAtomic(path, text);
 }
 
-// The lighting cube at the pack's resolution: a cube of that size as is, an equirect map through
-// core::equirectToCube (supersampled so every source texel under a cube texel is seen), another
-// cube through an equirect in between.
-core::EnvironmentMap lightingCube(const core::EnvironmentMap& env, int n) {
-  if (env.kind == core::EnvironmentMap::Kind::kCube && env.cubeSize() == n) return env;
-  core::EnvironmentMap equirect = env;
-  if (env.kind == core::EnvironmentMap::Kind::kCube)
-    equirect = core::cubeToEquirect(env, 4 * env.cubeSize(), 2 * env.cubeSize(), 2);
-  const int ss = std::max(2, std::min(16, equirect.equirect.width / (4 * n) + 1));
-  return core::equirectToCube(equirect, n, ss);
-}
-
 int runWaveletRelight(const RelightArgs& args, const runtime::PackView& view,
                       const core::EnvironmentMap& env) {
   core::WaveletPriority priority = core::WaveletPriority::kArea;
@@ -90,10 +81,17 @@ int runWaveletRelight(const RelightArgs& args, const runtime::PackView& view,
                                              "': expected unweighted, transport or area"));
   if (args.termsOption->count() && args.terms == 0)
     return reportFailure(core::Status::usage("--terms must be at least 1"));
-  if (args.rotateYDeg != 0)
-    return reportFailure(
-        core::Status::usage("--rotate-y is not supported for wavelet packs "
-                            "(rotate the map before baking the cube)"));
+  // The lighting every program relights with: core::computeEnvironmentLighting's radiance cube
+  // (of the size penumbra-render and the scene bake use), then core::lightingCube per face size.
+  int maxFace = 0;
+  for (std::size_t i = 0; i < view.objectCount(); ++i)
+    if (const runtime::PackWaveletInfo* w = view.wavelet(i))
+      maxFace = std::max(maxFace, int(w->faceSize));
+  core::EnvironmentLightingSettings ls;
+  ls.cubeFaceSize = core::defaultCubeFaceSize(maxFace);
+  core::Expected<core::EnvironmentLighting> lighting = core::computeEnvironmentLighting(env, ls);
+  if (!lighting) return reportFailure(lighting.status());
+  const glm::dmat3 rotation = core::rotationAboutY(args.rotateYDeg);
   const bool exr = endsWith(args.output, ".exr");
   std::string csv = "object,index,x,y,z,r,g,b\n";
   bool wroteImage = false;
@@ -101,9 +99,11 @@ int runWaveletRelight(const RelightArgs& args, const runtime::PackView& view,
     const runtime::PackWaveletInfo* w = view.wavelet(i);
     if (!w) continue;
     const runtime::PackObjectInfo& info = view.object(i);
-    const core::WaveletTransport t = view.copyWaveletTransport(i);
-    runtime::WaveletRelighter relighter(t, args.threads);
-    if (core::Status s = relighter.setLighting(lightingCube(env, int(w->faceSize))); !s)
+    core::JobSystem* jobs = args.threads == 1 ? &core::serialJobSystem() : nullptr;
+    runtime::WaveletRelighter relighter(runtime::waveletTransportView(view, i), jobs, args.threads);
+    if (core::Status s =
+            relighter.setLighting(core::lightingCube(lighting->cube, int(w->faceSize), rotation));
+        !s)
       return reportFailure(s);
     runtime::WaveletRelightOptions options;
     options.priority = priority;
@@ -174,12 +174,21 @@ int runRelight(const RelightArgs& args) {
   core::Expected<core::EnvironmentMap> env = bake::loadEnvironment(args.env, envOptions, nullptr);
   if (!env) return reportFailure(env.status());
 
-  const int order = scene->maxOrder();
-  core::Expected<runtime::Lighting> lighting =
-      runtime::Lighting::Builder()
-          .radiance(order, core::projectEnvironment(*env, order))
-          .rotation(core::rotationAboutY(args.rotateYDeg))
-          .build();
+  // The one routine's SH (window as asked: none by default, the unwindowed reference).
+  core::ShWindow window = core::ShWindow::kNone;
+  if (!core::parseShWindow(args.window, &window))
+    return reportFailure(core::Status::usage("--window '" + args.window +
+                                             "' is not one of none, hann, lanczos, auto"));
+  core::EnvironmentLightingSettings ls;
+  ls.order = scene->maxOrder();
+  ls.window = window;
+  ls.cubeFaceSize = 8;  // SH only: the cube is not used
+  core::Expected<core::EnvironmentLighting> env8 = core::computeEnvironmentLighting(*env, ls);
+  if (!env8) return reportFailure(env8.status());
+  core::Expected<runtime::Lighting> lighting = runtime::Lighting::Builder()
+                                                   .radiance(ls.order, env8->windowed)
+                                                   .rotation(core::rotationAboutY(args.rotateYDeg))
+                                                   .build();
   if (!lighting) return reportFailure(lighting.status());
 
   std::string csv = "object,index,x,y,z,r,g,b\n";
@@ -221,6 +230,10 @@ Command registerRelight(CLI::App& root) {
   app->add_option("--layout", args->layout, "auto|equirect|hcross|vcross|probe|faces")
       ->capture_default_str();
   app->add_option("--rotate-y", args->rotateYDeg, "rotate the map about +Y by DEG degrees");
+  app->add_option("--window", args->window,
+                  "SH packs: window against ringing, none (the unwindowed reference), hann, "
+                  "lanczos or auto (what the runtime draws)")
+      ->capture_default_str();
   app->add_option(
       "-o,--output", args->output,
       "write the CSV here instead of stdout (*.exr: image of a per-pixel wavelet pack)");

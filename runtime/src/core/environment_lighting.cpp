@@ -142,22 +142,27 @@ EnvironmentMap lightingCube(const EnvironmentMap& src, int n, const glm::dmat3& 
     });
     return cube;
   }
+  // Each sample weighted by the solid angle of its cell, (1 + u² + v²)^(−3/2): the texel gets the
+  // solid-angle mean of L, as the identity path's box does, not the mean over face coordinates.
   const int ss = std::max(2, 2 * s / n);
   const glm::dmat3 mapFromWorld = glm::transpose(rotation);
-  const double inv = 1.0 / (double(ss) * ss);
   detail::forEachBlock(std::size_t(6) * n, 0, [&](std::size_t row) {
     const int f = int(row / std::size_t(n)), y = int(row % std::size_t(n));
     for (int x = 0; x < n; ++x) {
-      double acc[3] = {0, 0, 0};
+      double acc[3] = {0, 0, 0}, weight = 0;
       for (int b = 0; b < ss; ++b) {
         const double v = 2.0 * (y + (b + 0.5) / ss) / n - 1.0;
         for (int a = 0; a < ss; ++a) {
           const double u = 2.0 * (x + (a + 0.5) / ss) / n - 1.0;
+          const double r2 = 1.0 + u * u + v * v;
+          const double w = 1.0 / (r2 * std::sqrt(r2));
           const float* p =
               cubeTexelAt(src, mapFromWorld * cubeDirection(static_cast<CubeFace>(f), u, v));
-          for (int c = 0; c < 3; ++c) acc[c] += p[c];
+          for (int c = 0; c < 3; ++c) acc[c] += w * p[c];
+          weight += w;
         }
       }
+      const double inv = 1.0 / weight;
       cube.faces[f].set(x, y, glm::vec3(acc[0] * inv, acc[1] * inv, acc[2] * inv));
     }
   });

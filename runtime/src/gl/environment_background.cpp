@@ -127,13 +127,9 @@ void EnvironmentBackground::draw(const glm::dmat4& view, const glm::dmat4& proje
   glActiveTexture(cube ? GL_TEXTURE1 : GL_TEXTURE0);
   glBindTexture(cube ? GL_TEXTURE_CUBE_MAP : GL_TEXTURE_2D, texture_);
   if (cube) glEnable(GL_TEXTURE_CUBE_MAP_SEAMLESS);
-  glDisable(GL_DEPTH_TEST);
-  glDepthMask(GL_FALSE);
-  glDisable(GL_CULL_FACE);
   glBindVertexArray(vao_);
   glDrawArrays(GL_TRIANGLES, 0, 3);
   glBindVertexArray(0);
-  glDepthMask(GL_TRUE);
   glActiveTexture(GL_TEXTURE0);
 }
 

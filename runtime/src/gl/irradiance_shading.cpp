@@ -92,11 +92,6 @@ void IrradianceShading::draw(const MeshBuffers& mesh, const glm::dmat4& model,
   glUniformMatrix4fv(locModel_, 1, GL_FALSE, glm::value_ptr(m));
   glUniformMatrix3fv(locNormalMatrix_, 1, GL_FALSE, glm::value_ptr(normalMatrix));
   glUniform3f(locAlbedo_, albedo.r, albedo.g, albedo.b);
-  glEnable(GL_DEPTH_TEST);
-  glDepthFunc(GL_LESS);
-  glDepthMask(GL_TRUE);
-  glDisable(GL_CULL_FACE);
-  glDisable(GL_BLEND);
   mesh.draw();
 }
 

@@ -1,5 +1,6 @@
-// SH PRT vertex program B = scale · Σ L_i T_i (Sloan, Kautz & Snyder 2002), lighting as a uniform
-// array, transfer from a buffer texture.
+// SH PRT vertex program B = scale · Σ L_i T_i (Sloan, Kautz & Snyder 2002): prt_transfer.glsl's
+// function linked into prt_transfer.vert, lighting in a std140 uniform block, transfer from a
+// buffer texture.
 #include <penumbra/gl/prt_shading.h>
 
 #include "shader_sources.h"
@@ -13,16 +14,28 @@
 
 namespace penumbra::gl {
 
+const char* prtTransferGlsl() { return shaders::k_prt_transfer_glsl; }
+
 core::Expected<PrtShading> PrtShading::create() {
   auto program = Program::link(
       "prt transfer",
       {{ShaderStage::kVertex, "prt_transfer.vert", shaders::k_prt_transfer_vert},
+       {ShaderStage::kVertex, "penumbra/gl/prt_transfer.glsl",
+        std::string("#version 330 core\n") + shaders::k_prt_transfer_glsl},
        {ShaderStage::kFragment, "vertex_radiance.frag", shaders::k_vertex_radiance_frag}});
   if (!program) return core::Status::internal(program.status().message());
+  const GLuint id = program->id();
+  const GLuint blockIndex = glGetUniformBlockIndex(id, "PenumbraPrtLighting");
+  if (blockIndex == GL_INVALID_INDEX)
+    return core::Status::internal("prt transfer: no uniform block PenumbraPrtLighting");
+  glUniformBlockBinding(id, blockIndex, 0);
   PrtShading s(std::move(program.value()));
   s.program_.use();
-  glUniform1i(s.locTransfer_, 0);  // texture unit 0
-  s.setLighting({glm::vec3(0.0f)});
+  glUniform1i(s.program_.uniformLocation("penumbraTransfer"), 0);  // texture unit 0
+  glGenBuffers(1, &s.block_);
+  glBindBuffer(GL_UNIFORM_BUFFER, s.block_);
+  glBufferData(GL_UNIFORM_BUFFER, sizeof(PrtLightingBlock), nullptr, GL_DYNAMIC_DRAW);
+  glBindBuffer(GL_UNIFORM_BUFFER, 0);
   s.setCamera(glm::dmat4(1.0), glm::dmat4(1.0));
   return s;
 }
@@ -31,11 +44,34 @@ PrtShading::PrtShading(Program program) : program_(std::move(program)) {
   locModel_ = program_.uniformLocation("uModel");
   locView_ = program_.uniformLocation("uView");
   locProjection_ = program_.uniformLocation("uProjection");
-  locTransfer_ = program_.uniformLocation("uTransfer");
-  locLighting_ = program_.uniformLocation("uLighting");
-  locOutputScale_ = program_.uniformLocation("uOutputScale");
-  locGroups_ = program_.uniformLocation("uGroups");
-  locChannels_ = program_.uniformLocation("uChannels");
+}
+
+PrtShading::PrtShading(PrtShading&& other) noexcept : program_(std::move(other.program_)) {
+  locModel_ = other.locModel_;
+  locView_ = other.locView_;
+  locProjection_ = other.locProjection_;
+  block_ = std::exchange(other.block_, 0u);
+  lighting_ = other.lighting_;
+}
+
+PrtShading& PrtShading::operator=(PrtShading&& other) noexcept {
+  if (this != &other) {
+    release();
+    program_ = std::move(other.program_);
+    locModel_ = other.locModel_;
+    locView_ = other.locView_;
+    locProjection_ = other.locProjection_;
+    block_ = std::exchange(other.block_, 0u);
+    lighting_ = other.lighting_;
+  }
+  return *this;
+}
+
+PrtShading::~PrtShading() { release(); }
+
+void PrtShading::release() {
+  if (block_) glDeleteBuffers(1, &block_);
+  block_ = 0;
 }
 
 core::Status PrtShading::setLighting(const std::vector<glm::vec3>& radiance) {
@@ -45,17 +81,13 @@ core::Status PrtShading::setLighting(const std::vector<glm::vec3>& radiance) {
     return core::Status::invalid("PRT lighting has " + std::to_string(n) +
                                  " coefficients; expected order² for an order in 1.." +
                                  std::to_string(kMaxPrtOrder));
-  float packed[kMaxPrtOrder * kMaxPrtOrder * 3] = {};
-  for (std::size_t i = 0; i < n; ++i) {
-    for (int c = 0; c < 3; ++c) {
+  for (std::size_t i = 0; i < n; ++i)
+    for (int c = 0; c < 3; ++c)
       if (!std::isfinite(radiance[i][c]))
         return core::Status::invalid("PRT lighting coefficient " + std::to_string(i) +
                                      " is not finite");
-      packed[i * 3 + std::size_t(c)] = radiance[i][c];
-    }
-  }
-  program_.use();
-  glUniform3fv(locLighting_, kMaxPrtOrder * kMaxPrtOrder, packed);
+  for (std::size_t i = 0; i < 64; ++i)
+    for (int c = 0; c < 4; ++c) lighting_.lighting[i][c] = i < n && c < 3 ? radiance[i][c] : 0.0f;
   return core::Status::ok();
 }
 
@@ -66,31 +98,32 @@ void PrtShading::setCamera(const glm::dmat4& view, const glm::dmat4& projection)
   glUniformMatrix4fv(locProjection_, 1, GL_FALSE, glm::value_ptr(p));
 }
 
-void PrtShading::prepare(const PrtMeshBuffers& mesh, const glm::dmat4& model) const {
+void PrtShading::prepare(const PrtMeshBuffers& mesh, const glm::dmat4& model) {
   const glm::mat4 m(model);
   const glm::vec3& s = mesh.outputScale();
+  lighting_.outputScale[0] = s.x;
+  lighting_.outputScale[1] = s.y;
+  lighting_.outputScale[2] = s.z;
+  lighting_.layout[0] = (mesh.order() * mesh.order() + 3) / 4;
+  lighting_.layout[1] = mesh.channels();
   program_.use();
   glUniformMatrix4fv(locModel_, 1, GL_FALSE, glm::value_ptr(m));
-  glUniform3f(locOutputScale_, s.x, s.y, s.z);
-  glUniform1i(locGroups_, (mesh.order() * mesh.order() + 3) / 4);
-  glUniform1i(locChannels_, mesh.channels());
+  glBindBuffer(GL_UNIFORM_BUFFER, block_);
+  glBufferSubData(GL_UNIFORM_BUFFER, 0, sizeof(PrtLightingBlock), &lighting_);
+  glBindBuffer(GL_UNIFORM_BUFFER, 0);
+  glBindBufferBase(GL_UNIFORM_BUFFER, 0, block_);
   glActiveTexture(GL_TEXTURE0);
   glBindTexture(GL_TEXTURE_BUFFER, mesh.transferTexture());
-  glEnable(GL_DEPTH_TEST);
-  glDepthFunc(GL_LESS);
-  glDepthMask(GL_TRUE);
-  glDisable(GL_CULL_FACE);
-  glDisable(GL_BLEND);
   glBindVertexArray(mesh.vertexArray());
 }
 
-void PrtShading::draw(const PrtMeshBuffers& mesh, const glm::dmat4& model) const {
+void PrtShading::draw(const PrtMeshBuffers& mesh, const glm::dmat4& model) {
   prepare(mesh, model);
   glDrawElements(GL_TRIANGLES, GLsizei(mesh.indexCount()), GL_UNSIGNED_INT, nullptr);
   glBindVertexArray(0);
 }
 
-void PrtShading::drawPoints(const PrtMeshBuffers& mesh, const glm::dmat4& model) const {
+void PrtShading::drawPoints(const PrtMeshBuffers& mesh, const glm::dmat4& model) {
   prepare(mesh, model);
   glDisable(GL_PROGRAM_POINT_SIZE);
   glPointSize(1.0f);

@@ -38,11 +38,6 @@ void VertexColorShading::draw(StreamedColorMesh& mesh, const glm::dmat4& model) 
   const glm::mat4 m(model);
   program_.use();
   glUniformMatrix4fv(locModel_, 1, GL_FALSE, glm::value_ptr(m));
-  glEnable(GL_DEPTH_TEST);
-  glDepthFunc(GL_LESS);
-  glDepthMask(GL_TRUE);
-  glDisable(GL_CULL_FACE);
-  glDisable(GL_BLEND);
   mesh.draw();
 }
 

@@ -1,140 +1,53 @@
-// BakedScene: reads and validates the output of `penumbra-bake scene` (docs/SCENE.md: manifest,
-// packs, env.<name>.json) into immutable runtime objects (baked_scene.h).
+// BakedScene: the output of `penumbra-bake scene` (docs/SCENE.md: the binary manifest, packs,
+// environment packs) or a single pack, into immutable runtime objects (baked_scene.h). Statuses
+// only: this is code a game built with -fno-exceptions links.
 #include <penumbra/runtime/baked_scene.h>
 
-#include <nlohmann/json.hpp>
+#include <glm/gtc/type_ptr.hpp>
 
+#include <sys/stat.h>
 #include <cassert>
-#include <cerrno>
 #include <cmath>
-#include <cstdint>
-#include <cstdio>
-#include <cstring>
-#include <filesystem>
-#include <fstream>
 #include <limits>
-#include <map>
-#include <sstream>
 
 namespace penumbra::runtime {
-
 namespace {
 
-namespace fs = std::filesystem;
-using nlohmann::json;
+constexpr const char* kManifestName = "scene_manifest.pnb";
 
-// Thrown only inside this file; open() turns it into the Status.
-struct LoadError {
-  core::Status status;
-};
-
-[[noreturn]] void invalid(const std::string& file, const std::string& pointer,
-                          const std::string& what) {
-  throw LoadError{core::Status::invalid(file + ": " + pointer + ": " + what)};
+bool isDirectory(const std::string& path) {
+  struct stat st {};
+  return ::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode);
 }
 
-std::string readFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw LoadError{core::Status::io(path + ": cannot open (" + std::strerror(errno) + ")")};
-  std::ostringstream s;
-  s << in.rdbuf();
-  if (in.bad()) throw LoadError{core::Status::io(path + ": read error")};
-  return s.str();
+std::string parentOf(const std::string& path) {
+  const std::size_t slash = path.find_last_of('/');
+  if (slash == std::string::npos) return ".";
+  return slash == 0 ? "/" : path.substr(0, slash);
 }
 
-json parseJson(const std::string& path, const std::string& text) {
-  try {
-    return json::parse(text);
-  } catch (const json::exception& e) {
-    throw LoadError{core::Status::invalid(path + ": not valid JSON (" + e.what() + ")")};
+std::string joinPath(const std::string& dir, std::string_view name) {
+  return dir.empty() || dir == "." ? std::string(name) : dir + "/" + std::string(name);
+}
+
+core::Status invalid(const std::string& file, const std::string& what) {
+  return core::Status::invalid(file + ": " + what);
+}
+
+glm::dmat4 mat4Of(const double (&m)[16]) { return glm::make_mat4(m); }
+
+glm::dmat3 mat3Of(const double (&m)[9]) { return glm::make_mat3(m); }
+
+// World bounds of a part's vertices.
+void boundPart(const PackView& v, std::size_t index, BakedPart* part) {
+  const Span<float> pos = v.positions(index);
+  part->worldMin = glm::dvec3(std::numeric_limits<double>::max());
+  part->worldMax = -part->worldMin;
+  for (std::size_t k = 0; k + 2 < pos.size(); k += 3) {
+    const glm::dvec3 w(part->worldFromObject * glm::dvec4(pos[k], pos[k + 1], pos[k + 2], 1.0));
+    part->worldMin = glm::min(part->worldMin, w);
+    part->worldMax = glm::max(part->worldMax, w);
   }
-}
-
-// FNV-1a 64 (bake/plan content_hash.h), printed as 16 lower-case hex digits.
-std::string fnv1aHex(const std::string& bytes) {
-  std::uint64_t h = 14695981039346656037ull;
-  for (unsigned char c : bytes) h = (h ^ c) * 1099511628211ull;
-  char s[17];
-  std::snprintf(s, sizeof s, "%016llx", static_cast<unsigned long long>(h));
-  return s;
-}
-
-// Typed access with the JSON pointer of the key in every error.
-class Reader {
- public:
-  explicit Reader(std::string file) : file_(std::move(file)) {}
-  const std::string& file() const { return file_; }
-
-  const json& at(const json& j, const std::string& ptr, const char* key, json::value_t type) const {
-    if (!j.is_object()) invalid(file_, ptr, "must be an object");
-    const auto it = j.find(key);
-    const std::string p = ptr + "/" + key;
-    if (it == j.end()) invalid(file_, p, "missing");
-    const bool ok = type == json::value_t::number_float ? it->is_number() : it->type() == type;
-    if (!ok) invalid(file_, p, std::string("must be ") + typeName(type));
-    return *it;
-  }
-  std::string string(const json& j, const std::string& ptr, const char* key) const {
-    return at(j, ptr, key, json::value_t::string).get<std::string>();
-  }
-  // `count` finite numbers.
-  std::vector<double> numbers(const json& j, const std::string& ptr, const char* key,
-                              std::size_t count) const {
-    const json& a = at(j, ptr, key, json::value_t::array);
-    if (a.size() != count)
-      invalid(file_, ptr + "/" + key, "must hold " + std::to_string(count) + " numbers");
-    std::vector<double> v;
-    for (const json& x : a) {
-      if (!x.is_number() || !std::isfinite(x.get<double>()))
-        invalid(file_, ptr + "/" + key, "must hold finite numbers");
-      v.push_back(x.get<double>());
-    }
-    return v;
-  }
-
- private:
-  static const char* typeName(json::value_t t) {
-    switch (t) {
-      case json::value_t::string:
-        return "a string";
-      case json::value_t::array:
-        return "an array";
-      case json::value_t::object:
-        return "an object";
-      case json::value_t::boolean:
-        return "true or false";
-      default:
-        return "a number";
-    }
-  }
-  std::string file_;
-};
-
-bool isProperRotation(const glm::dmat3& m) {
-  const glm::dmat3 e = glm::transpose(m) * m - glm::dmat3(1.0);
-  for (int c = 0; c < 3; ++c)
-    for (int r = 0; r < 3; ++r)
-      if (std::abs(e[c][r]) > 1e-6) return false;
-  return std::abs(glm::determinant(m) - 1.0) < 1e-6;
-}
-
-// A file named by the manifest must be a plain name inside the scene directory.
-std::string fileInDir(const Reader& r, const std::string& dir, const std::string& ptr,
-                      const std::string& name) {
-  if (name.empty() || name.find('/') != std::string::npos || name.find('\\') != std::string::npos ||
-      name == "." || name == "..")
-    invalid(r.file(), ptr, "'" + name + "' is not a file name inside the scene directory");
-  return (fs::path(dir) / name).string();
-}
-
-void checkHash(const Reader& r, const std::string& ptr, const json& unit, const std::string& path,
-               const std::string& bytes) {
-  const std::string want = r.string(unit, ptr, "output_hash");
-  const std::string got = fnv1aHex(bytes);
-  if (want != got)
-    throw LoadError{core::Status::invalid(path + ": content hash " + got + " differs from " + want +
-                                          " recorded in " + r.file() + " " + ptr +
-                                          " (file from another bake? re-run penumbra-bake scene)")};
 }
 
 }  // namespace
@@ -152,173 +65,182 @@ const char* shEffectName(ShEffect e) {
 
 class BakedSceneLoader {
  public:
-  static void load(BakedScene* s, const std::string& path, const BakedSceneOptions& options);
+  static core::Status fromManifest(BakedScene* s, const PackFile& manifest,
+                                   const BakedSceneOptions& options);
+  static core::Status fromObjects(BakedScene* s, std::unique_ptr<PackFile> pack);
+  static void finish(BakedScene* s);
 };
 
-void BakedSceneLoader::load(BakedScene* s, const std::string& path,
-                            const BakedSceneOptions& options) {
-  std::error_code ec;
-  const bool isDir = fs::is_directory(path, ec);
-  if (!isDir && !fs::exists(path, ec))
-    throw LoadError{core::Status::io(path +
-                                     ": no scene directory or scene_manifest.json there "
-                                     "(bake one with penumbra-bake scene SCENE.json -o DIR)")};
-  s->manifest_ = isDir ? (fs::path(path) / "scene_manifest.json").string() : path;
-  s->directory_ = fs::path(s->manifest_).parent_path().string();
-  if (s->directory_.empty()) s->directory_ = ".";
-  const Reader r(s->manifest_);
-  const json m = parseJson(s->manifest_, readFile(s->manifest_));
-  if (r.string(m, "", "format") != "penumbra-scene-manifest")
-    invalid(r.file(), "/format", "must be \"penumbra-scene-manifest\"");
-  if (r.at(m, "", "version", json::value_t::number_float) != 1)
-    invalid(r.file(), "/version", "must be 1 (a newer penumbra-bake wrote this manifest?)");
-  s->name_ = r.string(m, "", "scene");
+core::Expected<BakedEnvironment> BakedScene::loadEnvironment(const std::string& path,
+                                                             const PackOptions& options) {
+  core::Expected<PackFile> pack = PackFile::open(path, options);
+  if (!pack) return pack.status();
+  if (!pack->view().hasEnvironment())
+    return invalid(path, "holds no environment lighting (an ENVH chunk)");
+  BakedEnvironment env;
+  env.lighting = pack->view().environment();
+  env.name = env.lighting.name;
+  env.source = env.lighting.source;
+  env.file = path;
+  return env;
+}
 
-  // Units: id → index into /units, plus the pack opened for each PRT/wavelet/mesh unit.
-  const json& units = r.at(m, "", "units", json::value_t::array);
-  std::map<std::string, std::size_t> unitIndex;
-  std::map<std::string, const PackFile*> unitPack;
-  for (std::size_t u = 0; u < units.size(); ++u) {
-    const std::string ptr = "/units/" + std::to_string(u);
-    const std::string id = r.string(units[u], ptr, "id");
-    if (!unitIndex.emplace(id, u).second) invalid(r.file(), ptr + "/id", "'" + id + "' repeated");
-    if (r.string(units[u], ptr, "kind") == "environment") continue;
-    const std::string file =
-        fileInDir(r, s->directory_, ptr + "/file", r.string(units[u], ptr, "file"));
-    if (options.verifyContentHashes) checkHash(r, ptr, units[u], file, readFile(file));
-    core::Expected<PackFile> pack = PackFile::open(file, options.pack);
-    if (!pack) throw LoadError{pack.status()};
-    s->packs_.push_back(std::make_unique<PackFile>(std::move(pack.value())));
-    unitPack[id] = s->packs_.back().get();
+core::Status BakedSceneLoader::fromManifest(BakedScene* s, const PackFile& manifest,
+                                            const BakedSceneOptions& options) {
+  const SceneManifestView& m = *manifest.view().scene();
+  const std::string& file = s->manifest_;
+  s->name_ = std::string(m.name);
+
+  // Units: the pack behind each one (environments are read below).
+  std::vector<const PackFile*> unitPack(m.units.size(), nullptr);
+  for (std::size_t u = 0; u < m.units.size(); ++u) {
+    const SceneUnitRecord& unit = m.units[u];
+    if (unit.kind == SceneUnitKind::kEnvironment) continue;
+    const std::string path = joinPath(s->directory_, unit.file);
+    core::Expected<PackFile> pack = PackFile::open(path, options.pack);
+    if (!pack) return pack.status();
+    if (options.verifyHeaderCrcs && pack->view().headerCrc() != unit.headerCrc)
+      return invalid(path, "is not the pack " + file + " names for unit '" + std::string(unit.id) +
+                               "' (header CRC differs: a file from another bake? re-run "
+                               "penumbra-bake scene)");
+    s->packs_.push_back(std::make_unique<PackFile>(std::move(*pack)));
+    unitPack[u] = s->packs_.back().get();
   }
 
-  const json& envs = r.at(m, "", "environments", json::value_t::array);
-  for (std::size_t e = 0; e < envs.size(); ++e) {
-    const std::string ptr = "/environments/" + std::to_string(e);
+  for (const SceneEnvironmentRecord& e : m.environments) {
+    const SceneUnitRecord& unit = m.units[e.unit];
+    const std::string path = joinPath(s->directory_, unit.file);
+    core::Expected<PackFile> pack = PackFile::open(path, options.pack);
+    if (!pack) return pack.status();
+    if (options.verifyHeaderCrcs && pack->view().headerCrc() != unit.headerCrc)
+      return invalid(path, "is not the environment " + file + " names for '" + std::string(e.name) +
+                               "' (header CRC differs)");
+    if (!pack->view().hasEnvironment())
+      return invalid(path, "holds no environment lighting (an ENVH chunk)");
     BakedEnvironment env;
-    env.name = r.string(envs[e], ptr, "name");
-    env.source = r.string(envs[e], ptr, "source");
-    env.file = fileInDir(r, s->directory_, ptr + "/file", r.string(envs[e], ptr, "file"));
-    if (s->findEnvironment(env.name))
-      invalid(r.file(), ptr + "/name", "'" + env.name + "' repeated");
-    const std::string bytes = readFile(env.file);
-    const auto u = unitIndex.find("env." + env.name);
-    if (options.verifyContentHashes && u != unitIndex.end())
-      checkHash(r, "/units/" + std::to_string(u->second), units[u->second], env.file, bytes);
-    const Reader er(env.file);
-    const json ej = parseJson(env.file, bytes);
-    const json& sh = er.at(ej, "", "radiance_sh", json::value_t::array);
-    const int order = int(std::lround(std::sqrt(double(sh.size()))));
-    if (order < 1 || order > 8 || std::size_t(order * order) != sh.size())
-      invalid(env.file, "/radiance_sh",
-              "must hold order² RGB triples, order 1..8 (has " + std::to_string(sh.size()) + ")");
-    for (std::size_t i = 0; i < sh.size(); ++i) {
-      if (!sh[i].is_array() || sh[i].size() != 3)
-        invalid(env.file, "/radiance_sh/" + std::to_string(i), "must be an RGB triple");
-      glm::dvec3 c;
-      for (int k = 0; k < 3; ++k) {
-        if (!sh[i][k].is_number() || !std::isfinite(sh[i][k].get<double>()))
-          invalid(env.file, "/radiance_sh/" + std::to_string(i), "must hold finite numbers");
-        c[k] = sh[i][k].get<double>();
-      }
-      env.radiance.push_back(c);
-    }
-    env.order = order;
+    env.name = std::string(e.name);
+    env.source = std::string(e.source);
+    env.file = path;
+    env.lighting = pack->view().environment();
+    env.lighting.name = env.name;
     s->environments_.push_back(std::move(env));
   }
-  if (s->environments_.empty()) invalid(r.file(), "/environments", "lists no environment");
+  if (s->environments_.empty()) return invalid(file, "lists no environment");
 
-  const json& objects = r.at(m, "", "objects", json::value_t::array);
-  for (std::size_t i = 0; i < objects.size(); ++i) {
-    const std::string ptr = "/objects/" + std::to_string(i);
-    const json& jo = objects[i];
+  for (const SceneObjectRecord& r : m.objects) {
     BakedObject o;
-    o.name = r.string(jo, ptr, "name");
-    if (s->findObject(o.name)) invalid(r.file(), ptr + "/name", "'" + o.name + "' repeated");
-    o.hero = r.at(jo, ptr, "hero", json::value_t::boolean).get<bool>();
-    if (jo.contains("instance_of")) o.instanceOf = r.string(jo, ptr, "instance_of");
-    const std::vector<double> b = r.numbers(jo, ptr, "baked_from_world", 9);
-    for (int c = 0; c < 3; ++c)
-      for (int row = 0; row < 3; ++row) o.bakedFromWorld[c][row] = b[std::size_t(c * 3 + row)];
-    if (!isProperRotation(o.bakedFromWorld))
-      invalid(r.file(), ptr + "/baked_from_world", "is not a proper rotation (column-major 3×3)");
-
-    const json& ju = r.at(jo, ptr, "units", json::value_t::object);
-    for (auto it = ju.begin(); it != ju.end(); ++it) {
-      const std::string kptr = ptr + "/units/" + it.key();
-      if (!it->is_string()) invalid(r.file(), kptr, "must be a unit id (string)");
-      const std::string id = it->get<std::string>();
-      const auto p = unitPack.find(id);
-      if (p == unitPack.end()) invalid(r.file(), kptr, "no pack unit '" + id + "' in /units");
-      BakedUnit unit{id, p->second};
-      if (it.key() == "shadowed" || it.key() == "interreflected") {
-        if (o.sh) invalid(r.file(), kptr, "a second SH transfer unit");
-        o.sh = unit;
-        o.shEffect = it.key() == "shadowed" ? ShEffect::kShadowed : ShEffect::kInterreflected;
-      } else if (it.key() == "wavelet") {
-        o.wavelet = unit;
-      } else if (it.key() == "mesh") {
-        o.mesh = unit;
-      } else {
-        invalid(r.file(), kptr, "unknown effect (shadowed, interreflected, wavelet or mesh)");
-      }
-    }
-    if (!o.sh && !o.wavelet && !o.mesh) invalid(r.file(), ptr + "/units", "names no unit");
-    if (o.wavelet && !o.hero) invalid(r.file(), ptr, "has wavelet transport but is not a hero");
-
-    const json& parts = r.at(jo, ptr, "parts", json::value_t::array);
-    if (parts.empty()) invalid(r.file(), ptr + "/parts", "is empty");
-    for (std::size_t k = 0; k < parts.size(); ++k) {
-      const std::string pptr = ptr + "/parts/" + std::to_string(k);
+    o.name = std::string(r.name);
+    o.hero = r.hero;
+    o.instanceOf = std::string(r.instanceOf);
+    o.bakedFromWorld = mat3Of(r.bakedFromWorld);
+    auto unitOf = [&](std::uint32_t u) {
+      return u == kNoSceneUnit ? BakedUnit{} : BakedUnit{std::string(m.units[u].id), unitPack[u]};
+    };
+    o.sh = unitOf(r.shUnit);
+    o.wavelet = unitOf(r.waveletUnit);
+    o.mesh = unitOf(r.meshUnit);
+    if (o.sh)
+      o.shEffect = m.units[r.shUnit].kind == SceneUnitKind::kShadowed ? ShEffect::kShadowed
+                                                                      : ShEffect::kInterreflected;
+    for (std::uint32_t k = 0; k < r.partCount; ++k) {
+      const ScenePartRecord& pr = m.parts[r.firstPart + k];
       BakedPart part;
-      part.name = r.string(parts[k], pptr, "name");
-      part.packObject = r.string(parts[k], pptr, "pack_object");
-      const std::vector<double> w = r.numbers(parts[k], pptr, "world_from_object", 16);
-      for (int c = 0; c < 4; ++c)
-        for (int row = 0; row < 4; ++row)
-          part.worldFromObject[c][row] = w[std::size_t(c * 4 + row)];
+      part.name = std::string(pr.name);
+      part.packObject = std::string(pr.packObject);
+      part.worldFromObject = mat4Of(pr.worldFromObject);
+      const std::string where = "object '" + o.name + "' part '" + part.name + "'";
       // Each unit's pack must hold the part, with the data that unit promises.
-      auto resolve = [&](const BakedUnit& u, const char* what) {
-        if (!u) return kNoPackObject;
+      auto resolve = [&](const BakedUnit& u, bool needSh, bool needWavelet,
+                         std::size_t* out) -> core::Status {
+        *out = kNoPackObject;
+        if (!u) return core::Status::ok();
         const std::optional<std::size_t> idx = u.pack->view().findObject(part.packObject);
         if (!idx)
-          invalid(r.file(), pptr + "/pack_object",
-                  "'" + part.packObject + "' is not in " + u.pack->path());
-        const PackView& v = u.pack->view();
-        if (std::string(what) == "sh" && !v.object(*idx).hasTransfer())
-          invalid(r.file(), pptr,
-                  "'" + part.packObject + "' has no SH transfer in " + u.pack->path());
-        if (std::string(what) == "wavelet" && !v.wavelet(*idx))
-          invalid(r.file(), pptr,
-                  "'" + part.packObject + "' has no wavelet transport in " + u.pack->path());
-        return *idx;
+          return invalid(file, where + ": '" + part.packObject + "' is not in " + u.pack->path());
+        if (needSh && !u.pack->view().object(*idx).hasTransfer())
+          return invalid(
+              file, where + ": '" + part.packObject + "' has no SH transfer in " + u.pack->path());
+        const PackWaveletInfo* w = u.pack->view().wavelet(*idx);
+        if (needWavelet && (!w || w->rowKind != WaveletRows::kVertices))
+          return invalid(file, where + ": '" + part.packObject +
+                                   "' has no per-vertex wavelet transport in " + u.pack->path());
+        *out = *idx;
+        return core::Status::ok();
       };
-      part.sh = resolve(o.sh, "sh");
-      part.wavelet = resolve(o.wavelet, "wavelet");
-      part.mesh = resolve(o.mesh, "mesh");
+      if (core::Status st = resolve(o.sh, true, false, &part.sh); !st) return st;
+      if (core::Status st = resolve(o.wavelet, false, true, &part.wavelet); !st) return st;
+      if (core::Status st = resolve(o.mesh, false, false, &part.mesh); !st) return st;
       if (o.sh && o.wavelet) {
         const PackObjectInfo& a = o.sh.pack->view().object(part.sh);
         const PackObjectInfo& b = o.wavelet.pack->view().object(part.wavelet);
         if (a.vertexCount != b.vertexCount || a.triangleCount != b.triangleCount)
-          invalid(r.file(), pptr,
-                  "'" + part.packObject + "' has other vertices in " + o.sh.pack->path() +
-                      " than in " + o.wavelet.pack->path());
-      }
-      const PackFile& pf = *(o.sh ? o.sh : o.wavelet ? o.wavelet : o.mesh).pack;
-      const std::size_t idx = o.sh ? part.sh : o.wavelet ? part.wavelet : part.mesh;
-      const Span<float> pos = pf.view().positions(idx);
-      part.worldMin = glm::dvec3(std::numeric_limits<double>::max());
-      part.worldMax = -part.worldMin;
-      for (std::size_t v = 0; v + 2 < pos.size(); v += 3) {
-        const glm::dvec3 w(part.worldFromObject * glm::dvec4(pos[v], pos[v + 1], pos[v + 2], 1.0));
-        part.worldMin = glm::min(part.worldMin, w);
-        part.worldMax = glm::max(part.worldMax, w);
+          return invalid(file, where + ": '" + part.packObject + "' has other vertices in " +
+                                   o.sh.pack->path() + " than in " + o.wavelet.pack->path());
       }
       o.parts.push_back(std::move(part));
     }
     s->objects_.push_back(std::move(o));
   }
-  if (s->objects_.empty()) invalid(r.file(), "/objects", "lists no object");
+  if (s->objects_.empty()) return invalid(file, "lists no object");
+  return core::Status::ok();
+}
+
+core::Status BakedSceneLoader::fromObjects(BakedScene* s, std::unique_ptr<PackFile> pack) {
+  const PackView& v = pack->view();
+  const std::string& file = pack->path();
+  s->packs_.push_back(std::move(pack));
+  const PackFile* pf = s->packs_.back().get();
+  for (std::size_t i = 0; i < v.objectCount(); ++i) {
+    const PackObjectInfo& info = v.object(i);
+    const PackWaveletInfo* w = v.wavelet(i);
+    if (w && w->rowKind == WaveletRows::kPixels) continue;  // an image, not an object
+    if (info.vertexCount == 0 || info.triangleCount == 0) continue;
+    BakedObject o;
+    o.name = std::string(info.name);
+    BakedPart part;
+    part.name = o.name;
+    part.packObject = o.name;
+    part.worldFromObject = glm::make_mat4(info.worldFromObject);
+    const BakedUnit unit{o.name, pf};
+    if (info.hasTransfer()) {
+      o.sh = unit;
+      o.shEffect = ShEffect::kShadowed;  // a pack does not say; shadowed is the common case
+      part.sh = i;
+    }
+    if (w) {
+      o.wavelet = unit;
+      o.hero = true;
+      part.wavelet = i;
+    }
+    if (!o.sh && !o.wavelet) {
+      o.mesh = unit;
+      part.mesh = i;
+    }
+    o.parts.push_back(std::move(part));
+    s->objects_.push_back(std::move(o));
+  }
+  if (s->objects_.empty())
+    return invalid(file,
+                   "holds no object to draw (no vertex mesh; per-pixel wavelet views are "
+                   "images: render them with penumbra-render)");
+  if (v.hasEnvironment()) {
+    BakedEnvironment env;
+    env.lighting = v.environment();
+    env.name = env.lighting.name;
+    env.source = env.lighting.source;
+    env.file = file;
+    s->environments_.push_back(std::move(env));
+  }
+  return core::Status::ok();
+}
+
+void BakedSceneLoader::finish(BakedScene* s) {
+  for (BakedObject& o : s->objects_)
+    for (BakedPart& p : o.parts) {
+      std::size_t index = 0;
+      const PackView& v = s->meshPack(o, p, &index);
+      boundPart(v, index, &p);
+    }
   s->worldMin_ = s->objects_[0].parts[0].worldMin;
   s->worldMax_ = s->objects_[0].parts[0].worldMax;
   for (const BakedObject& o : s->objects_)
@@ -331,22 +253,56 @@ void BakedSceneLoader::load(BakedScene* s, const std::string& path,
 core::Expected<BakedScene> BakedScene::open(const std::string& path,
                                             const BakedSceneOptions& options) {
   BakedScene s;
-  try {
-    BakedSceneLoader::load(&s, path, options);
-  } catch (const LoadError& e) {
-    return e.status;
-  } catch (const std::exception& e) {  // allocation failures, filesystem errors
-    return core::Status::internal(path + ": " + e.what());
+  const bool dir = isDirectory(path);
+  s.manifest_ = dir ? joinPath(path, kManifestName) : path;
+  s.directory_ = dir ? path : parentOf(path);
+  core::Expected<PackFile> manifest = PackFile::open(s.manifest_, options.pack);
+  if (!manifest) {
+    if (dir && manifest.status().errorClass() == core::ErrorClass::kIo)
+      return core::Status::io(path + ": no " + kManifestName +
+                              " there (bake one with penumbra-bake scene SCENE.json -o DIR): " +
+                              manifest.status().message());
+    return manifest.status();
   }
+  core::Status st;
+  if (manifest->view().scene()) {
+    st = BakedSceneLoader::fromManifest(&s, *manifest, options);
+  } else if (dir) {
+    return invalid(s.manifest_, "holds no scene manifest (an SCNH chunk)");
+  } else {
+    s.name_ = path;
+    st = BakedSceneLoader::fromObjects(&s, std::make_unique<PackFile>(std::move(*manifest)));
+  }
+  if (!st) return st;
+  BakedSceneLoader::finish(&s);
+  return s;
+}
+
+core::Expected<BakedScene> BakedScene::fromPack(PackFile file) {
+  BakedScene s;
+  s.manifest_ = file.path();
+  s.directory_ = parentOf(file.path());
+  s.name_ = file.path();
+  if (core::Status st =
+          BakedSceneLoader::fromObjects(&s, std::make_unique<PackFile>(std::move(file)));
+      !st)
+    return st;
+  BakedSceneLoader::finish(&s);
   return s;
 }
 
 BakedScene::~BakedScene() = default;
 
+const PackView& BakedScene::meshPack(const BakedObject& o, const BakedPart& part,
+                                     std::size_t* index) const {
+  *index = o.sh ? part.sh : o.wavelet ? part.wavelet : part.mesh;
+  assert(*index != kNoPackObject && "BakedScene::meshPack: a part of another scene?");
+  return (o.sh ? o.sh : o.wavelet ? o.wavelet : o.mesh).pack->view();
+}
+
 PrtObject BakedScene::partData(const BakedObject& o, const BakedPart& part) const {
-  const PackView& v = (o.sh ? o.sh : o.wavelet ? o.wavelet : o.mesh).pack->view();
-  const std::size_t i = o.sh ? part.sh : o.wavelet ? part.wavelet : part.mesh;
-  assert(i != kNoPackObject && "BakedScene::partData: a part of another scene?");
+  std::size_t i = 0;
+  const PackView& v = meshPack(o, part, &i);
   const PackObjectInfo& info = v.object(i);
   PrtObject p;
   p.name = part.name;

@@ -99,4 +99,24 @@ core::Expected<PackFile> PackFile::open(const std::string& path, const PackOptio
   return PackFile(std::move(storage), std::move(view).value(), path);
 }
 
+core::Expected<PackFile> PackFile::fromMemory(const void* data, std::size_t size, std::string label,
+                                              const PackOptions& options) {
+  auto storage = std::make_unique<Storage>();
+  alignas(pack::kAlignment) static const unsigned char kEmpty[pack::kAlignment] = {};
+  if (size > 0) {
+    unsigned char* buf = static_cast<unsigned char*>(
+        ::operator new[](size, std::align_val_t(pack::kAlignment), std::nothrow));
+    if (!buf)
+      return core::Status::io("pack " + label + ": cannot allocate " + std::to_string(size) +
+                              " bytes");
+    std::memcpy(buf, data, size);
+    storage->heap.reset(buf);
+    storage->size = size;
+  }
+  core::Expected<PackView> view =
+      PackView::parse(size > 0 ? storage->data() : kEmpty, size, label, options);
+  if (!view) return view.status();
+  return PackFile(std::move(storage), std::move(view).value(), std::move(label));
+}
+
 }  // namespace penumbra::runtime

@@ -1,35 +1,34 @@
-// penumbra-render: renders an imported scene lit by an environment map's SH irradiance
-// (Ramamoorthi & Hanrahan 2001), or a baked .pnb pack's SH PRT objects (Sloan, Kautz & Snyder
-// 2002) and all-frequency wavelet objects (Ng, Ramamoorthi & Hanrahan 2003: relit on the CPU,
-// colours streamed to the GPU), through a headless EGL context, to a tone-mapped PNG and/or EXR.
-#include "camera.h"
-#include "image_output.h"
-#include "prt_render_scene.h"
-#include "render_scene.h"
-#include "wavelet_lighting.h"
-#include "wavelet_render_scene.h"
+// penumbra-render: renders through the scene layer (penumbra/scene/scene.h) — what a game draws —
+// to a tone-mapped PNG and/or a linear EXR, in a headless EGL context: a baked scene directory,
+// a .pnb pack (SH PRT objects, Sloan, Kautz & Snyder 2002; wavelet heroes relit on the CPU, Ng,
+// Ramamoorthi & Hanrahan 2003), or an imported mesh lit by SH irradiance (Ramamoorthi & Hanrahan
+// 2001). A per-pixel (--view) wavelet pack is written as its relit image without GL.
+#include "builtin_sphere.h"
 
 #include <penumbra/bake/env_loader.h>
+#include <penumbra/bake/image_writer.h>
 #include <penumbra/bake/import.h>
-#include <penumbra/core/sh.h>
-#include <penumbra/core/sh_irradiance.h>
-#include <penumbra/core/sh_projection.h>
+#include <penumbra/bake/mesh_pack.h>
+#include <penumbra/core/environment_lighting.h>
+#include <penumbra/core/rotation.h>
+#include <penumbra/gl/draw_state.h>
 #include <penumbra/gl/environment_background.h>
+#include <penumbra/gl/framebuffer.h>
 #include <penumbra/gl/irradiance_shading.h>
+#include <penumbra/gl/streamed_color_mesh.h>
 #include <penumbra/gl/tone_map.h>
 #include <penumbra/gl_headless/headless_context.h>
-#include <penumbra/runtime/lighting.h>
 #include <penumbra/runtime/pack.h>
-#include <penumbra/runtime/prt_scene.h>
 #include <penumbra/runtime/wavelet_relight.h>
+#include <penumbra/scene/scene.h>
 
 #include <CLI/CLI.hpp>
-#include <glm/ext/scalar_constants.hpp>
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
-#include <memory>
+#include <new>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -38,35 +37,16 @@ namespace penumbra::render {
 namespace {
 
 struct Args {
-  std::string mesh, pack, env, layout = "auto", window = "auto", shading = "fragment";
-  std::string camera = "auto", out, exr, albedo, tone = "aces", background = "env";
-  int order = 3, width = 1024, height = 768;
-  double rotateYDeg = 0, exposure = 0, fov = 40;
-  int terms = 200;
-  std::string select = "area";
-  int threads = 0;
+  std::string mesh, pack, sceneDir, env, environment, layout = "auto", window = "auto";
+  std::string shading = "fragment", camera = "auto", out, exr, albedo, tone = "aces";
+  std::string background = "env", path = "baked", select = "area";
+  int order = 3, width = 1024, height = 768, terms = 200, threads = 0;
+  double rotateYDeg = 0, exposure = 0, fov = 40, budget = 0.01;
   // Options given explicitly (combinations that make no sense are usage errors).
   CLI::Option *termsOption = nullptr, *selectOption = nullptr, *cameraOption = nullptr,
-              *widthOption = nullptr, *heightOption = nullptr, *fovOption = nullptr;
+              *widthOption = nullptr, *heightOption = nullptr, *fovOption = nullptr,
+              *orderOption = nullptr;
   bool given(const CLI::Option* o) const { return o && o->count() > 0; }
-};
-
-// A pack's two paths in one frame: SH PRT objects, then wavelet objects (either may be absent).
-class PackShader : public SceneShader {
- public:
-  PackShader(SceneShader* sh, SceneShader* wavelet) : sh_(sh), wavelet_(wavelet) {}
-  void setCamera(const glm::dmat4& view, const glm::dmat4& projection) override {
-    for (SceneShader* s : {sh_, wavelet_})
-      if (s) s->setCamera(view, projection);
-  }
-  void drawScene() override {
-    for (SceneShader* s : {sh_, wavelet_})
-      if (s) s->drawScene();
-  }
-
- private:
-  SceneShader* sh_;
-  SceneShader* wavelet_;
 };
 
 core::WaveletPriority priorityOf(const std::string& select) {
@@ -80,12 +60,6 @@ int fail(const core::Status& s) {
   return s.exitCode() == 0 ? 4 : s.exitCode();
 }
 
-// Right-handed rotation about +Y (a light at d moves to R·d), as penumbra-bake's --rotate-y.
-glm::dmat3 rotationY(double deg) {
-  const double a = deg * glm::pi<double>() / 180.0, c = std::cos(a), s = std::sin(a);
-  return glm::dmat3(glm::dvec3(c, 0, -s), glm::dvec3(0, 1, 0), glm::dvec3(s, 0, c));
-}
-
 bool parseRgb(const std::string& text, glm::vec3* out) {
   std::istringstream in(text);
   char c1 = 0, c2 = 0;
@@ -96,17 +70,36 @@ bool parseRgb(const std::string& text, glm::vec3* out) {
   return r >= 0 && r <= 1 && g >= 0 && g <= 1 && b >= 0 && b <= 1;
 }
 
+core::Status writeImages(const Args& a, const gl::RgbaImage& image,
+                         const gl::ToneMapSettings& tone) {
+  if (!a.out.empty())
+    if (core::Status s =
+            bake::writePngRgb8(a.out, image.width, image.height, gl::toneMapToSrgb8(image, tone));
+        !s)
+      return s;
+  if (!a.exr.empty())
+    if (core::Status s = bake::writeLinearExrRgba(a.exr, image.width, image.height, image.rgba); !s)
+      return s;
+  return core::Status::ok();
+}
+
 // A per-pixel wavelet pack (penumbra-bake wavelet --view): its rows are the pixels of the baked
 // view (row y·width + x, row 0 at the top), so the relit rows are the image; no GL is involved.
+// The lighting is the one routine's (core::computeEnvironmentLighting + core::lightingCube).
 int renderPixelPack(const Args& a, const runtime::PackView& view, const core::EnvironmentMap& env,
                     const gl::ToneMapSettings& tone, const bake::EnvLoadStats& envStats) {
   for (std::size_t i = 0; i < view.objectCount(); ++i) {
     const runtime::PackWaveletInfo* w = view.wavelet(i);
     if (!w) continue;
-    const core::WaveletTransport t = view.copyWaveletTransport(i);
-    runtime::WaveletRelighter relighter(t, a.threads);
+    core::EnvironmentLightingSettings ls;
+    ls.cubeFaceSize = core::defaultCubeFaceSize(int(w->faceSize));
+    auto lighting = core::computeEnvironmentLighting(env, ls);
+    if (!lighting) return fail(lighting.status());
+    const core::WaveletTransportView t = runtime::waveletTransportView(view, i);
+    core::JobSystem* jobs = a.threads == 1 ? &core::serialJobSystem() : nullptr;
+    runtime::WaveletRelighter relighter(t, jobs, a.threads);
     const core::EnvironmentMap cube =
-        waveletLightingCube(env, int(w->faceSize), rotationY(a.rotateYDeg));
+        core::lightingCube(lighting->cube, int(w->faceSize), core::rotationAboutY(a.rotateYDeg));
     if (core::Status s = relighter.setLighting(cube); !s) return fail(s);
     runtime::WaveletRelightOptions options;
     options.priority = priorityOf(a.select);
@@ -119,12 +112,7 @@ int renderPixelPack(const Args& a, const runtime::PackView& view, const core::En
     image.rgba.assign(std::size_t(w->rows) * 4, 1.0f);
     for (std::size_t r = 0; r < w->rows; ++r)
       for (int c = 0; c < 3; ++c) image.rgba[r * 4 + std::size_t(c)] = rgb[r * 3 + std::size_t(c)];
-    if (!a.out.empty()) {
-      if (auto s = writePng(a.out, image, tone); !s) return fail(s);
-    }
-    if (!a.exr.empty()) {
-      if (auto s = writeLinearExr(a.exr, image); !s) return fail(s);
-    }
+    if (core::Status s = writeImages(a, image, tone); !s) return fail(s);
     std::printf(
         "penumbra-render: per-pixel wavelet view '%s' %ux%u; %s %s (%zu texels); %zu terms (%s) "
         "of %llu, %.2f ms; CPU image, no GL\n",
@@ -136,40 +124,69 @@ int renderPixelPack(const Args& a, const runtime::PackView& view, const core::En
   return fail(core::Status::internal("renderPixelPack(): no wavelet object"));
 }
 
+// Which paths the drawables take: "baked" — SH objects at their baked order, heroes on wavelets
+// with --terms K, mesh-only objects irradiance (the default: every baked effect drawn in full);
+// "auto" — runtime::PathChooser, as a game does.
+core::Status applyPathPolicy(const Args& a, scene::Scene* s) {
+  if (a.path == "auto") return core::Status::ok();
+  for (std::size_t i = 0; i < s->drawableCount(); ++i) {
+    const scene::DrawableInfo& d = s->drawable(i);
+    scene::PathOverride o;
+    if (d.lights > 0) {
+      o.mode = scene::PathOverride::Mode::kWavelet;
+      o.terms = std::size_t(a.terms);
+    } else if (d.bakedOrder > 0) {
+      o.mode = scene::PathOverride::Mode::kSh;
+    } else {
+      o.mode = scene::PathOverride::Mode::kIrradiance;
+    }
+    if (core::Status st = s->setPathOverride(i, o); !st) return st;
+  }
+  return core::Status::ok();
+}
+
+// Usage checks that need no file.
+core::Status checkArgs(const Args& a) {
+  const int sources = int(!a.mesh.empty()) + int(!a.pack.empty()) + int(!a.sceneDir.empty());
+  if (sources != 1)
+    return core::Status::usage("give exactly one of --mesh MESH, --pack PACK.pnb, --scene DIR");
+  if (a.sceneDir.empty() && a.env.empty())
+    return core::Status::usage("--env MAP is required (a baked --scene has its own maps)");
+  if (!a.environment.empty() && a.sceneDir.empty())
+    return core::Status::usage("--environment NAME picks a map of a baked --scene");
+  if (!a.environment.empty() && !a.env.empty())
+    return core::Status::usage("give --env MAP or --environment NAME, not both");
+  const bool mesh = !a.mesh.empty();
+  if (mesh && (a.given(a.termsOption) || a.given(a.selectOption)))
+    return core::Status::usage(
+        "--terms and --select apply to --pack packs with wavelet objects, not to --mesh");
+  if (a.given(a.termsOption) && a.terms == 0)
+    return core::Status::usage("--terms must be at least 1");
+  if (!mesh && !a.albedo.empty())
+    return core::Status::usage("--albedo applies to --mesh only (a pack's albedo is baked)");
+  if (!mesh && a.given(a.orderOption))
+    return core::Status::usage("--order applies to --mesh only (packs light at their baked order)");
+  if (mesh && (a.order < 1 || a.order > gl::kMaxGlShOrder))
+    return core::Status::usage("--order " + std::to_string(a.order) + " is outside 1.." +
+                               std::to_string(gl::kMaxGlShOrder) +
+                               " (the GL irradiance shaders' range)");
+  if (a.out.empty() && a.exr.empty())
+    return core::Status::usage("nothing to write: give -o OUT.png and/or --exr OUT.exr");
+  if (!std::isfinite(a.rotateYDeg) || !std::isfinite(a.exposure))
+    return core::Status::usage("--rotate-y and --exposure must be finite");
+  return core::Status::ok();
+}
+
 int run(const Args& a) {
-  // ---- options that need no file ----------------------------------------------------------
+  if (core::Status s = checkArgs(a); !s) return fail(s);
   bake::EnvLoadOptions envOptions;
-  if (!bake::parseEnvLayout(a.layout, &envOptions.layout)) {
+  if (!bake::parseEnvLayout(a.layout, &envOptions.layout))
     return fail(core::Status::usage(
         "--layout '" + a.layout + "' is not one of auto, equirect, hcross, vcross, probe, faces"));
-  }
   core::ShWindow window;
-  if (!core::parseShWindow(a.window, &window)) {
+  if (!core::parseShWindow(a.window, &window))
     return fail(
         core::Status::usage("--window '" + a.window + "' is not one of none, hann, lanczos, auto"));
-  }
-  const bool prt = !a.pack.empty();
-  if (prt == !a.mesh.empty()) {
-    return fail(core::Status::usage("give exactly one of --mesh MESH and --pack PACK.pnb"));
-  }
-  const bool waveletOptions = a.given(a.termsOption) || a.given(a.selectOption);
-  if (!prt && waveletOptions) {
-    return fail(core::Status::usage(
-        "--terms and --select apply to --pack packs with wavelet objects, not to --mesh"));
-  }
-  if (a.given(a.termsOption) && a.terms == 0) {
-    return fail(core::Status::usage("--terms must be at least 1"));
-  }
-  if (prt && !a.albedo.empty()) {
-    return fail(core::Status::usage("--albedo applies to --mesh only (a pack's albedo is baked)"));
-  }
-  if (!prt && (a.order < 1 || a.order > gl::kMaxGlShOrder)) {
-    return fail(core::Status::usage("--order " + std::to_string(a.order) + " is outside 1.." +
-                                    std::to_string(gl::kMaxGlShOrder) +
-                                    " (the GL irradiance shaders' range)"));
-  }
-  const gl::ShadingRate rate =
-      a.shading == "vertex" ? gl::ShadingRate::kPerVertex : gl::ShadingRate::kPerFragment;
   gl::ToneMapSettings tone;
   tone.exposureEv = a.exposure;
   tone.curve = a.tone == "reinhard" ? gl::ToneCurve::kReinhard
@@ -178,206 +195,157 @@ int run(const Args& a) {
   std::optional<glm::vec3> albedo;
   if (!a.albedo.empty()) {
     glm::vec3 v;
-    if (!parseRgb(a.albedo, &v)) {
+    if (!parseRgb(a.albedo, &v))
       return fail(core::Status::usage("--albedo '" + a.albedo + "' is not r,g,b in [0, 1]"));
-    }
     albedo = v;
   }
-  if (a.out.empty() && a.exr.empty()) {
-    return fail(core::Status::usage("nothing to write: give -o OUT.png and/or --exr OUT.exr"));
-  }
-  if (!std::isfinite(a.rotateYDeg) || !std::isfinite(a.exposure)) {
-    return fail(core::Status::usage("--rotate-y and --exposure must be finite"));
-  }
 
-  // ---- inputs -----------------------------------------------------------------------------
-  envOptions.clampNegative = true;  // lossy EXR codecs leave small negative texels
+  // ---- the map -------------------------------------------------------------------------------
+  std::optional<core::EnvironmentMap> map;
   bake::EnvLoadStats envStats;
-  auto env = bake::loadEnvironment(a.env, envOptions, &envStats);
-  if (!env) return fail(env.status());
+  if (!a.env.empty()) {
+    envOptions.clampNegative = true;  // lossy EXR codecs leave small negative texels
+    auto env = bake::loadEnvironment(a.env, envOptions, &envStats);
+    if (!env) return fail(env.status());
+    map.emplace(std::move(*env));
+  }
 
-  bake::ImportedScene imported;
-  std::optional<runtime::PrtScene> prtScene;
-  std::optional<runtime::PackFile> packFile;
-  bool anyWavelet = false, anyVertexWavelet = false;
-  if (prt) {
+  // ---- what to draw --------------------------------------------------------------------------
+  std::optional<runtime::BakedScene> baked;
+  if (!a.pack.empty()) {
     auto pack = runtime::PackFile::open(a.pack);
     if (!pack) return fail(pack.status());
-    packFile.emplace(std::move(pack.value()));
-    const runtime::PackView& view = packFile->view();
-    bool anyTransfer = false;
-    std::size_t pixelObjects = 0;
+    const runtime::PackView& view = pack->view();
+    std::size_t pixelObjects = 0, others = 0;
     for (std::size_t i = 0; i < view.objectCount(); ++i) {
       const runtime::PackWaveletInfo* w = view.wavelet(i);
-      anyWavelet = anyWavelet || w;
-      anyVertexWavelet = anyVertexWavelet || (w && w->rowKind == runtime::WaveletRows::kVertices);
-      pixelObjects += w && w->rowKind == runtime::WaveletRows::kPixels;
-      anyTransfer = anyTransfer || view.object(i).hasTransfer();
+      const bool pixels = w && w->rowKind == runtime::WaveletRows::kPixels;
+      pixelObjects += pixels;
+      others += !pixels;
     }
-    if (!anyWavelet && waveletOptions) {
+    bool anyWavelet = false;
+    for (std::size_t i = 0; i < view.objectCount(); ++i) anyWavelet = anyWavelet || view.wavelet(i);
+    if (!anyWavelet && (a.given(a.termsOption) || a.given(a.selectOption)))
       return fail(core::Status::usage(a.pack +
                                       " is an SH PRT pack: --terms and --select apply to packs "
                                       "with wavelet objects only"));
-    }
     if (pixelObjects > 0) {
-      if (pixelObjects > 1 || anyVertexWavelet || anyTransfer) {
+      if (pixelObjects > 1 || others > 0)
         return fail(core::Status::usage(
             a.pack +
             ": a per-pixel (--view) wavelet pack must hold that one view only to be "
             "rendered; write its rows with penumbra-bake relight instead"));
-      }
       if (a.given(a.cameraOption) || a.given(a.widthOption) || a.given(a.heightOption) ||
-          a.given(a.fovOption)) {
+          a.given(a.fovOption))
         return fail(core::Status::usage(
             a.pack +
             " is a per-pixel (--view) wavelet pack: its camera and size were fixed by "
             "the bake; drop --camera, --fov, --width and --height"));
-      }
-      return renderPixelPack(a, view, *env, tone, envStats);
+      return renderPixelPack(a, view, *map, tone, envStats);
     }
-    if (anyTransfer) {
-      auto scene = runtime::PrtScene::fromPack(view);
-      if (!scene)
-        return fail(
-            core::Status(scene.status().errorClass(), a.pack + ": " + scene.status().message()));
-      prtScene.emplace(std::move(scene.value()));  // owns copies
-    }
-  } else if (a.mesh == "builtin:sphere") {
-    imported = builtinSphere(96, 192, albedo.value_or(glm::vec3(0.8f)));
+    auto b = runtime::BakedScene::fromPack(std::move(*pack));
+    if (!b) return fail(b.status());
+    baked.emplace(std::move(*b));
+  } else if (!a.sceneDir.empty()) {
+    auto b = runtime::BakedScene::open(a.sceneDir);
+    if (!b) return fail(b.status());
+    baked.emplace(std::move(*b));
   } else {
-    bake::ImportOptions importOptions;
-    importOptions.albedoOverride = albedo;
-    auto scene = bake::importScene(a.mesh, importOptions);
-    if (!scene) return fail(scene.status());
-    imported = std::move(scene.value());
-  }
-
-  // ---- lighting (CPU): project (to the pack's highest order for PRT), window -------------
-  // A pack without SH objects still projects (order 1) for the summary line; it lights nothing.
-  const int order = prt ? (prtScene ? prtScene->maxOrder() : 1) : a.order;
-  std::vector<glm::dvec3> radiance = core::projectEnvironment(*env, order);
-  for (const glm::dvec3& v : radiance) {
-    if (!std::isfinite(v.x) || !std::isfinite(v.y) || !std::isfinite(v.z)) {
-      return fail(core::Status::invalid(a.env + ": SH projection overflowed (radiance too large)"));
+    bake::ImportedScene imported;
+    if (a.mesh == "builtin:sphere") {
+      imported = builtinSphere(96, 192, albedo.value_or(glm::vec3(0.8f)));
+    } else {
+      bake::ImportOptions importOptions;
+      importOptions.albedoOverride = albedo;
+      auto scene = bake::importScene(a.mesh, importOptions);
+      if (!scene) return fail(scene.status());
+      imported = std::move(scene.value());
     }
-  }
-  const core::WindowChoice choice = core::chooseShWindow(window, order, radiance);
-  const glm::dmat3 rotation = rotationY(a.rotateYDeg);
-  std::vector<glm::dvec3> irradiance;
-  std::optional<runtime::Lighting> lighting;
-  if (prt && prtScene) {
-    // PRT takes radiance: the window multiplies L_lm itself (T already holds the cosine).
-    for (std::size_t i = 0; i < radiance.size(); ++i)
-      radiance[i] *= choice.factors[std::size_t(core::shBand(int(i)))];
-    auto built = runtime::Lighting::Builder().radiance(order, radiance).rotation(rotation).build();
-    if (!built) return fail(built.status());
-    lighting.emplace(std::move(built.value()));
-  } else if (!prt) {
-    irradiance = core::irradianceFromRadiance(order, radiance, choice.factors);
+    auto pack = bake::meshOnlyPack(imported);
+    if (!pack) return fail(pack.status());
+    auto b = runtime::BakedScene::fromPack(std::move(*pack));
+    if (!b) return fail(b.status());
+    baked.emplace(std::move(*b));
   }
 
-  // ---- GL -----------------------------------------------------------------------------------
+  // ---- GL and the scene layer ----------------------------------------------------------------
   auto context = gl::HeadlessContext::create();
   if (!context) return fail(core::Status::internal(context.status().message()));
-  std::optional<RenderScene> meshScene;
-  std::optional<PrtRenderScene> packScene;
-  std::optional<WaveletRenderScene> waveletScene;
-  std::unique_ptr<SceneShader> shader;
-  Bounds bounds;
-  std::size_t objects = 0, triangles = 0, waveletTerms = 0;
-  if (prt) {
-    if (anyVertexWavelet) {
-      auto scene = WaveletRenderScene::upload(packFile->view(), a.pack, a.threads);
-      if (!scene) return fail(scene.status());
-      waveletScene.emplace(std::move(scene.value()));
-      runtime::WaveletRelightOptions options;
-      options.priority = priorityOf(a.select);
-      options.terms = std::size_t(a.terms);
-      waveletScene->setOptions(options);
-      if (auto s = waveletScene->setEnvironment(*env, rotation); !s) return fail(s);
-      bounds.add(waveletScene->worldBounds().lo);
-      bounds.add(waveletScene->worldBounds().hi);
-      objects += waveletScene->objectCount();
-      triangles += waveletScene->triangles();
-      for (std::size_t i = 0; i < waveletScene->objectCount(); ++i)
-        waveletTerms = std::max(waveletTerms, waveletScene->termsUsed(i));
-    }
-    if (prtScene) {
-      auto scene = PrtRenderScene::upload(*prtScene, a.pack);
-      if (!scene) return fail(scene.status());
-      scene->setLighting(*lighting);
-      packScene.emplace(std::move(scene.value()));
-      // An object with both kinds of data is drawn on the all-frequency path only.
-      for (std::size_t i = 0; i < packScene->objectCount(); ++i) {
-        const auto found = packFile->view().findObject(packScene->objectName(i));
-        if (found && packFile->view().wavelet(*found)) {
-          packScene->setVisible(i, false);
-          continue;
-        }
-        ++objects;
-      }
-      if (objects > (waveletScene ? waveletScene->objectCount() : 0)) {
-        bounds.add(packScene->worldBounds().lo);
-        bounds.add(packScene->worldBounds().hi);
-      }
-      triangles += packScene->triangles();
-    }
-    shader = std::make_unique<PackShader>(packScene ? &*packScene : nullptr,
-                                          waveletScene ? &*waveletScene : nullptr);
-  } else {
-    auto scene = RenderScene::upload(imported);
-    if (!scene) return fail(scene.status());
-    meshScene.emplace(std::move(scene.value()));
-    auto shading = gl::IrradianceShading::create(rate);
-    if (!shading) return fail(shading.status());
-    if (auto s = shading->setLighting(order, irradiance, rotation); !s) return fail(s);
-    shader = std::make_unique<IrradianceSceneShader>(std::move(shading.value()), *meshScene);
-    bounds = meshScene->worldBounds();
-    objects = meshScene->objects().size();
-    triangles = meshScene->triangles();
+  scene::SceneOptions so;
+  so.jobs = a.threads == 1 ? &core::serialJobSystem() : nullptr;
+  so.waveletPriority = priorityOf(a.select);
+  so.perVertexIrradiance = a.shading == "vertex";
+  so.chooser.errorBudget = a.budget;
+  auto created = scene::Scene::create(std::move(*baked), so);
+  if (!created) return fail(created.status());
+  scene::Scene& s = **created;
+  if (map) {
+    core::EnvironmentLightingSettings ls;
+    ls.order = a.mesh.empty() ? s.lightingOrder() : a.order;
+    ls.window = window;
+    ls.cubeFaceSize = core::defaultCubeFaceSize(s.maxWaveletFaceSize());
+    auto lighting = core::computeEnvironmentLighting(*map, ls);
+    if (!lighting) return fail(lighting.status());
+    lighting->name = std::filesystem::path(a.env).stem().string();
+    lighting->source = std::filesystem::path(a.env).filename().string();
+    const std::string name = lighting->name;
+    if (core::Status st = s.addEnvironment(std::move(*lighting)); !st) return fail(st);
+    if (core::Status st = s.setEnvironment(name); !st) return fail(st);
+  } else if (!a.environment.empty()) {
+    if (core::Status st = s.setEnvironment(a.environment); !st) return fail(st);
   }
-  SceneShader& sceneShader = *shader;
+  if (core::Status st = s.setEnvironmentRotation(core::rotationAboutY(a.rotateYDeg)); !st)
+    return fail(st);
+  if (core::Status st = applyPathPolicy(a, &s); !st) return fail(st);
 
-  FrameSettings frame;
-  frame.width = a.width;
-  frame.height = a.height;
-  frame.envRotation = rotation;
   const double aspect = double(a.width) / double(a.height);
+  scene::Camera camera;
   if (a.camera == "auto") {
-    frame.camera = autoCamera(bounds, aspect, a.fov);
+    camera = scene::autoCamera(s.worldBounds(), aspect, a.fov);
   } else {
-    auto cam = parseCamera(a.camera, bounds);
+    auto cam = scene::parseCamera(a.camera, s.worldBounds());
     if (!cam) return fail(core::Status::usage(cam.status().message()));
-    frame.camera = *cam;
+    camera = *cam;
   }
+  s.setCamera(camera, a.width, a.height);
+  if (core::Status st = s.update(); !st) return fail(st);
 
-  std::optional<gl::EnvironmentBackground> background;
+  auto fb = gl::Framebuffer::create(a.width, a.height);
+  if (!fb) return fail(fb.status());
+  fb->clear(glm::vec4(glm::vec3(0.18f), 1.0f));  // linear grey behind everything
   if (a.background == "env") {
-    auto bg = gl::EnvironmentBackground::create(*env);
-    if (!bg) return fail(bg.status());
-    background.emplace(std::move(bg.value()));
+    if (map) {  // the map itself, at its own resolution
+      auto bg = gl::EnvironmentBackground::create(*map);
+      if (!bg) return fail(bg.status());
+      const gl::ScopedDrawState state(gl::kBackgroundState);
+      bg->draw(camera.view(), camera.projection(aspect), s.environmentRotation());
+    } else if (core::Status st = s.drawBackground(); !st) {
+      return fail(st);
+    }
   }
-  auto image = renderFrame(sceneShader, background ? &*background : nullptr, frame);
-  if (!image) return fail(image.status());
+  s.draw();
+  const gl::RgbaImage image = fb->readColor();
+  if (core::Status st = writeImages(a, image, tone); !st) return fail(st);
 
-  if (!a.out.empty()) {
-    if (auto s = writePng(a.out, *image, tone); !s) return fail(s);
+  std::size_t sh = 0, wavelet = 0, irradiance = 0, maxTerms = 0;
+  for (std::size_t i = 0; i < s.drawableCount(); ++i) {
+    const scene::DrawableInfo& d = s.drawable(i);
+    sh += d.path == scene::DrawnPath::kSh;
+    irradiance += d.path == scene::DrawnPath::kIrradiance;
+    if (d.path == scene::DrawnPath::kWavelet) {
+      ++wavelet;
+      maxTerms = std::max(maxTerms, d.terms);
+    }
   }
-  if (!a.exr.empty()) {
-    if (auto s = writeLinearExr(a.exr, *image); !s) return fail(s);
-  }
+  const core::EnvironmentLighting& env = s.environment(*s.findEnvironment(s.currentEnvironment()));
   std::printf(
-      "penumbra-render: %zu objects, %zu triangles; %s %s (%zu texels); order %d, window "
-      "%s width %.3g; %s; %s\n",
-      objects, triangles, a.env.c_str(), envStats.format.c_str(), envStats.texels, order,
-      core::shWindowName(choice.shape), choice.width,
-      !prt           ? (std::string(gl::shadingRateName(rate)) + " irradiance shading").c_str()
-      : waveletScene ? (std::string(prtScene ? "PRT per-vertex transfer + " : "") + "wavelet " +
-                        std::to_string(waveletTerms) + " terms (" + a.select + "), " +
-                        gl::streamModeName(gl::StreamMode::kAuto) + " colour streaming")
-                           .c_str()
-                     : "PRT per-vertex transfer",
-      context->describe().c_str());
+      "penumbra-render: %zu objects, %zu triangles; %s (%s); order %d, window %s width %.3g; "
+      "%zu SH PRT, %zu wavelet (up to %zu terms, %s), %zu %s irradiance; path %s; %s\n",
+      s.drawableCount(), s.triangles(), a.env.empty() ? env.name.c_str() : a.env.c_str(),
+      a.env.empty() ? "baked" : envStats.format.c_str(), env.order,
+      core::shWindowName(env.window.shape), env.window.width, sh, wavelet, maxTerms,
+      a.select.c_str(), irradiance, a.shading == "vertex" ? "per-vertex" : "per-fragment",
+      a.path.c_str(), context->describe().c_str());
   return 0;
 }
 
@@ -388,16 +356,29 @@ int main(int argc, char** argv) {
   using penumbra::render::Args;
   Args a;
   CLI::App app{
-      "penumbra-render: render a scene lit by an environment's SH irradiance (headless "
-      "OpenGL) to a tone-mapped PNG and/or a linear EXR"};
-  app.add_option("--mesh", a.mesh,
-                 "scene lit by SH irradiance: glTF/GLB (Draco ok), PLY, OBJ, OFF, STL, or "
-                 "builtin:sphere");
+      "penumbra-render: render a baked scene, a pack or a mesh through Penumbra's scene layer "
+      "(headless OpenGL) to a tone-mapped PNG and/or a linear EXR"};
+  app.add_option("--scene", a.sceneDir, "a baked scene: penumbra-bake scene's OUT_DIR");
   app.add_option("--pack", a.pack,
-                 "instead of --mesh: a .pnb pack (penumbra-bake prt / wavelet); SH PRT objects "
-                 "are drawn with their transfer (the map projected to the pack's highest order), "
-                 "wavelet objects relit on the CPU (the map resampled to the pack's cube); a "
-                 "per-pixel (--view) wavelet pack is written as its relit image");
+                 "a .pnb pack (penumbra-bake prt / wavelet): SH PRT objects with their transfer, "
+                 "wavelet objects relit on the CPU; a per-pixel (--view) wavelet pack is written "
+                 "as its relit image");
+  app.add_option("--mesh", a.mesh,
+                 "a mesh lit by SH irradiance: glTF/GLB (Draco ok), PLY, OBJ, OFF, STL, or "
+                 "builtin:sphere");
+  app.add_option("--env", a.env,
+                 "environment map: EXR or Radiance .hdr (file, directory or %s pattern of cube "
+                 "faces); required unless --scene");
+  app.add_option("--environment", a.environment, "--scene: the baked map NAME (default: first)");
+  app.add_option("--path", a.path,
+                 "baked: every baked effect in full (SH at its order, heroes on wavelets with "
+                 "--terms); auto: the path chooser, as a game")
+      ->check(CLI::IsMember({"baked", "auto"}))
+      ->capture_default_str();
+  app.add_option("--budget", a.budget,
+                 "--path auto: the path chooser's error budget (relative L2 of exit radiance)")
+      ->check(CLI::Range(1e-6, 1.0))
+      ->capture_default_str();
   a.termsOption = app.add_option("--terms", a.terms,
                                  "wavelet objects: lighting terms K (clamped to the cube's lights)")
                       ->check(CLI::Range(1, 1 << 26))
@@ -406,24 +387,22 @@ int main(int argc, char** argv) {
                                   "wavelet objects: term priority unweighted, transport, area")
                        ->check(CLI::IsMember({"unweighted", "transport", "area"}))
                        ->capture_default_str();
-  app.add_option("--threads", a.threads, "wavelet relighting threads (0: all cores)")
+  app.add_option("--threads", a.threads,
+                 "wavelet relighting parts (0: the shared pool's size; 1: on this thread)")
       ->check(CLI::Range(0, 1024))
       ->capture_default_str();
-  app.add_option("--env", a.env,
-                 "environment map: EXR or Radiance .hdr (file, directory or %s "
-                 "pattern of cube faces)")
-      ->required();
   app.add_option("--layout", a.layout, "auto, equirect, hcross, vcross, probe, faces")
       ->capture_default_str();
-  app.add_option("--order", a.order, "SH order (bands) of the irradiance, 1..5 (--mesh only)")
-      ->capture_default_str();
+  a.orderOption =
+      app.add_option("--order", a.order, "SH order (bands) of the irradiance, 1..5 (--mesh only)")
+          ->capture_default_str();
   app.add_option("--window", a.window, "SH window against ringing: none, hann, lanczos, auto")
       ->capture_default_str();
   app.add_option("--rotate-y", a.rotateYDeg,
                  "rotate the environment about +Y by DEG degrees (wavelet objects: the cube "
                  "texel at direction w looks the map up at R^T w)");
   app.add_option("--shading", a.shading,
-                 "irradiance evaluated per vertex or per fragment (--mesh only; PRT is per vertex)")
+                 "irradiance evaluated per vertex or per fragment (PRT is per vertex)")
       ->check(CLI::IsMember({"vertex", "fragment"}))
       ->capture_default_str();
   a.cameraOption =
@@ -443,12 +422,13 @@ int main(int argc, char** argv) {
   app.add_option("--tone", a.tone, "PNG tone curve: aces (Narkowicz fit), reinhard, clamp")
       ->check(CLI::IsMember({"aces", "reinhard", "clamp"}))
       ->capture_default_str();
-  app.add_option("--background", a.background, "env (the map itself) or grey (linear 0.18)")
+  app.add_option("--background", a.background,
+                 "env (the map; a baked scene's radiance cube) or grey (linear 0.18)")
       ->check(CLI::IsMember({"env", "grey"}))
       ->capture_default_str();
   app.add_option("-o,--output", a.out, "tone-mapped sRGB PNG");
   app.add_option("--exr", a.exr, "linear exit radiance as float RGB OpenEXR");
-  app.add_option("--albedo", a.albedo, "linear albedo r,g,b in [0,1] for every object");
+  app.add_option("--albedo", a.albedo, "linear albedo r,g,b in [0,1] for every object (--mesh)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp&) {
@@ -461,5 +441,13 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "penumbra-render: %s (see --help)\n", what.c_str());
     return 1;
   }
-  return penumbra::render::run(a);
+  try {
+    return penumbra::render::run(a);
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "penumbra-render: out of memory\n");
+    return 4;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "penumbra-render: internal error: %s\n", e.what());
+    return 4;
+  }
 }

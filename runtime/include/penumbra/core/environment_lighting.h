@@ -80,8 +80,10 @@ Status validateEnvironmentLighting(const EnvironmentLighting& lighting);
 // environment `cube` (a kCube map of face size S) rotated by `rotation` (a light at direction d
 // moves to R·d). Identity and n = S: a copy. Identity and S a multiple of n: each texel is the
 // solid-angle weighted mean of the S/n × S/n texels it covers (∫L kept exactly). Otherwise each
-// texel is the mean of L(Rᵀω) over a stratified grid of max(2, 2S/n)² directions ω in it (nearest
-// texel of the source). The one routine every relighter's lighting comes from.
+// texel is the solid-angle weighted mean of L(Rᵀω) over a stratified grid of max(2, 2S/n)²
+// directions ω in it (nearest texel of the source): rotation resamples a cube that is already
+// resampled, so it is exact only for quarter turns of an S cube lit at n = S. The one routine
+// every relighter's lighting comes from.
 EnvironmentMap lightingCube(const EnvironmentMap& cube, int n, const glm::dmat3& rotation);
 
 }  // namespace penumbra::core

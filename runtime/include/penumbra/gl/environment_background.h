@@ -26,7 +26,8 @@ class EnvironmentBackground {
   EnvironmentBackground& operator=(const EnvironmentBackground&) = delete;
   ~EnvironmentBackground();
 
-  // Full-screen pass with depth test and depth writes off: draw it first, then the scene.
+  // Full-screen pass: draw it first, then the scene, with depth test and writes off
+  // (draw_state.h kBackgroundState, the caller's).
   // Only the rotation part of `view` is used. `scale` multiplies the radiance.
   void draw(const glm::dmat4& view, const glm::dmat4& projection,
             const glm::dmat3& rotation = glm::dmat3(1.0), float scale = 1.0f) const;

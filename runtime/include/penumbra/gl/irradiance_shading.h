@@ -44,7 +44,8 @@ class IrradianceShading {
   // World-to-view and view-to-clip (OpenGL clip conventions, z in [−w, w]).
   void setCamera(const glm::dmat4& view, const glm::dmat4& projection);
   // Draws `mesh` (object space) with world transform `model` and linear albedo ρ into the bound
-  // framebuffer with depth test (GL_LESS) on and no culling. Normals use inverse-transpose(model).
+  // framebuffer in the caller's draw state (draw_state.h: kOpaqueState). Normals use
+  // inverse-transpose(model).
   void draw(const MeshBuffers& mesh, const glm::dmat4& model, const glm::vec3& albedo) const;
 
   ShadingRate rate() const { return rate_; }

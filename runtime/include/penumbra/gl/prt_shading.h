@@ -1,8 +1,10 @@
 // SH precomputed radiance transfer drawn in GLSL 3.30 core (Sloan, Kautz & Snyder 2002): the
 // vertex program forms
 //   B_c = outputScale_c · Σ_{i < order²} L_{i,c} T_{i,c}     (mono transfer: T_{i,c} = T_i)
-// per vertex from the object's transfer texture (prt_mesh_buffers.h) and a uniform array of up to
-// 64 RGB radiance coefficients L_i, and the colour is interpolated to the fragment stage.
+// per vertex from the object's transfer texture (prt_mesh_buffers.h) and up to 64 RGB radiance
+// coefficients L_i in the uniform block of prt_transfer.glsl (gl::PrtLightingBlock, one buffer
+// updated per draw), and the colour is interpolated to the fragment stage. Engines that want PRT in
+// their own materials include prt_transfer.glsl instead of using this class.
 //
 // L_i are *radiance* SH (runtime/lighting.h basis and units) in the object's bake frame: pass
 // runtime::Lighting::inObjectFrame(worldFromBake, order, &L) each frame (worldFromBake identity
@@ -16,8 +18,10 @@
 // Needs a current OpenGL 3.3+ core context. Not thread-safe (GL state).
 #pragma once
 
+#include <penumbra/core/sh.h>
 #include <penumbra/core/status.h>
 #include <penumbra/gl/program.h>
+#include <penumbra/gl/prt_lighting_block.h>
 #include <penumbra/gl/prt_mesh_buffers.h>
 
 #include <glm/mat4x4.hpp>
@@ -27,33 +31,40 @@
 
 namespace penumbra::gl {
 
-constexpr int kMaxPrtOrder = 8;  // 64 coefficients: uLighting[64] in prt_transfer.vert
+constexpr int kMaxPrtOrder = core::kMaxShOrder;  // 64 coefficients: penumbraLighting[64]
 
 class PrtShading {
  public:
   // Internal error (with the driver's log) when the program does not build.
   static core::Expected<PrtShading> create();
+  PrtShading(PrtShading&& other) noexcept;
+  PrtShading& operator=(PrtShading&& other) noexcept;
+  PrtShading(const PrtShading&) = delete;
+  PrtShading& operator=(const PrtShading&) = delete;
+  ~PrtShading();
 
   // `radiance`: n² RGB coefficients, n in 1..kMaxPrtOrder, all finite; anything else is invalid
-  // input and leaves the previous lighting in place. Cheap: one glUniform3fv of 64 vec3.
+  // input and leaves the previous lighting in place. Cheap: kept on the CPU until the next draw.
   core::Status setLighting(const std::vector<glm::vec3>& radiance);
   // World-to-view and view-to-clip (OpenGL clip conventions).
   void setCamera(const glm::dmat4& view, const glm::dmat4& projection);
-  // Draws the triangles of `mesh` with world transform `model` into the bound framebuffer, depth
-  // test GL_LESS on, no culling, no blending.
-  void draw(const PrtMeshBuffers& mesh, const glm::dmat4& model) const;
+  // Draws the triangles of `mesh` with world transform `model` into the bound framebuffer in the
+  // caller's draw state (draw_state.h: kOpaqueState); binds the program, VAO and texture unit 0.
+  void draw(const PrtMeshBuffers& mesh, const glm::dmat4& model);
   // Each vertex as one 1-pixel point (no index buffer): the vertex program's output lands in a
   // pixel unchanged by interpolation. For tests and debugging views.
-  void drawPoints(const PrtMeshBuffers& mesh, const glm::dmat4& model) const;
+  void drawPoints(const PrtMeshBuffers& mesh, const glm::dmat4& model);
 
   const Program& program() const { return program_; }
 
  private:
   explicit PrtShading(Program program);
-  void prepare(const PrtMeshBuffers& mesh, const glm::dmat4& model) const;
+  void prepare(const PrtMeshBuffers& mesh, const glm::dmat4& model);
+  void release();
   Program program_;
-  int locModel_ = -1, locView_ = -1, locProjection_ = -1, locTransfer_ = -1;
-  int locLighting_ = -1, locOutputScale_ = -1, locGroups_ = -1, locChannels_ = -1;
+  int locModel_ = -1, locView_ = -1, locProjection_ = -1;
+  unsigned block_ = 0;  // uniform buffer of PrtLightingBlock
+  PrtLightingBlock lighting_;
 };
 
 }  // namespace penumbra::gl

@@ -17,7 +17,7 @@ class VertexColorShading {
   static core::Expected<VertexColorShading> create();
 
   void setCamera(const glm::dmat4& view, const glm::dmat4& projection);
-  // Depth test GL_LESS on, no culling, no blending.
+  // In the caller's draw state (draw_state.h: kOpaqueState).
   void draw(StreamedColorMesh& mesh, const glm::dmat4& model) const;
 
   const Program& program() const { return program_; }

@@ -1,23 +1,29 @@
-// A scene baked by `penumbra-bake scene` (docs/SCENE.md), opened for the runtime: the manifest
-// (scene_manifest.json), every pack it names (runtime/pack.h) and every environment's radiance SH
-// (env.<name>.json). Everything is validated once in open(); afterwards the scene is immutable and
-// may be read from any thread. No exceptions cross this API.
+// A scene baked by `penumbra-bake scene` (docs/SCENE.md), opened for the runtime: the binary
+// manifest scene_manifest.pnb (docs/PACK_FORMAT.md, `SCNH`), every pack it names (runtime/pack.h)
+// and every environment's lighting (env.<name>.pnb: core::EnvironmentLighting). Or a single pack,
+// whose objects become the scene. Everything is validated once in open(); afterwards the scene is
+// immutable and may be read from any thread. No exceptions, no JSON: what a game links.
 //
 // Per object: its world transform per part, the pack objects that carry its SH PRT transfer
 // (unit "shadowed" or "interreflected"), its wavelet transport (unit "wavelet", heroes only) and/or
 // its mesh alone (unit "mesh": irradiance only), the hero flag and the lighting rotation.
 //
 // Lighting rotation: an instance shares its prototype's bake (same pack object), baked in the
-// prototype's orientation. bakedFromWorld (the manifest's `baked_from_world`, a proper rotation)
-// takes world directions to the bake's: light the instance with radiance SH rotated by it, i.e.
-// pass worldFromBake() (its transpose) to Lighting::inObjectFrame. Identity for objects with their
-// own bake.
+// prototype's orientation. bakedFromWorld (a proper rotation) takes world directions to the
+// bake's: light the instance with radiance SH rotated by it, i.e. pass worldFromBake() (its
+// transpose) to Lighting::inObjectFrame. Identity for objects with their own bake.
 //
 // Transforms: worldFromObject maps the pack object's object-space vertices to this object's world
 // (glTF frame: right-handed, +Y up, metres); for an instance it is the instance's own transform,
 // not the prototype's that the pack records.
+//
+// Identity of files: the manifest records each unit's pack header CRC (which covers its chunk
+// table, which covers every payload CRC); a pack whose header CRC differs is from another bake
+// and is refused. Nothing is hashed on open: the packs are mapped, and their chunk CRCs are
+// checked once by PackFile::open.
 #pragma once
 
+#include <penumbra/core/environment_lighting.h>
 #include <penumbra/core/status.h>
 #include <penumbra/runtime/pack.h>
 #include <penumbra/runtime/prt_scene.h>
@@ -38,15 +44,13 @@ namespace penumbra::runtime {
 
 inline constexpr std::size_t kNoPackObject = std::numeric_limits<std::size_t>::max();
 
-// One environment of the scene: the radiance SH the bake projected from its map.
+// One environment of the scene: the lighting the bake computed from its map
+// (core::computeEnvironmentLighting, core/environment_lighting.h).
 struct BakedEnvironment {
   std::string name;
-  std::string source;  // the map file it was baked from (as the manifest records it)
-  std::string file;    // the env.<name>.json read, a path inside the scene directory
-  int order = 0;       // 1..8
-  // order² RGB radiance coefficients L_i (runtime/lighting.h basis and units: radiance, no 1/π),
-  // world directions, glTF frame. Feed Lighting::Builder::radiance(order, radiance).
-  std::vector<glm::dvec3> radiance;
+  std::string source;  // the map it was baked from (file name, as the manifest records it)
+  std::string file;    // the env.<name>.pnb read, a path inside the scene directory
+  core::EnvironmentLighting lighting;
 };
 
 enum class ShEffect { kNone, kShadowed, kInterreflected };
@@ -93,20 +97,27 @@ struct BakedObject {
 
 struct BakedSceneOptions {
   PackOptions pack;  // passed to PackFile::open
-  // Compare each pack's and env file's FNV-1a (bake/plan content_hash.h) with the manifest's
-  // output_hash: a pack from another bake is then an error instead of silently wrong lighting.
-  bool verifyContentHashes = true;
+  // Compare each pack's header CRC with the one the manifest recorded: a pack from another bake
+  // is then an error instead of silently wrong lighting.
+  bool verifyHeaderCrcs = true;
 };
 
 class BakedScene {
  public:
-  // `path`: the bake's OUT_DIR or its scene_manifest.json. Status::io when the manifest, a pack or
-  // an env file cannot be read; Status::invalid for bad JSON, a missing or wrong-typed key (named
-  // as a JSON pointer), an unknown unit, a pack object missing from its pack or of the wrong kind,
-  // a non-finite transform, a bakedFromWorld that is not a proper rotation, a radiance SH with a
-  // count other than order², or a content hash mismatch. Every message names the file.
+  // `path`: the bake's OUT_DIR, its scene_manifest.pnb, or a single .pnb pack (each object with
+  // SH transfer, vertex-row wavelet transport or only a mesh becomes an object of one part; one
+  // with wavelet transport is a hero; an environment chunk in it becomes its environment).
+  // Status::io when a file cannot be read; Status::invalid for a bad manifest or pack (the pack
+  // reader's checks), a pack object missing from its pack or of the wrong kind, an SH and a
+  // wavelet pack disagreeing on a part's mesh, or a header CRC that differs from the manifest's.
+  // Every message names the file.
   static core::Expected<BakedScene> open(const std::string& path,
                                          const BakedSceneOptions& options = {});
+  // A scene of the pack `file` alone (as open() does for a .pnb without a scene manifest).
+  static core::Expected<BakedScene> fromPack(PackFile file);
+  // An environment pack (env.<name>.pnb, or any pack with an `ENVH` chunk).
+  static core::Expected<BakedEnvironment> loadEnvironment(const std::string& path,
+                                                          const PackOptions& options = {});
 
   BakedScene(BakedScene&&) noexcept = default;
   BakedScene& operator=(BakedScene&&) noexcept = default;
@@ -131,11 +142,12 @@ class BakedScene {
   const BakedEnvironment& environment(std::size_t i) const { return environments_[i]; }
   std::optional<std::size_t> findEnvironment(std::string_view name) const;
 
-  // A part's mesh and SH transfer as a PrtObject (prt_scene.h) for gl::PrtMeshBuffers or
-  // gl::StreamedColorMesh: object-space positions, normals and indices from the object's SH pack
-  // (else its wavelet or mesh pack), worldFromObject = part.worldFromObject (the instance's own),
-  // albedo, and the transfer widened to float when the object has SH (order 0 and no transfer
-  // otherwise). A copy: the scene may be closed afterwards.
+  // The pack and object index holding a part's mesh: its SH pack, else its wavelet, else its
+  // mesh pack (every unit of a part has the same vertices and triangles, checked on open).
+  const PackView& meshPack(const BakedObject& object, const BakedPart& part,
+                           std::size_t* index) const;
+  // A part's mesh and SH transfer as a PrtObject (prt_scene.h): a copy, for CPU references and
+  // tools (the scene layer reads the pack in place instead).
   PrtObject partData(const BakedObject& object, const BakedPart& part) const;
 
   // The packs opened, one per PRT / wavelet / mesh unit, in the manifest's unit order.

@@ -287,6 +287,11 @@ class PackView {
 class PackFile {
  public:
   static core::Expected<PackFile> open(const std::string& path, const PackOptions& options = {});
+  // A pack held in memory (e.g. built by bake::PackBuilder::serialize): the bytes are copied into
+  // an aligned buffer the PackFile owns, then validated like a file. `label` names it in errors
+  // and is its path().
+  static core::Expected<PackFile> fromMemory(const void* data, std::size_t size, std::string label,
+                                             const PackOptions& options = {});
 
   PackFile(PackFile&& other) noexcept;
   PackFile& operator=(PackFile&& other) noexcept;

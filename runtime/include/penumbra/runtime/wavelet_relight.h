@@ -28,6 +28,11 @@
 
 namespace penumbra::runtime {
 
+class PackView;
+// The wavelet transport of pack object `object` read in place (the pack must outlive the view):
+// what WaveletRelighter takes, without copying the matrix. Empty (lights 0) when it has none.
+core::WaveletTransportView waveletTransportView(const PackView& pack, std::size_t object);
+
 struct WaveletRelightOptions {
   core::WaveletPriority priority = core::WaveletPriority::kArea;
   std::size_t terms = 200;

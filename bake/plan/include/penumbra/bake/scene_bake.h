@@ -1,9 +1,13 @@
 // Baking a scene file into an output directory: imports, plans (scene_plan.h), bakes every unit
 // that is not up to date, and writes
 //   OUT/<unit id>.pnb        one pack per bake unit (mesh + SH transfer, or mesh + wavelet rows)
-//   OUT/env.<name>.json      per environment map: radiance SH (order = the scene's highest, ≥ 3)
-//   OUT/scene_manifest.json  what the runtime/editor loads: objects → units, lighting rotations,
-//                            content hashes (no timings: identical inputs give identical bytes)
+//   OUT/env.<name>.pnb       per environment map: core::computeEnvironmentLighting's lighting
+//                            (radiance SH, the window at the scene's highest order ≥ 3, ∫|L|²,
+//                            the radiance cube of core::defaultCubeFaceSize(largest hero cube))
+//   OUT/scene_manifest.pnb   what the runtime loads (binary, pack format 1.2): objects → units,
+//                            lighting rotations, each unit's pack header CRC
+//   OUT/scene_manifest.json  the same for people, with the content hashes incremental bakes use
+//                            (no timings: identical inputs give identical bytes)
 //   OUT/scene_report.json    per object what was computed, what was skipped and why; timings
 // A unit is up to date when the manifest already in OUT records the same content hash for it and
 // its output file still has the recorded hash. Content hash = FNV-1a (content_hash.h) of the tool
@@ -41,7 +45,7 @@ struct SceneBakeOutcome {
 // Errors: the scene's objects/maps fail to import or load (Status of the importer, message
 // prefixed with the scene file and JSON pointer of the object), a node name matches nothing,
 // a bake fails, or an output cannot be written (Status::io). Nothing is left half-written: every
-// output goes through an atomic rename, the manifest last.
+// output goes through an atomic rename, the manifests last.
 core::Expected<SceneBakeOutcome> bakeScene(const SceneDesc& scene, const SceneBakeOptions& options);
 
 }  // namespace penumbra::bake

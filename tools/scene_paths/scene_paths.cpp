@@ -2,9 +2,9 @@
 // path PathChooser (docs/PATH_CHOICE.md) gives each object once its hysteresis has settled, with
 // the estimated error and cost, and what the bake skipped (scene_report.json).
 //   penumbra-scene-paths OUT_DIR [--budget B] [--pixels P] [--frames F]
-#include <penumbra/bake/env_loader.h>
 #include <penumbra/runtime/baked_scene.h>
 #include <penumbra/runtime/path_choice.h>
+#include <penumbra/runtime/wavelet_relight.h>
 
 #include <nlohmann/json.hpp>
 
@@ -75,7 +75,7 @@ int main(int argc, char** argv) {
   // Per object: its capabilities (parts summed; wavelet data of its first part).
   struct Entry {
     const BakedObject* object;
-    core::WaveletTransport transport;
+    core::WaveletTransportView transport;
     WaveletObjectInfo info;
     ObjectCapabilities caps;
   };
@@ -90,7 +90,7 @@ int main(int argc, char** argv) {
       if (o.sh) e->caps.maxShOrder = std::max<int>(e->caps.maxShOrder, v.object(k).order);
     }
     if (!o.wavelet) continue;
-    e->transport = o.wavelet.pack->view().copyWaveletTransport(o.parts[0].wavelet);
+    e->transport = waveletTransportView(o.wavelet.pack->view(), o.parts[0].wavelet);
     e->info = describeWaveletTransport(e->transport);
     e->caps.wavelet = &e->info;
     options.waveletFaceSize = e->info.faceSize;
@@ -102,9 +102,8 @@ int main(int argc, char** argv) {
   printSkipped(scene->directory());
   for (std::size_t m = 0; m < scene->environmentCount(); ++m) {
     const BakedEnvironment& env = scene->environment(m);
-    auto map = bake::loadEnvironment(env.source, {bake::EnvLayout::kAuto, false, true});
-    if (!map) return fail(map.status());
-    auto spectrum = LightingSpectrum::compute(*map, options);
+    // The lighting the bake stored: the same spectrum a game's scene layer computes.
+    auto spectrum = LightingSpectrum::compute(env.lighting, glm::dmat3(1.0), options);
     if (!spectrum) return fail(spectrum.status());
     std::printf("\nenvironment %s (%s)\n", env.name.c_str(), env.source.c_str());
     std::printf("  %-10s %-16s %10s %12s  %s\n", "object", "path", "est. error", "est. cost ms",
@@ -113,7 +112,7 @@ int main(int argc, char** argv) {
       const char* name = e->object->name.c_str();
       if (e->object->meshOnly()) {
         std::printf("  %-10s %-16s %10s %12s  %s\n", name, "irradiance", "-", "-",
-                    "mesh only: lit by the map's SH irradiance (no transfer baked)");
+                    "mesh only: lit by the environment's SH irradiance (no transfer baked)");
         continue;
       }
       PathState state;

@@ -1,0 +1,86 @@
+// Scene bake, stage 2: each environment map into env.<name>.pnb, through the one routine the
+// runtime's lighting comes from (core::computeEnvironmentLighting: radiance SH, window, radiance
+// cube; Ramamoorthi & Hanrahan 2001, Ng, Ramamoorthi & Hanrahan 2003).
+#include "scene_bake_stages.h"
+
+#include <penumbra/bake/content_hash.h>
+#include <penumbra/bake/env_loader.h>
+#include <penumbra/bake/pack_writer.h>
+#include <penumbra/core/environment_lighting.h>
+
+#include <chrono>
+#include <filesystem>
+
+namespace penumbra::bake::detail {
+
+core::Status bakeEnvironments(BakeContext* c, int order, int cubeFaceSize,
+                              std::vector<UnitRecord>* units, json* report) {
+  const std::string& label = c->scene.file;
+  for (const SceneEnvironment& env : c->scene.environments) {
+    const auto t0 = std::chrono::steady_clock::now();
+    core::Expected<std::uint64_t> fh = c->hashOf(env.path);
+    if (!fh)
+      return core::Status::io(label + ": environment '" + env.name + "': " + fh.status().message());
+    ContentHash h;
+    h.field(c->options.toolVersion).field("environment lighting").u64(*fh).field(env.layout);
+    h.u64(env.clampNegative ? 1 : 0).u64(std::uint64_t(order)).u64(std::uint64_t(cubeFaceSize));
+    UnitRecord r;
+    r.id = "env." + env.name;
+    r.kind = "environment";
+    r.file = r.id + ".pnb";
+    r.hash = hashHex(h.value());
+    r.inputs = {env.path};
+    std::string status = "up to date";
+    if (!c->upToDate(r.id, r.hash, r.file)) {
+      EnvLoadOptions lo;
+      if (!parseEnvLayout(env.layout, &lo.layout)) lo.layout = EnvLayout::kAuto;
+      lo.clampNegative = env.clampNegative;
+      core::Expected<core::EnvironmentMap> map = loadEnvironment(env.path, lo, nullptr);
+      if (!map)
+        return core::Status(map.status().errorClass(),
+                            label + ": environment '" + env.name + "': " + map.status().message());
+      core::EnvironmentLightingSettings ls;
+      ls.order = order;
+      ls.cubeFaceSize = cubeFaceSize;
+      ls.threads = c->options.threads;
+      core::Expected<core::EnvironmentLighting> lighting =
+          core::computeEnvironmentLighting(*map, ls);
+      if (!lighting)
+        return core::Status(
+            lighting.status().errorClass(),
+            label + ": environment '" + env.name + "': " + lighting.status().message());
+      lighting->name = env.name;
+      lighting->source = std::filesystem::path(env.path).filename().string();
+      PackBuilder pack;
+      if (core::Status s = pack.setEnvironment(std::move(*lighting)); !s) return s;
+      const json meta = {
+          {"tool", c->options.toolVersion},
+          {"kind", "environment"},
+          {"unit", r.id},
+          {"source", std::filesystem::path(env.path).filename().string()},
+          {"settings", {{"order", order}, {"cube", cubeFaceSize}, {"window", "auto"}}}};
+      if (core::Status s = pack.setMetadataJson(meta.dump()); !s) return s;
+      if (core::Status s = pack.write(c->path(r.file)); !s) return s;
+      status = "baked";
+      ++c->baked;
+    } else {
+      ++c->fresh;
+    }
+    core::Expected<std::uint64_t> oh = hashFile(c->path(r.file));
+    if (!oh) return oh.status();
+    r.outputHash = hashHex(*oh);
+    core::Expected<std::uint32_t> crc = packHeaderCrc(c->path(r.file));
+    if (!crc) return crc.status();
+    r.headerCrc = *crc;
+    units->push_back(r);
+    (*report)["environments"].push_back(
+        {{"name", env.name},
+         {"status", status},
+         {"seconds",
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()}});
+    c->log(r.id + ": " + status);
+  }
+  return core::Status::ok();
+}
+
+}  // namespace penumbra::bake::detail

@@ -1,0 +1,313 @@
+// Scene bake, stage 3: one bake unit — SH PRT (Sloan, Kautz & Snyder 2002: shadowed, or
+// interreflected with bounces added one bake at a time until a bounce adds less than the stop
+// fraction), wavelet transport (Ng, Ramamoorthi & Hanrahan 2003) or mesh alone — into its pack,
+// unless the previous bake's output is up to date (scene_bake_stages.h).
+#include "scene_bake_stages.h"
+
+#include "wavelet_step.h"
+
+#include <penumbra/bake/content_hash.h>
+#include <penumbra/bake/pack_writer.h>
+#include <penumbra/bake/prt_bake.h>
+
+#include <algorithm>
+#include <chrono>
+#include <set>
+#include <sstream>
+
+namespace penumbra::bake::detail {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double since(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
+
+// The object as it enters a hash: everything that changes what a bake sees.
+json objectCanonical(const SceneObject& o) {
+  json j = {{"name", o.name},
+            {"mesh", o.mesh},
+            {"transform", matrixJson(o.transform)},
+            {"subdivide_to", o.subdivideTo}};
+  j["node"] = o.node ? json(*o.node) : json(nullptr);
+  j["albedo"] = o.albedo ? json{o.albedo->x, o.albedo->y, o.albedo->z} : json(nullptr);
+  return j;
+}
+
+json unitSettings(const PlannedUnit& u, std::uint64_t seed) {
+  json s = {{"kind", unitKindName(u.kind)}, {"seed", seed}};
+  if (u.kind == UnitKind::kShadowed || u.kind == UnitKind::kInterreflected) {
+    s["order"] = u.order;
+    s["rays_per_vertex"] = u.analytic ? 0 : u.rays;
+    s["analytic"] = u.analytic;
+  }
+  if (u.kind == UnitKind::kInterreflected) {
+    s["max_bounces"] = u.maxBounces;
+    s["stop_fraction"] = u.stopFraction;
+  }
+  if (u.kind == UnitKind::kWavelet) {
+    s["cube"] = u.wavelet.cube;
+    s["bits"] = u.wavelet.bits;
+    s["rays_per_texel"] = u.wavelet.raysPerTexel;
+  }
+  return s;
+}
+
+// Σ_v Σ_c T[v, 0, c] over the given objects: proportional to the exit radiance the transfer gives
+// under a uniform white environment (L_0 = 1, all other L_i = 0).
+double dcEnergy(const PrtResult& r, const std::vector<std::size_t>& which) {
+  const std::size_t stride = std::size_t(r.order * r.order * r.channels);
+  double e = 0;
+  for (std::size_t i : which) {
+    const std::vector<float>& t = r.objects[i].transfer;
+    for (std::size_t v = 0; v + stride <= t.size(); v += stride)
+      for (int c = 0; c < r.channels; ++c) e += double(t[v + std::size_t(c)]);
+  }
+  return e;
+}
+
+struct UnitRun {
+  std::string status;  // "baked", "up to date"
+  double seconds = 0;
+  std::size_t raysCast = 0;
+  int bouncesGathered = 0;
+  std::vector<double> bounceFractions;  // energy added by bounce b / energy before it
+  std::string bounceStop;               // why bouncing stopped
+  json extra = json::object();
+  std::string note;
+};
+
+}  // namespace
+
+core::Status bakeUnit(BakeContext* c, const PlannedUnit& u, UnitRecord* record, json* report,
+                      std::map<std::size_t, json>* computedOut,
+                      std::map<std::size_t, json>* skippedOut) {
+  const SceneDesc& scene = c->scene;
+  const SceneBakeOptions& options = c->options;
+  const std::string& label = scene.file;
+  std::vector<LoadedObject>& loaded = c->loaded;
+  std::map<std::size_t, json>& computed = *computedOut;
+  std::map<std::size_t, json>& skipped = *skippedOut;
+  const auto t0 = Clock::now();
+  const json settings = unitSettings(u, scene.seed);
+  // Hash: tool, settings, every object of the ray scene and their files.
+  ContentHash h;
+  h.field(options.toolVersion).field(settings.dump());
+  std::set<std::string> unitInputs;
+  for (std::size_t i : u.scene) {
+    h.field(objectCanonical(scene.objects[i]).dump());
+    h.u64(std::find(u.targets.begin(), u.targets.end(), i) != u.targets.end() ? 1 : 0);
+    for (const std::string& f : loaded[i].inputFiles) {
+      core::Expected<std::uint64_t> fh = c->hashOf(f);
+      if (!fh)
+        return core::Status::io(label + ": object '" + scene.objects[i].name +
+                                "': " + fh.status().message());
+      h.field(f).u64(*fh);
+      unitInputs.insert(f);
+    }
+  }
+  const std::string hash = hashHex(h.value());
+  const std::string file = u.id + ".pnb";
+  UnitRun run;
+
+  if (c->upToDate(u.id, hash, file)) {
+    run.status = "up to date";
+    ++c->fresh;
+  } else {
+    // The ray scene in component order; targets' parts get stored.
+    std::vector<MeshObject> sceneParts;
+    std::vector<std::size_t> targetPartIdx;
+    std::vector<std::string> targetPartNames;
+    for (std::size_t i : u.scene) {
+      const bool target = std::find(u.targets.begin(), u.targets.end(), i) != u.targets.end();
+      for (const MeshObject& m : loaded[i].parts) {
+        if (target) {
+          targetPartIdx.push_back(sceneParts.size());
+          targetPartNames.push_back(m.name);
+        }
+        sceneParts.push_back(m);
+      }
+    }
+    PrtResult prt;
+    const bool sh = u.kind == UnitKind::kShadowed || u.kind == UnitKind::kInterreflected;
+    if (sh) {
+      PrtSettings ps;
+      ps.order = u.order;
+      ps.rays = u.rays;
+      ps.seed = scene.seed;
+      ps.threads = options.threads;
+      ps.rgb = true;
+      std::vector<MeshObject> traced;
+      if (u.analytic) {
+        // Convex and isolated: only the object itself, and no rays.
+        ps.mode = PrtMode::kUnshadowed;
+        PrtStats st;
+        auto r = bakePrt(sceneParts, ps, &st);
+        if (!r) return r.status();
+        prt = std::move(*r);
+      } else {
+        ps.mode = PrtMode::kShadowed;
+        PrtStats st;
+        auto r = bakePrt(sceneParts, ps, &st);
+        if (!r) return r.status();
+        prt = std::move(*r);
+        run.raysCast += st.raysCast;
+        if (u.kind == UnitKind::kInterreflected) {
+          double energy = dcEnergy(prt, targetPartIdx);
+          run.bounceStop = "reached the maximum of " + std::to_string(u.maxBounces) + " bounces";
+          for (int k = 1; k <= u.maxBounces; ++k) {
+            ps.mode = PrtMode::kInterreflected;
+            ps.bounces = k;
+            PrtStats sk;
+            auto rk = bakePrt(sceneParts, ps, &sk);
+            if (!rk) return rk.status();
+            run.raysCast += sk.raysCast;
+            const double ek = dcEnergy(*rk, targetPartIdx);
+            const double fraction = energy > 0 ? (ek - energy) / energy : 0.0;
+            prt = std::move(*rk);
+            run.bouncesGathered = k;
+            run.bounceFractions.push_back(fraction);
+            energy = ek;
+            if (fraction < u.stopFraction) {
+              std::ostringstream s;
+              s << "bounce " << k << " added " << fraction << " of the energy so far, below "
+                << u.stopFraction;
+              run.bounceStop = s.str();
+              break;
+            }
+          }
+        }
+      }
+    }
+    std::vector<PackObject> packObjects;
+    for (std::size_t t = 0; t < targetPartIdx.size(); ++t) {
+      const MeshObject& m = sceneParts[targetPartIdx[t]];
+      PackObject o = packObjectOf(m);
+      if (sh) {
+        o.transferOrder = std::uint32_t(prt.order);
+        o.transferChannels = std::uint32_t(prt.channels);
+        o.albedoInTransfer = true;
+        o.transfer = std::move(prt.objects[targetPartIdx[t]].transfer);
+      }
+      packObjects.push_back(std::move(o));
+    }
+    if (u.kind == UnitKind::kWavelet) {
+      auto w = runWaveletStep(sceneParts, targetPartNames, u.wavelet, scene.seed, options.threads,
+                              &packObjects);
+      if (!w) return w.status();
+      run.raysCast = w->raysCast;
+      run.extra = {{"rows", w->rows},
+                   {"non_zeros", w->nonZeros},
+                   {"matrix_bytes", w->matrixBytes},
+                   {"stored", w->stored}};
+      run.note = w->note;
+    }
+    PackBuilder pack;
+    json objs = json::array();
+    for (PackObject& o : packObjects) {
+      objs.push_back(o.name);
+      if (core::Status s = pack.addObject(std::move(o)); !s) return s;
+    }
+    json meta = {{"tool", options.toolVersion},
+                 {"kind", u.kind == UnitKind::kMesh ? "mesh" : (sh ? "sh-prt" : "wavelet")},
+                 {"unit", u.id},
+                 {"settings", settings},
+                 {"objects", objs}};
+    if (sh)
+      meta["convention"] = {
+          {"basis", "real orthonormal SH, index l(l+1)+m, Condon-Shortley phase"},
+          {"frame", "world directions of the unit's prototype, glTF frame"},
+          {"quantity",
+           "transfer T: exit radiance B = sum_i L_i T_i; T includes albedo/pi, the "
+           "clamped cosine and visibility"}};
+    if (core::Status s = pack.setMetadataJson(meta.dump()); !s) return s;
+    if (core::Status s = pack.write(c->path(file)); !s) return s;
+    run.status = "baked";
+    ++c->baked;
+  }
+  run.seconds = since(t0);
+  core::Expected<std::uint64_t> oh = hashFile(c->path(file));
+  if (!oh) return oh.status();
+
+  json targets = json::array(), sceneNames = json::array(), instances = json::array();
+  for (std::size_t i : u.targets) targets.push_back(scene.objects[i].name);
+  for (std::size_t i : u.scene) sceneNames.push_back(scene.objects[i].name);
+  for (std::size_t i : u.instances) instances.push_back(scene.objects[i].name);
+  core::Expected<std::uint32_t> crc = packHeaderCrc(c->path(file));
+  if (!crc) return crc.status();
+  record->id = u.id;
+  record->kind = unitKindName(u.kind);
+  record->file = file;
+  record->hash = hash;
+  record->outputHash = hashHex(*oh);
+  record->headerCrc = *crc;
+  record->settings = settings;
+  for (std::size_t i : u.targets) record->targets.push_back(scene.objects[i].name);
+  for (std::size_t i : u.scene) record->raySceneNames.push_back(scene.objects[i].name);
+  for (std::size_t i : u.instances) record->instances.push_back(scene.objects[i].name);
+  record->inputs.assign(unitInputs.begin(), unitInputs.end());
+  json ru = {{"id", u.id},
+             {"kind", unitKindName(u.kind)},
+             {"status", run.status},
+             {"seconds", run.seconds},
+             {"rays_cast", run.raysCast},
+             {"targets", targets},
+             {"ray_scene", sceneNames}};
+  if (!run.note.empty()) ru["note"] = run.note;
+  if (!run.extra.empty()) ru["wavelet"] = run.extra;
+  if (u.kind == UnitKind::kInterreflected && !u.analytic && run.status == "baked") {
+    ru["bounces_gathered"] = run.bouncesGathered;
+    ru["bounce_energy_fractions"] = run.bounceFractions;
+    ru["residual"] = run.bounceFractions.empty() ? 0.0 : run.bounceFractions.back();
+    ru["bounce_stop"] = run.bounceStop;
+  }
+  (*report)["units"].push_back(ru);
+  c->log(u.id + ": " + run.status + (run.note.empty() ? "" : " (" + run.note + ")"));
+
+  // Per-object entries.
+  const bool sharedScene = u.scene.size() > 1;
+  auto entryFor = [&](std::size_t i, bool instance) {
+    json e = {{"effect", unitKindName(u.kind)}, {"unit", u.id}, {"status", run.status}};
+    if (u.kind == UnitKind::kShadowed || u.kind == UnitKind::kInterreflected) {
+      e["order"] = u.order;
+      e["mode"] = u.analytic ? "unshadowed (analytic)" : "ray traced";
+      e["rays_cast"] = (instance || u.analytic) ? 0 : run.raysCast;
+      if (!instance && !u.analytic && sharedScene) e["rays_cast_scope"] = "unit";
+      if (u.analytic) e["reason"] = "convex and isolated";
+    }
+    if (u.kind == UnitKind::kWavelet) {
+      e["cube"] = u.wavelet.cube;
+      e["bits"] = u.wavelet.bits;
+      e["rays_per_texel"] = u.wavelet.raysPerTexel;
+      e["rays_cast"] = run.raysCast;
+      if (!run.note.empty()) e["note"] = run.note;
+    }
+    if (u.kind == UnitKind::kInterreflected && ru.contains("residual")) {
+      e["bounces_gathered"] = ru["bounces_gathered"];
+      e["residual"] = ru["residual"];
+    }
+    if (instance) e["instance_of"] = scene.objects[u.targets[0]].name;
+    return e;
+  };
+  for (std::size_t i : u.targets) computed[i].push_back(entryFor(i, false));
+  for (std::size_t i : u.instances) computed[i].push_back(entryFor(i, true));
+  if (u.analytic) {
+    for (std::size_t i : u.targets) {
+      skipped[i].push_back({{"what", std::string(unitKindName(u.kind)) + ": shadow rays"},
+                            {"why", "convex and isolated"}});
+      if (u.kind == UnitKind::kInterreflected)
+        skipped[i].push_back({{"what", "interreflection bounces"},
+                              {"why", "convex and isolated: no ray can hit any surface"}});
+    }
+  } else if (u.kind == UnitKind::kInterreflected && run.status == "baked" &&
+             run.bouncesGathered < u.maxBounces) {
+    for (std::size_t i : u.targets)
+      skipped[i].push_back({{"what", "bounces " + std::to_string(run.bouncesGathered + 1) + ".." +
+                                         std::to_string(u.maxBounces)},
+                            {"why", run.bounceStop}});
+  }
+  return core::Status::ok();
+}
+
+}  // namespace penumbra::bake::detail

@@ -1,0 +1,228 @@
+// The scene layer's frame (scene.h): lighting derived once per environment or rotation change,
+// a path per drawable (runtime::PathChooser, or the override), CPU relighting of heroes on the
+// job system, then the draws.
+#include "scene_impl.h"
+
+#include <penumbra/core/sh.h>
+#include <penumbra/core/sh_irradiance.h>
+#include <penumbra/gl/draw_state.h>
+
+#include <glm/geometric.hpp>
+
+#include <algorithm>
+
+namespace penumbra::scene {
+
+const SpectrumSlot* Scene::Impl::slotFor(int faceSize) const {
+  for (const SpectrumSlot& s : spectra)
+    if (s.faceSize == faceSize) return &s;
+  return nullptr;
+}
+
+// What (current environment, rotation) gives every path: the rotated windowed SH, the irradiance
+// uniform, one spectrum per wavelet face size (the relighters get that spectrum's cube, so the
+// chooser's estimate describes what is drawn).
+core::Status Scene::Impl::prepareLighting() {
+  const core::EnvironmentLighting* env = current();
+  if (!env)
+    return core::Status::invalid(
+        "no environment is set: call setEnvironment(name), setEnvironmentSh or setEnvironmentCube");
+  auto built =
+      runtime::Lighting::Builder().radiance(env->order, env->windowed).rotation(rotation).build();
+  if (!built) return built.status();
+  lighting.emplace(std::move(*built));
+
+  irradianceOrder = std::min(env->order, gl::kMaxGlShOrder);
+  const std::vector<glm::dvec3> head(env->windowed.begin(),
+                                     env->windowed.begin() + core::shCount(irradianceOrder));
+  const std::vector<glm::dvec3> e = core::irradianceFromRadiance(
+      irradianceOrder, head, std::vector<double>(std::size_t(irradianceOrder), 1.0));
+  if (core::Status st = irradiance.setLighting(irradianceOrder, e, rotation); !st) return st;
+
+  // Face sizes wanted: every hero's, and 0 (SH only: the smallest cube there is, 8 or less).
+  spectra.clear();
+  spectra.push_back({0, std::nullopt});
+  for (const auto& d : drawables)
+    if (d->relighter && !slotFor(d->transport.faceSize))
+      spectra.push_back({d->transport.faceSize, std::nullopt});
+  for (SpectrumSlot& slot : spectra) {
+    runtime::LightingSpectrumOptions so;
+    so.maxShOrder = core::kMaxShOrder;
+    so.waveletFaceSize = slot.faceSize > 0 ? slot.faceSize : std::min(8, env->cubeFaceSize());
+    so.priority = options.waveletPriority == core::WaveletPriority::kUnweighted
+                      ? core::WaveletPriority::kUnweighted
+                      : core::WaveletPriority::kArea;
+    auto s = runtime::LightingSpectrum::compute(*env, rotation, so);
+    if (!s) return s.status();
+    slot.spectrum.emplace(std::move(*s));
+  }
+  for (auto& d : drawables)
+    if (d->relighter)
+      if (core::Status st = d->relighter->setLightingWavelets(
+              slotFor(d->transport.faceSize)->spectrum->wavelets());
+          !st)
+        return st;
+  ++generation;
+  dirty = false;
+  return core::Status::ok();
+}
+
+void Scene::Impl::choosePath(Drawable& d, DrawableInfo& info) {
+  const glm::dvec3 centre = 0.5 * (d.part->worldMin + d.part->worldMax);
+  const double radius = 0.5 * glm::length(d.part->worldMax - d.part->worldMin);
+  info.screenPixels = camera.projectedDiameter(centre, radius, viewportHeight);
+
+  runtime::ObjectCapabilities caps = d.caps;
+  caps.maxShOrder = d.sh && effects.shadows ? d.caps.maxShOrder : 0;
+  caps.wavelet = d.relighter && effects.allFrequency ? &d.waveletInfo : nullptr;
+  const SpectrumSlot* slot = slotFor(caps.wavelet ? d.transport.faceSize : 0);
+  const runtime::LightingSpectrum& s = *slot->spectrum;
+  info.path = DrawnPath::kIrradiance;
+  info.shOrder = irradianceOrder;
+  info.terms = 0;
+  if (caps.maxShOrder > 0 || caps.wavelet) {
+    info.decision = chooser.choose(caps, info.screenPixels, s, &d.state);
+    info.path = info.decision.path == runtime::LightingPath::kWavelet ? DrawnPath::kWavelet
+                                                                      : DrawnPath::kSh;
+    info.shOrder = info.decision.shOrder;
+    info.terms = info.decision.terms;
+  }
+  using Mode = PathOverride::Mode;
+  switch (d.override.mode) {
+    case Mode::kSh:
+      if (caps.maxShOrder > 0) {
+        info.path = DrawnPath::kSh;
+        info.shOrder = d.override.shOrder > 0 ? d.override.shOrder : caps.maxShOrder;
+      } else {
+        info.path = DrawnPath::kIrradiance;
+      }
+      break;
+    case Mode::kWavelet:
+      if (caps.wavelet) {
+        info.path = DrawnPath::kWavelet;
+        info.terms = std::min(d.override.terms, d.transport.lights);
+      } else {
+        info.path = caps.maxShOrder > 0 ? DrawnPath::kSh : DrawnPath::kIrradiance;
+        info.shOrder = caps.maxShOrder;
+      }
+      break;
+    case Mode::kIrradiance:
+      info.path = DrawnPath::kIrradiance;
+      break;
+    case Mode::kAuto:
+      break;
+  }
+  switch (info.path) {
+    case DrawnPath::kSh:
+      info.estimatedError = chooser.shError(s, info.shOrder);
+      info.estimatedCostMs = chooser.shCostMs(info.vertices, info.shOrder);
+      break;
+    case DrawnPath::kWavelet:
+      info.estimatedError = chooser.waveletError(caps, s, info.terms, &d.state);
+      info.estimatedCostMs = chooser.waveletCostMs(caps, s, info.terms, &d.state);
+      break;
+    default:
+      info.shOrder = irradianceOrder;
+      info.estimatedError = s.shDiffuseError(irradianceOrder);
+      info.estimatedCostMs = chooser.shCostMs(info.vertices, irradianceOrder);
+      break;
+  }
+}
+
+core::Status Scene::Impl::prepare(Drawable& d, DrawableInfo& info) {
+  d.path = info.path;
+  switch (info.path) {
+    case DrawnPath::kSh:
+      if (d.shLitGeneration != generation || d.shLitOrder != info.shOrder) {
+        lighting->inObjectFrame(d.object->worldFromBake(), info.shOrder, &d.shLighting);
+        d.shLitGeneration = generation;
+        d.shLitOrder = info.shOrder;
+      }
+      return core::Status::ok();
+    case DrawnPath::kWavelet:
+      if (d.waveletLitGeneration != generation || d.waveletLitTerms != info.terms) {
+        runtime::WaveletRelightOptions o;
+        o.priority = options.waveletPriority;
+        o.terms = info.terms;
+        info.relight = d.relighter->relight(o, d.rgb.data());
+        if (core::Status st = d.stream->updateColors(d.rgb.data(), d.rgb.size()); !st) return st;
+        d.waveletLitGeneration = generation;
+        d.waveletLitTerms = info.terms;
+      }
+      return core::Status::ok();
+    default:
+      return ensurePlain(d);
+  }
+}
+
+core::Status Scene::update() {
+  Impl& m = *impl_;
+  if (m.dirty)
+    if (core::Status st = m.prepareLighting(); !st) return st;
+  for (std::size_t i = 0; i < m.drawables.size(); ++i) {
+    m.choosePath(*m.drawables[i], m.infos[i]);
+    if (core::Status st = m.prepare(*m.drawables[i], m.infos[i]); !st)
+      return core::Status(st.errorClass(), m.infos[i].name + ": " + st.message());
+  }
+  return core::Status::ok();
+}
+
+void Scene::setCamera(const Camera& camera, int viewportWidth, int viewportHeight) {
+  impl_->camera = camera;
+  impl_->viewportWidth = std::max(1, viewportWidth);
+  impl_->viewportHeight = std::max(1, viewportHeight);
+}
+
+const Camera& Scene::camera() const { return impl_->camera; }
+
+void Scene::draw() {
+  Impl& m = *impl_;
+  const gl::ScopedDrawState state(gl::kOpaqueState);
+  const glm::dmat4 view = m.camera.view();
+  const glm::dmat4 projection = m.camera.projection(double(m.viewportWidth) / m.viewportHeight);
+  bool sh = false, wavelet = false, irradiance = false;
+  for (const auto& d : m.drawables) {
+    sh = sh || d->path == DrawnPath::kSh;
+    wavelet = wavelet || d->path == DrawnPath::kWavelet;
+    irradiance = irradiance || d->path == DrawnPath::kIrradiance;
+  }
+  if (sh) m.prt.setCamera(view, projection);
+  if (wavelet) m.vertexColors.setCamera(view, projection);
+  if (irradiance) m.irradiance.setCamera(view, projection);
+  for (const auto& d : m.drawables) {
+    const glm::dmat4& world = d->part->worldFromObject;
+    switch (d->path) {
+      case DrawnPath::kSh:
+        m.prt.setLighting(d->shLighting);
+        m.prt.draw(*d->sh, world);
+        break;
+      case DrawnPath::kWavelet:
+        m.vertexColors.draw(*d->stream, world);
+        break;
+      case DrawnPath::kIrradiance:
+        m.irradiance.draw(*d->plain, world, d->albedo);
+        break;
+      case DrawnPath::kNone:
+        break;
+    }
+  }
+}
+
+core::Status Scene::drawBackground(float scale) {
+  Impl& m = *impl_;
+  const core::EnvironmentLighting* env = m.current();
+  if (!env) return core::Status::invalid("drawBackground(): no environment is set");
+  if (m.backgroundId != m.environmentId || !m.background) {
+    auto bg = gl::EnvironmentBackground::create(env->cube);
+    if (!bg) return bg.status();
+    m.background.emplace(std::move(*bg));
+    m.backgroundId = m.environmentId;
+  }
+  const gl::ScopedDrawState state(gl::kBackgroundState);
+  m.background->draw(m.camera.view(),
+                     m.camera.projection(double(m.viewportWidth) / m.viewportHeight), m.rotation,
+                     scale);
+  return core::Status::ok();
+}
+
+}  // namespace penumbra::scene

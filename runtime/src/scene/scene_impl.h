@@ -1,0 +1,115 @@
+// The scene layer's private state (scene.h): one Drawable per mesh part, the lighting derived
+// from the current environment, and the GL programs.
+#pragma once
+
+#include <penumbra/gl/environment_background.h>
+#include <penumbra/gl/irradiance_shading.h>
+#include <penumbra/gl/mesh_buffers.h>
+#include <penumbra/gl/prt_mesh_buffers.h>
+#include <penumbra/gl/prt_shading.h>
+#include <penumbra/gl/streamed_color_mesh.h>
+#include <penumbra/gl/vertex_color_shading.h>
+#include <penumbra/runtime/lighting.h>
+#include <penumbra/runtime/lighting_spectrum.h>
+#include <penumbra/runtime/wavelet_relight.h>
+#include <penumbra/scene/scene.h>
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <vector>
+
+namespace penumbra::scene {
+
+struct Drawable {
+  const runtime::BakedObject* object = nullptr;
+  const runtime::BakedPart* part = nullptr;
+  glm::vec3 albedo{0.8f};  // of the mesh pack object (irradiance path)
+
+  std::optional<gl::PrtMeshBuffers> sh;  // SH transfer on the GPU
+  // Heroes: the transport read in place from the mapped pack, its relighter and colour stream.
+  core::WaveletTransportView transport;
+  runtime::WaveletObjectInfo waveletInfo;
+  std::unique_ptr<runtime::WaveletRelighter> relighter;
+  std::optional<gl::StreamedColorMesh> stream;
+  std::vector<float> rgb;                // rows × 3, the relighter's output
+  std::optional<gl::MeshBuffers> plain;  // irradiance: mesh-only parts, or as a fallback
+
+  runtime::ObjectCapabilities caps;
+  runtime::PathState state;
+  PathOverride override;
+
+  // What update() decided and prepared for draw().
+  DrawnPath path = DrawnPath::kNone;
+  std::vector<glm::vec3> shLighting;  // order² RGB in the bake frame (SH path)
+  std::uint64_t shLitGeneration = 0;
+  int shLitOrder = 0;
+  std::uint64_t waveletLitGeneration = 0;
+  std::size_t waveletLitTerms = 0;
+};
+
+// Spectrum of the current lighting for drawables of one wavelet face size (0: SH only).
+struct SpectrumSlot {
+  int faceSize = 0;
+  std::optional<runtime::LightingSpectrum> spectrum;
+};
+
+struct Scene::Impl {
+  Impl(SceneOptions o, runtime::BakedScene b, gl::PrtShading p, gl::VertexColorShading v,
+       gl::IrradianceShading i, runtime::PathChooser c)
+      : options(std::move(o)),
+        baked(std::move(b)),
+        prt(std::move(p)),
+        vertexColors(std::move(v)),
+        irradiance(std::move(i)),
+        chooser(std::move(c)) {}
+
+  core::Status upload();
+  core::Status prepareLighting();
+  core::Status ensurePlain(Drawable& d);
+  void choosePath(Drawable& d, DrawableInfo& info);
+  core::Status prepare(Drawable& d, DrawableInfo& info);
+  const SpectrumSlot* slotFor(int faceSize) const;
+
+  SceneOptions options;
+  runtime::BakedScene baked;
+  gl::PrtShading prt;
+  gl::VertexColorShading vertexColors;
+  gl::IrradianceShading irradiance;
+  runtime::PathChooser chooser;
+  std::vector<std::unique_ptr<Drawable>> drawables;  // stable: caps.wavelet points into them
+  std::vector<DrawableInfo> infos;
+  int lightingOrder = 3;
+  int maxFaceSize = 0;
+  std::size_t triangles = 0;
+  SceneEffects effects;
+
+  // Environments and the current one.
+  std::vector<core::EnvironmentLighting> environments;
+  std::optional<core::EnvironmentLighting> gameLighting;  // setEnvironmentSh / Cube
+  int currentIndex = -1;                                  // into environments, or
+  bool gameCurrent = false;                               // gameLighting
+  std::string currentName;
+  const core::EnvironmentLighting* current() const {
+    return gameCurrent         ? &*gameLighting
+           : currentIndex >= 0 ? &environments[std::size_t(currentIndex)]
+                               : nullptr;
+  }
+  std::uint64_t environmentId = 0;  // changes with every environment change
+  glm::dmat3 rotation{1.0};
+
+  // Derived from (current, rotation); rebuilt when `dirty`. generation counts rebuilds.
+  bool dirty = true;
+  std::uint64_t generation = 0;
+  std::optional<runtime::Lighting> lighting;  // windowed SH, rotated
+  int irradianceOrder = 0;
+  std::vector<SpectrumSlot> spectra;
+
+  Camera camera;
+  int viewportWidth = 1, viewportHeight = 1;
+
+  std::optional<gl::EnvironmentBackground> background;
+  std::uint64_t backgroundId = 0;  // environmentId it shows (0: none)
+};
+
+}  // namespace penumbra::scene

@@ -1,7 +1,0 @@
-# samples/scene_paths: penumbra-scene-paths, the path table of a baked scene under each of its maps.
-if(NOT (TARGET penumbra_runtime AND TARGET penumbra_env))
-  return()
-endif()
-add_executable(penumbra-scene-paths scene_paths.cpp)
-target_link_libraries(penumbra-scene-paths PRIVATE penumbra_runtime penumbra_env
-                                                   nlohmann_json::nlohmann_json)
