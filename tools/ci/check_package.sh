@@ -21,7 +21,9 @@ run_samples() {  # $1 = prefix, $2 = build dir
   cmake -S "$root/samples" -B "$2" -G Ninja -DCMAKE_BUILD_TYPE=Release \
     -DCMAKE_PREFIX_PATH="$1" >/dev/null
   cmake --build "$2" -j "$jobs" >/dev/null
-  "$2/game_loop/game_loop_headless" "$work/scene" "$2/frame.png" --environment sunrise --frames 10
+  "$2/game_loop/game_loop_headless" "$work/scene" "$2/frame.png" --environment sunrise --frames 10 \
+    >"$2/run.txt"
+  head -n 3 "$2/run.txt"
 }
 
 echo "check_package: 1. install the Release build, build samples/ against it" >&2

@@ -77,10 +77,10 @@ void PrtShading::release() {
 core::Status PrtShading::setLighting(const std::vector<glm::vec3>& radiance) {
   const std::size_t n = radiance.size();
   const int order = int(std::lround(std::sqrt(double(n))));
-  if (n == 0 || std::size_t(order) * std::size_t(order) != n || order > kMaxPrtOrder)
+  if (n == 0 || std::size_t(order) * std::size_t(order) != n || order > core::kMaxShOrder)
     return core::Status::invalid("PRT lighting has " + std::to_string(n) +
                                  " coefficients; expected order² for an order in 1.." +
-                                 std::to_string(kMaxPrtOrder));
+                                 std::to_string(core::kMaxShOrder));
   for (std::size_t i = 0; i < n; ++i)
     for (int c = 0; c < 3; ++c)
       if (!std::isfinite(radiance[i][c]))

@@ -43,9 +43,9 @@ Lighting::Builder& Lighting::Builder::rotation(const glm::dmat3& worldFromMap) {
 }
 
 core::Expected<Lighting> Lighting::Builder::build() const {
-  if (order_ < 1 || order_ > kMaxLightingOrder)
+  if (order_ < 1 || order_ > core::kMaxShOrder)
     return core::Status::invalid("Lighting: order " + std::to_string(order_) + " outside 1.." +
-                                 std::to_string(kMaxLightingOrder));
+                                 std::to_string(core::kMaxShOrder));
   if (coefficients_.size() != std::size_t(core::shCount(order_)))
     return core::Status::invalid("Lighting: " + std::to_string(coefficients_.size()) +
                                  " coefficients for order " + std::to_string(order_) +

@@ -31,8 +31,6 @@
 
 namespace penumbra::gl {
 
-constexpr int kMaxPrtOrder = core::kMaxShOrder;  // 64 coefficients: penumbraLighting[64]
-
 class PrtShading {
  public:
   // Internal error (with the driver's log) when the program does not build.
@@ -43,7 +41,7 @@ class PrtShading {
   PrtShading& operator=(const PrtShading&) = delete;
   ~PrtShading();
 
-  // `radiance`: n² RGB coefficients, n in 1..kMaxPrtOrder, all finite; anything else is invalid
+  // `radiance`: n² RGB coefficients, n in 1..core::kMaxShOrder, all finite; anything else is invalid
   // input and leaves the previous lighting in place. Cheap: kept on the CPU until the next draw.
   core::Status setLighting(const std::vector<glm::vec3>& radiance);
   // World-to-view and view-to-clip (OpenGL clip conventions).

@@ -12,6 +12,7 @@
 // any thread without locks.
 #pragma once
 
+#include <penumbra/core/sh.h>
 #include <penumbra/core/status.h>
 
 #include <glm/mat3x3.hpp>
@@ -21,8 +22,6 @@
 
 namespace penumbra::runtime {
 
-inline constexpr int kMaxLightingOrder = 8;
-
 class Lighting {
  public:
   class Builder {
@@ -30,7 +29,7 @@ class Lighting {
     // order² RGB radiance coefficients in the map's own frame.
     Builder& radiance(int order, std::vector<glm::dvec3> coefficients);
     Builder& rotation(const glm::dmat3& worldFromMap);
-    // Fails (Status::invalid) on an order outside 1..8, a coefficient count other than order²,
+    // Fails (Status::invalid) on an order outside 1..core::kMaxShOrder, a coefficient count other than order²,
     // non-finite values or a matrix that is not a proper rotation.
     core::Expected<Lighting> build() const;
 
