@@ -232,26 +232,41 @@ TEST(ImportGltf, AlbedoFromFactorTextureAndOverrides) {
     for (int c = 0; c < 3; ++c) EXPECT_FLOAT_EQ(o.albedo[c], f[c].get<float>());
   }
 
-  // Textured box: factor (1,1,1) × mean of the sRGB-decoded PNG, decoded here by stb directly.
+  // Textured box: albedo is the factor (1,1,1); the texture is kept, its texels are the sRGB
+  // decode of the PNG (decoded here by stb directly), and each vertex's albedo is an average of
+  // the texture, so it lies within the image's range (import_material_test.cpp checks the
+  // filter against closed forms).
   const std::string box = "/usr/share/assimp/models/glTF2/BoxTextured-glTF/BoxTextured.gltf";
   ASSERT_TRUE(std::filesystem::exists(box)) << "install assimp-testmodels";
   int w = 0, h = 0, comp = 0;
   unsigned char* px = stbi_load(
       "/usr/share/assimp/models/glTF2/BoxTextured-glTF/CesiumLogoFlat.png", &w, &h, &comp, 3);
   ASSERT_NE(px, nullptr);
-  long double sum[3] = {0, 0, 0};
-  for (long i = 0; i < long(w) * h; ++i)
-    for (int c = 0; c < 3; ++c) {
-      const long double s = px[3 * i + c] / 255.0L;
-      sum[c] += s <= 0.04045L ? s / 12.92L : std::pow((s + 0.055L) / 1.055L, 2.4L);
-    }
-  stbi_image_free(px);
+  auto decode = [](long double s) {
+    return s <= 0.04045L ? s / 12.92L : std::pow((s + 0.055L) / 1.055L, 2.4L);
+  };
   auto boxScene = importScene(box, ImportOptions{});
   ASSERT_TRUE(boxScene) << boxScene.status().message();
   ASSERT_EQ(boxScene->objects.size(), 1u);
-  for (int c = 0; c < 3; ++c)
-    EXPECT_NEAR(boxScene->objects[0].albedo[c], double(sum[c] / (long double)(w * h)), 1e-6);
-  EXPECT_LT(boxScene->objects[0].albedo.r, 0.9f);  // the texture darkens it: it was applied
+  const MeshObject& bo = boxScene->objects[0];
+  EXPECT_EQ(bo.albedo, glm::vec3(1.0f));
+  ASSERT_TRUE(bo.material.baseColorTexture);
+  const Texture& tex = *bo.material.baseColorTexture;
+  ASSERT_EQ(tex.width, w);
+  ASSERT_EQ(tex.height, h);
+  for (int y : {0, h / 3, h - 1})
+    for (int x : {0, w / 2, w - 1})
+      for (int c = 0; c < 3; ++c)
+        EXPECT_NEAR(tex.texel(x, y)[c], double(decode(px[3 * (long(y) * w + x) + c] / 255.0L)),
+                    1e-6);
+  stbi_image_free(px);
+  ASSERT_EQ(bo.texcoords.size(), bo.positions.size());
+  ASSERT_EQ(bo.vertexAlbedo.size(), bo.positions.size());
+  for (const glm::vec3& a : bo.vertexAlbedo)
+    for (int c = 0; c < 3; ++c) {
+      EXPECT_GE(a[c], 0.0f);
+      EXPECT_LE(a[c], 1.0f);
+    }
 
   ImportOptions opt;
   opt.albedoOverride = glm::vec3(0.5f);
@@ -262,6 +277,9 @@ TEST(ImportGltf, AlbedoFromFactorTextureAndOverrides) {
   opt.albedoByName.clear();
   overridden = importScene(box, opt);
   EXPECT_EQ(overridden->objects[0].albedo, glm::vec3(0.5f));
+  // An override is the whole ρ: the texture goes.
+  EXPECT_FALSE(overridden->objects[0].material.baseColorTexture);
+  EXPECT_TRUE(overridden->objects[0].vertexAlbedo.empty());
 }
 
 TEST(ImportGltf, PreparedEngineHasFiniteUnitNormals) {

@@ -10,6 +10,7 @@
 #include <glm/gtc/type_ptr.hpp>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -344,6 +345,43 @@ Status readVec3(const tinygltf::Model& model, int index, const std::string& wher
   return Status::ok();
 }
 
+// VEC2 texture coordinates: float, or normalized unsigned byte/short (glTF 2.0 §3.7.2.1; also
+// what KHR_mesh_quantization allows).
+Status readVec2(const tinygltf::Model& model, int index, const std::string& where, const char* what,
+                std::vector<glm::vec2>& out) {
+  AccessorView v;
+  if (Status s = viewAccessor(model, index, where, what, v); !s) return s;
+  if (v.components != 2)
+    return Status::invalid(where + ": " + what + " accessor " + std::to_string(index) +
+                           " is not VEC2");
+  const int size = tinygltf::GetComponentSizeInBytes(v.componentType);
+  out.resize(v.count);
+  for (std::size_t i = 0; i < v.count; ++i) {
+    const unsigned char* e = v.data + i * v.stride;
+    for (int c = 0; c < 2; ++c)
+      out[i][c] = static_cast<float>(readComponent(e + c * size, v.componentType, v.normalized));
+  }
+  return Status::ok();
+}
+
+// VEC4 per vertex as double (JOINTS_0 integers, WEIGHTS_0 floats or normalized integers).
+Status readVec4(const tinygltf::Model& model, int index, const std::string& where, const char* what,
+                std::vector<glm::dvec4>& out) {
+  AccessorView v;
+  if (Status s = viewAccessor(model, index, where, what, v); !s) return s;
+  if (v.components != 4)
+    return Status::invalid(where + ": " + what + " accessor " + std::to_string(index) +
+                           " is not VEC4");
+  const int size = tinygltf::GetComponentSizeInBytes(v.componentType);
+  out.resize(v.count);
+  for (std::size_t i = 0; i < v.count; ++i) {
+    const unsigned char* e = v.data + i * v.stride;
+    for (int c = 0; c < 4; ++c)
+      out[i][c] = readComponent(e + c * size, v.componentType, v.normalized);
+  }
+  return Status::ok();
+}
+
 Status readIndices(const tinygltf::Model& model, int index, const std::string& where,
                    std::vector<std::uint32_t>& out) {
   AccessorView v;
@@ -374,8 +412,41 @@ glm::dmat4 localTransform(const tinygltf::Node& node) {
   return m;
 }
 
-double srgbToLinear(double c) {
-  return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4);
+// KHR_texture_transform on a texture reference: uv' = T(offset)·R(rotation)·S(scale)·uv, and its
+// optional texCoord set override.
+struct UvTransform {
+  glm::dmat3 matrix{1.0};
+  int texCoord = 0;
+};
+
+double numberOr(const tinygltf::Value& v, const char* key, double fallback) {
+  if (!v.IsObject() || !v.Has(key)) return fallback;
+  const tinygltf::Value& x = v.Get(key);
+  return x.IsNumber() ? x.GetNumberAsDouble() : fallback;
+}
+
+UvTransform uvTransformOf(const tinygltf::TextureInfo& info) {
+  UvTransform t;
+  t.texCoord = info.texCoord;
+  const auto ext = info.extensions.find("KHR_texture_transform");
+  if (ext == info.extensions.end() || !ext->second.IsObject()) return t;
+  const tinygltf::Value& e = ext->second;
+  glm::dvec2 offset(0.0), scale(1.0);
+  if (e.Has("offset") && e.Get("offset").IsArray() && e.Get("offset").ArrayLen() == 2)
+    offset = {e.Get("offset").Get(0).GetNumberAsDouble(),
+              e.Get("offset").Get(1).GetNumberAsDouble()};
+  if (e.Has("scale") && e.Get("scale").IsArray() && e.Get("scale").ArrayLen() == 2)
+    scale = {e.Get("scale").Get(0).GetNumberAsDouble(), e.Get("scale").Get(1).GetNumberAsDouble()};
+  const double r = numberOr(e, "rotation", 0.0);
+  const double c = std::cos(r), sn = std::sin(r);
+  // Column-major glm: columns are the images of the u, v and 1 axes.
+  const glm::dmat3 translation(1, 0, 0, 0, 1, 0, offset.x, offset.y, 1);
+  const glm::dmat3 rotation(c, -sn, 0, sn, c, 0, 0, 0, 1);
+  const glm::dmat3 scaling(scale.x, 0, 0, 0, scale.y, 0, 0, 0, 1);
+  t.matrix = translation * rotation * scaling;
+  if (e.Has("texCoord") && e.Get("texCoord").IsInt())
+    t.texCoord = e.Get("texCoord").GetNumberAsInt();
+  return t;
 }
 
 class GltfWalker {
@@ -453,7 +524,29 @@ class GltfWalker {
         for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<std::uint32_t>(i);
       }
       toTriangleList(prim.mode, order, obj.indices);
-      if (Status s = albedoFor(prim.material, where, obj.albedo); !s) return s;
+      UvTransform uvt;
+      if (Status s = materialFor(prim.material, where, obj, &uvt); !s) return s;
+      if (obj.material.baseColorTexture) {
+        const auto tc = prim.attributes.find("TEXCOORD_" + std::to_string(uvt.texCoord));
+        if (tc == prim.attributes.end()) {
+          scene_.warnings.push_back(where + ": base-colour texture without TEXCOORD_" +
+                                    std::to_string(uvt.texCoord) + "; the texture is ignored");
+          obj.material.baseColorTexture.reset();
+        } else {
+          if (Status s = readVec2(model_, tc->second, where, "TEXCOORD", obj.texcoords); !s)
+            return s;
+          if (obj.texcoords.size() != obj.positions.size())
+            return Status::invalid(where + ": TEXCOORD has " +
+                                   std::to_string(obj.texcoords.size()) + " elements, POSITION " +
+                                   std::to_string(obj.positions.size()));
+          for (glm::vec2& uv : obj.texcoords) {
+            const glm::dvec3 t = uvt.matrix * glm::dvec3(uv, 1.0);
+            uv = glm::vec2(float(t.x), float(t.y));
+          }
+        }
+      }
+      if (node.skin >= 0)
+        if (Status s = applySkin(node.skin, prim, where, obj); !s) return s;
       scene_.objects.push_back(std::move(obj));
     }
     return Status::ok();
@@ -474,71 +567,172 @@ class GltfWalker {
     }
   }
 
-  Status albedoFor(int material, const std::string& where, glm::vec3& albedo) {
+  // glTF 2.0 §3.9: doubleSided, alphaMode/alphaCutoff, baseColorFactor and baseColorTexture,
+  // KHR_materials_transmission's factor. albedo = baseColorFactor.rgb (a texture's colour is
+  // applied per vertex by the bake and per fragment by the runtime).
+  Status materialFor(int material, const std::string& where, MeshObject& obj, UvTransform* uvt) {
     if (material < 0) return Status::ok();  // keep MeshObject's default (glTF's white is not a ρ)
     if (static_cast<std::size_t>(material) >= model_.materials.size())
       return Status::invalid(where + ": material " + std::to_string(material) + " does not exist");
-    const tinygltf::PbrMetallicRoughness& pbr = model_.materials[material].pbrMetallicRoughness;
-    glm::dvec3 rho(1.0);
-    if (pbr.baseColorFactor.size() >= 3)
-      rho = glm::dvec3(pbr.baseColorFactor[0], pbr.baseColorFactor[1], pbr.baseColorFactor[2]);
+    const tinygltf::Material& m = model_.materials[material];
+    const tinygltf::PbrMetallicRoughness& pbr = m.pbrMetallicRoughness;
+    SurfaceMaterial& sm = obj.material;
+    sm.doubleSided = m.doubleSided;
+    sm.alphaMode = m.alphaMode == "MASK"    ? AlphaMode::kMask
+                   : m.alphaMode == "BLEND" ? AlphaMode::kBlend
+                                            : AlphaMode::kOpaque;
+    sm.alphaCutoff = float(m.alphaCutoff);
+    if (pbr.baseColorFactor.size() == 4)
+      sm.baseColorFactor = glm::vec4(pbr.baseColorFactor[0], pbr.baseColorFactor[1],
+                                     pbr.baseColorFactor[2], pbr.baseColorFactor[3]);
+    for (int c = 0; c < 4; ++c)
+      if (!(sm.baseColorFactor[c] >= 0.0f && sm.baseColorFactor[c] <= 1.0f))
+        return Status::invalid(where + ": material " + std::to_string(material) +
+                               " baseColorFactor outside [0, 1]");
+    const auto tr = m.extensions.find("KHR_materials_transmission");
+    if (tr != m.extensions.end())
+      sm.transmission =
+          float(std::clamp(numberOr(tr->second, "transmissionFactor", 0.0), 0.0, 1.0));
+    obj.albedo = glm::vec3(sm.baseColorFactor);
     const int texture = pbr.baseColorTexture.index;
     if (texture >= 0 && static_cast<std::size_t>(texture) < model_.textures.size()) {
       const int image = model_.textures[texture].source;
       if (image >= 0 && static_cast<std::size_t>(image) < model_.images.size()) {
-        glm::dvec3 mean;
-        if (textureMean(image, mean))
-          rho *= mean;
-        else
+        sm.baseColorTexture = textureOf(image);
+        if (!sm.baseColorTexture)
           scene_.warnings.push_back(where + ": base-colour image " + std::to_string(image) +
                                     " has no pixels; albedo uses baseColorFactor only");
+        *uvt = uvTransformOf(pbr.baseColorTexture);
       }
     }
-    albedo = glm::vec3(glm::clamp(rho, 0.0, 1.0));
     return Status::ok();
   }
 
-  // Mean linear colour of an sRGB-encoded image, in double, cached per image.
-  bool textureMean(int index, glm::dvec3& mean) {
-    auto it = meanCache_.find(index);
-    if (it != meanCache_.end()) {
-      mean = it->second;
-      return true;
-    }
+  // The image as 8-bit sRGB RGBA, shared by every primitive that uses it; null without pixels.
+  std::shared_ptr<const Texture> textureOf(int index) {
+    auto it = textures_.find(index);
+    if (it != textures_.end()) return it->second;
     const tinygltf::Image& img = model_.images[index];
     const int bytesPerChannel = img.bits == 16 ? 2 : 1;
     const std::size_t pixels = static_cast<std::size_t>(std::max(img.width, 0)) *
                                static_cast<std::size_t>(std::max(img.height, 0));
-    if (pixels == 0 || img.component < 1 || (img.bits != 8 && img.bits != 16) ||
-        img.image.size() < pixels * img.component * bytesPerChannel)
-      return false;
-    const double maxValue = img.bits == 16 ? 65535.0 : 255.0;
-    glm::dvec3 sum(0.0);
-    for (std::size_t i = 0; i < pixels; ++i) {
-      const unsigned char* px = img.image.data() + i * img.component * bytesPerChannel;
-      for (int c = 0; c < 3; ++c) {
-        const int channel = img.component >= 3 ? c : 0;  // grey images repeat channel 0
-        double v;
-        if (bytesPerChannel == 2) {
-          std::uint16_t s;
-          std::memcpy(&s, px + channel * 2, 2);
-          v = s;
-        } else {
-          v = px[channel];
-        }
-        sum[c] += srgbToLinear(v / maxValue);
+    std::shared_ptr<Texture> t;
+    if (pixels > 0 && img.component >= 1 && img.component <= 4 &&
+        (img.bits == 8 || img.bits == 16) &&
+        img.image.size() >= pixels * img.component * bytesPerChannel) {
+      t = std::make_shared<Texture>();
+      t->name = !img.name.empty()                          ? img.name
+                : !img.uri.empty() && img.uri.size() < 256 ? img.uri
+                                                           : "image " + std::to_string(index);
+      t->width = img.width;
+      t->height = img.height;
+      t->srgba8.resize(pixels * 4);
+      for (std::size_t i = 0; i < pixels; ++i) {
+        const unsigned char* px = img.image.data() + i * img.component * bytesPerChannel;
+        auto channel = [&](int c) -> std::uint8_t {
+          return bytesPerChannel == 2 ? px[c * 2 + 1] : px[c];  // 16-bit little-endian: high byte
+        };
+        const bool grey = img.component <= 2;
+        for (int c = 0; c < 3; ++c) t->srgba8[i * 4 + c] = channel(grey ? 0 : c);
+        t->srgba8[i * 4 + 3] = img.component == 2   ? channel(1)
+                               : img.component == 4 ? channel(3)
+                                                    : 255;
       }
     }
-    mean = sum / static_cast<double>(pixels);
-    meanCache_[index] = mean;
-    return true;
+    textures_[index] = t;
+    return t;
+  }
+
+  // glTF 2.0 §3.7.3 skins, in the pose the file's nodes give (no animation sampled): world
+  // position = Σ_i w_i · jointWorld_i · inverseBind_i · p, normals by the blended matrix's
+  // inverse transpose; the mesh node's own transform does not apply (the skin places the mesh).
+  Status applySkin(int skinIndex, const tinygltf::Primitive& prim, const std::string& where,
+                   MeshObject& obj) {
+    if (static_cast<std::size_t>(skinIndex) >= model_.skins.size())
+      return Status::invalid(where + ": skin " + std::to_string(skinIndex) + " does not exist");
+    const tinygltf::Skin& skin = model_.skins[skinIndex];
+    const auto ja = prim.attributes.find("JOINTS_0"), wa = prim.attributes.find("WEIGHTS_0");
+    if (ja == prim.attributes.end() || wa == prim.attributes.end()) return Status::ok();
+    std::vector<glm::dvec4> joints, weights;
+    if (Status s = readVec4(model_, ja->second, where, "JOINTS_0", joints); !s) return s;
+    if (Status s = readVec4(model_, wa->second, where, "WEIGHTS_0", weights); !s) return s;
+    if (joints.size() != obj.positions.size() || weights.size() != obj.positions.size())
+      return Status::invalid(where + ": JOINTS_0/WEIGHTS_0 counts differ from POSITION's");
+    std::vector<glm::dmat4> inverseBind(skin.joints.size(), glm::dmat4(1.0));
+    if (skin.inverseBindMatrices >= 0) {
+      AccessorView v;
+      if (Status s =
+              viewAccessor(model_, skin.inverseBindMatrices, where, "inverseBindMatrices", v);
+          !s)
+        return s;
+      if (v.components != 16 || v.componentType != TINYGLTF_COMPONENT_TYPE_FLOAT ||
+          v.count < skin.joints.size())
+        return Status::invalid(where + ": skin " + std::to_string(skinIndex) +
+                               " inverseBindMatrices must be one float MAT4 per joint");
+      for (std::size_t j = 0; j < skin.joints.size(); ++j)
+        for (int k = 0; k < 16; ++k)
+          glm::value_ptr(inverseBind[j])[k] =
+              readComponent(v.data + j * v.stride + k * 4, v.componentType, false);
+    }
+    std::vector<glm::dmat4> jointMatrix(skin.joints.size());
+    for (std::size_t j = 0; j < skin.joints.size(); ++j) {
+      const int node = skin.joints[j];
+      if (node < 0 || static_cast<std::size_t>(node) >= nodeWorld_.size() || !nodeSeen_[node])
+        return Status::invalid(where + ": skin " + std::to_string(skinIndex) + " joint " +
+                               std::to_string(j) + " is not a node of the scene");
+      jointMatrix[j] = nodeWorld_[node] * inverseBind[j];
+    }
+    for (std::size_t v = 0; v < obj.positions.size(); ++v) {
+      glm::dmat4 m(0.0);
+      double total = 0;
+      for (int k = 0; k < 4; ++k) {
+        const double w = weights[v][k];
+        if (w == 0.0) continue;
+        const double j = joints[v][k];
+        if (!(j >= 0) || j >= double(jointMatrix.size()))
+          return Status::invalid(where + ": vertex " + std::to_string(v) + " names joint " +
+                                 std::to_string(j) + " of a skin with " +
+                                 std::to_string(jointMatrix.size()));
+        m += w * jointMatrix[std::size_t(j)];
+        total += w;
+      }
+      if (!(total > 0)) m = glm::dmat4(1.0);  // unweighted: left where it is
+      obj.positions[v] = glm::vec3(m * glm::dvec4(glm::dvec3(obj.positions[v]), 1.0));
+      if (v < obj.normals.size())
+        obj.normals[v] =
+            glm::vec3(glm::transpose(glm::inverse(glm::dmat3(m))) * glm::dvec3(obj.normals[v]));
+    }
+    obj.worldFromObject = glm::dmat4(1.0);
+    obj.skinned = true;
+    return Status::ok();
   }
 
   const std::string& path_;
   const tinygltf::Model& model_;
   ImportedScene& scene_;
   std::vector<bool> onPath_;
-  std::map<int, glm::dvec3> meanCache_;
+  std::map<int, std::shared_ptr<const Texture>> textures_;
+
+ public:
+  // Every scene node's world matrix (first path to it), for skin joints.
+  void computeWorlds(const std::vector<int>& roots) {
+    nodeWorld_.assign(model_.nodes.size(), glm::dmat4(1.0));
+    nodeSeen_.assign(model_.nodes.size(), false);
+    std::vector<std::pair<int, glm::dmat4>> stack;
+    for (int r : roots) stack.push_back({r, glm::dmat4(1.0)});
+    while (!stack.empty()) {
+      auto [n, parent] = stack.back();
+      stack.pop_back();
+      if (n < 0 || static_cast<std::size_t>(n) >= model_.nodes.size() || nodeSeen_[n]) continue;
+      nodeSeen_[n] = true;
+      nodeWorld_[n] = parent * localTransform(model_.nodes[n]);
+      for (int c : model_.nodes[n].children) stack.push_back({c, nodeWorld_[n]});
+    }
+  }
+
+ private:
+  std::vector<glm::dmat4> nodeWorld_;
+  std::vector<bool> nodeSeen_;
 };
 
 }  // namespace
@@ -596,6 +790,7 @@ Status importGltf(const std::string& path, const std::vector<unsigned char>& byt
       if (!isChild[i]) roots.push_back(static_cast<int>(i));
   }
   GltfWalker walker(path, model, scene);
+  walker.computeWorlds(roots);
   for (int root : roots)
     if (Status s = walker.walk(root, glm::dmat4(1.0), 0); !s) return s;
   return Status::ok();

@@ -183,9 +183,14 @@ core::Expected<ImportedScene> importScene(const std::string& path, const ImportO
         stats.inputVertices = obj.vertexCount();
         stats.inputTriangles = obj.triangleCount();
       }
-      if (options.albedoOverride) obj.albedo = *options.albedoOverride;
+      // An override replaces the whole ρ: the texture's colour goes with it.
       auto named = options.albedoByName.find(obj.name);
-      if (named != options.albedoByName.end()) obj.albedo = named->second;
+      if (options.albedoOverride || named != options.albedoByName.end()) {
+        obj.albedo = named != options.albedoByName.end() ? named->second : *options.albedoOverride;
+        obj.material.baseColorTexture.reset();
+        obj.texcoords.clear();
+      }
+      computeVertexAlbedo(obj);
       kept.push_back(std::move(obj));
       scene.prep.push_back(stats);
     }

@@ -73,11 +73,13 @@ std::size_t dropUnreferenced(MeshObject& m) {
     remap[v] = next;
     m.positions[next] = m.positions[v];
     if (!m.normals.empty()) m.normals[next] = m.normals[v];
+    if (!m.texcoords.empty()) m.texcoords[next] = m.texcoords[v];
     ++next;
   }
   const std::size_t dropped = m.positions.size() - next;
   m.positions.resize(next);
   if (!m.normals.empty()) m.normals.resize(next);
+  if (!m.texcoords.empty()) m.texcoords.resize(next);
   for (auto& i : m.indices) i = remap[i];
   return dropped;
 }
@@ -96,7 +98,8 @@ struct CellHash {
 };
 
 // Merges each vertex into the lowest-numbered earlier representative within `tolerance` whose
-// normal agrees (or when either normal is unusable / there are none). Representatives take the
+// normal agrees (or when either normal is unusable / there are none) and whose texture coordinate
+// is the same (a UV seam stays split). Representatives take the
 // renormalised sum of their members' normals. Returns how many vertices were removed.
 std::size_t weld(MeshObject& m, double tolerance, double cosLimit) {
   const std::size_t n = m.positions.size();
@@ -126,6 +129,7 @@ std::size_t weld(MeshObject& m, double tolerance, double cosLimit) {
             if (r >= best) continue;
             const glm::dvec3 d = glm::dvec3(m.positions[r]) - glm::dvec3(p);
             if (tolerance > 0 ? glm::dot(d, d) > tol2 : m.positions[r] != p) continue;
+            if (!m.texcoords.empty() && m.texcoords[r] != m.texcoords[v]) continue;
             if (vUsable && usableNormal(m.normals[r])) {
               const glm::dvec3 a = glm::normalize(glm::dvec3(m.normals[r]));
               const glm::dvec3 b = glm::normalize(glm::dvec3(m.normals[v]));
@@ -145,10 +149,12 @@ std::size_t weld(MeshObject& m, double tolerance, double cosLimit) {
   if (reps.size() == n) return 0;
   std::vector<std::uint32_t> newIndex(n);
   std::vector<glm::vec3> positions(reps.size());
+  std::vector<glm::vec2> texcoords(m.texcoords.empty() ? 0 : reps.size());
   std::vector<glm::dvec3> normalSum(hasNormals ? reps.size() : 0, glm::dvec3(0.0));
   for (std::size_t r = 0; r < reps.size(); ++r) {
     newIndex[reps[r]] = static_cast<std::uint32_t>(r);
     positions[r] = m.positions[reps[r]];
+    if (!texcoords.empty()) texcoords[r] = m.texcoords[reps[r]];
   }
   for (std::uint32_t v = 0; v < n; ++v) {
     newIndex[v] = newIndex[repOf[v]];
@@ -162,6 +168,7 @@ std::size_t weld(MeshObject& m, double tolerance, double cosLimit) {
         m.normals[r] = glm::vec3(glm::normalize(normalSum[r]));
   }
   m.positions = std::move(positions);
+  if (!texcoords.empty()) m.texcoords = std::move(texcoords);
   for (auto& i : m.indices) i = newIndex[i];
   return n - reps.size();
 }
@@ -214,6 +221,7 @@ void subdivideMidpoint(MeshObject& m) {
     const double len = glm::length(ns);
     m.positions.emplace_back(p);
     m.normals.emplace_back(len > 1e-12 ? ns / len : faceNormal);
+    if (!m.texcoords.empty()) m.texcoords.push_back(0.5f * (m.texcoords[a] + m.texcoords[b]));
     midpoint.emplace(key, idx);
     return idx;
   };
@@ -243,6 +251,10 @@ Status prepareMesh(MeshObject& mesh, const PrepOptions& options, MeshPrepStats* 
   if (!mesh.normals.empty() && mesh.normals.size() != mesh.positions.size())
     return Status::invalid(name + ": " + std::to_string(mesh.normals.size()) + " normals for " +
                            std::to_string(mesh.positions.size()) + " positions");
+  if (!mesh.texcoords.empty() && mesh.texcoords.size() != mesh.positions.size())
+    return Status::invalid(name + ": " + std::to_string(mesh.texcoords.size()) +
+                           " texture coordinates for " + std::to_string(mesh.positions.size()) +
+                           " positions");
   for (std::size_t i = 0; i < mesh.indices.size(); ++i)
     if (mesh.indices[i] >= mesh.positions.size())
       return Status::invalid(name + ": index " + std::to_string(i) + " = " +
@@ -287,6 +299,27 @@ Status prepareMesh(MeshObject& mesh, const PrepOptions& options, MeshPrepStats* 
     ++st.subdivisionSteps;
   }
   return Status::ok();
+}
+
+void computeVertexAlbedo(MeshObject& mesh) {
+  mesh.vertexAlbedo.clear();
+  const Texture* tex = mesh.material.baseColorTexture.get();
+  if (!tex || mesh.texcoords.size() != mesh.positions.size()) return;
+  // A third of each adjacent face's area in texture space, in level-0 texels².
+  std::vector<double> area(mesh.positions.size(), 0.0);
+  const double texels = double(tex->width) * double(tex->height);
+  for (std::size_t f = 0; f < mesh.triangleCount(); ++f) {
+    const std::uint32_t* t = &mesh.indices[3 * f];
+    const glm::dvec2 a(mesh.texcoords[t[0]]), b(mesh.texcoords[t[1]]), c(mesh.texcoords[t[2]]);
+    const glm::dvec2 e1 = b - a, e2 = c - a;
+    const double uvArea = 0.5 * std::abs(e1.x * e2.y - e1.y * e2.x) * texels;
+    for (int k = 0; k < 3; ++k) area[t[k]] += uvArea / 3.0;
+  }
+  mesh.vertexAlbedo.resize(mesh.positions.size());
+  for (std::size_t v = 0; v < mesh.positions.size(); ++v) {
+    const glm::vec4 c = tex->sample(mesh.texcoords[v], std::sqrt(area[v]));
+    mesh.vertexAlbedo[v] = glm::clamp(mesh.albedo * glm::vec3(c), 0.0f, 1.0f);
+  }
 }
 
 }  // namespace penumbra::bake

@@ -95,8 +95,13 @@ class Baker {
                        BlockHits& hits) const;
   void bounceBlock(std::size_t b, const BlockHits& hits, const std::vector<double>& prev,
                    std::vector<double>& next) const;
-  // ρ_c of an object for channel c (mono uses the red channel; mono means all channels equal).
-  double albedo(std::uint32_t object, int c) const { return objects_[object].albedo[c]; }
+  // ρ_c of an object's vertex for channel c (mono uses the red channel; mono means all channels
+  // equal). The passes compute U = T/ρ(receiver); ρ enters the bounces at the hit vertices and is
+  // applied to the receiver at the end (or left to the runtime, MeshObject::albedoPerFragment).
+  double albedo(std::uint32_t object, std::uint32_t v, int c) const {
+    const MeshObject& o = objects_[object];
+    return o.vertexAlbedo.empty() ? o.albedo[c] : o.vertexAlbedo[v][c];
+  }
 
   const std::vector<MeshObject>& objects_;
   const PrtSettings& s_;
@@ -124,7 +129,7 @@ void Baker::unshadowedBlock(std::size_t b, std::vector<double>& out) const {
     for (int i = 0; i < n2_; ++i) {
       const double zonal =
           core::lambertZonal(core::shBand(i)) / kPi * y[static_cast<std::size_t>(i)];
-      for (int c = 0; c < channels_; ++c) row[i * channels_ + c] = albedo(blk.object, c) * zonal;
+      for (int c = 0; c < channels_; ++c) row[i * channels_ + c] = zonal;
     }
   }
 }
@@ -219,7 +224,7 @@ void Baker::visibilityBlock(std::size_t b, const RayScene& scene,
       for (int i = 0; i < n2_; ++i) sum[static_cast<std::size_t>(i)] += cosines[k] * yk[i];
     }
     for (int c = 0; c < channels_; ++c) {
-      const double scale = albedo(blk.object, c) / kPi * weight;
+      const double scale = weight / kPi;
       for (int i = 0; i < n2_; ++i)
         row[i * channels_ + c] = scale * sum[static_cast<std::size_t>(i)];
     }
@@ -244,15 +249,19 @@ void Baker::bounceBlock(std::size_t b, const BlockHits& hits, const std::vector<
       const double* r2 = prev.data() + (base + tri[2]) * rowSize_;
       const double w1 = hit.u, w2 = hit.v, w0 = 1.0 - w1 - w2;
       const double wt = hit.weight;
-      for (std::size_t j = 0; j < rowSize_; ++j)
-        acc[j] += wt * (w0 * r0[j] + w1 * r1[j] + w2 * r2[j]);
+      // The light leaving the hit point: ρ·U at each of its triangle's vertices, interpolated.
+      for (int c = 0; c < channels_; ++c) {
+        const double a0 = wt * w0 * albedo(hit.object, tri[0], c),
+                     a1 = wt * w1 * albedo(hit.object, tri[1], c),
+                     a2 = wt * w2 * albedo(hit.object, tri[2], c);
+        for (int i = 0; i < n2_; ++i) {
+          const std::size_t j = std::size_t(i) * channels_ + c;
+          acc[j] += a0 * r0[j] + a1 * r1[j] + a2 * r2[j];
+        }
+      }
     }
     double* row = next.data() + (blk.globalBegin + (v - blk.begin)) * rowSize_;
-    for (int i = 0; i < n2_; ++i)
-      for (int c = 0; c < channels_; ++c) {
-        const std::size_t j = std::size_t(i) * channels_ + c;
-        row[j] = albedo(blk.object, c) / kPi * weight * acc[j];
-      }
+    for (std::size_t j = 0; j < rowSize_; ++j) row[j] = weight / kPi * acc[j];
   }
 }
 
@@ -267,6 +276,15 @@ core::Expected<PrtResult> Baker::run(PrtStats* stats) {
                                      std::to_string(c) + " = " + std::to_string(o.albedo[c]) +
                                      " is outside [0, 1]");
     grey = grey && o.albedo.r == o.albedo.g && o.albedo.g == o.albedo.b;
+    if (!o.vertexAlbedo.empty() && o.vertexAlbedo.size() != o.positions.size())
+      return core::Status::invalid(
+          "object '" + o.name + "': " + std::to_string(o.vertexAlbedo.size()) +
+          " vertex albedos for " + std::to_string(o.positions.size()) + " vertices");
+    for (const glm::vec3& a : o.vertexAlbedo) {
+      if (!(a.r >= 0.0f && a.r <= 1.0f && a.g >= 0.0f && a.g <= 1.0f && a.b >= 0.0f && a.b <= 1.0f))
+        return core::Status::invalid("object '" + o.name + "': a vertex albedo is outside [0, 1]");
+      grey = grey && a.r == a.g && a.g == a.b;
+    }
   }
   channels_ = s_.rgb || !grey ? 3 : 1;
   rowSize_ = std::size_t(n2_) * std::size_t(channels_);
@@ -353,10 +371,17 @@ core::Expected<PrtResult> Baker::run(PrtStats* stats) {
   for (std::size_t o = 0; o < objects_.size(); ++o) {
     PrtObjectTransfer& ot = result.objects[o];
     ot.name = objects_[o].name;
+    ot.albedoInTransfer = !objects_[o].albedoPerFragment();
     const std::size_t nv = world_[o].positions.size();
     ot.transfer.resize(nv * rowSize_);
     const double* src = transfer.data() + objectBase_[o] * rowSize_;
-    for (std::size_t j = 0; j < nv * rowSize_; ++j) ot.transfer[j] = static_cast<float>(src[j]);
+    for (std::size_t v = 0; v < nv; ++v)
+      for (std::size_t j = 0; j < rowSize_; ++j) {
+        const double rho = ot.albedoInTransfer
+                               ? albedo(std::uint32_t(o), std::uint32_t(v), int(j % channels_))
+                               : 1.0;
+        ot.transfer[v * rowSize_ + j] = static_cast<float>(rho * src[v * rowSize_ + j]);
+      }
     for (std::size_t v = 0; v < nv; ++v)
       if (world_[o].normals[v] == glm::vec3(0.0f))
         ot.skippedVertices.push_back(static_cast<std::uint32_t>(v));

@@ -107,6 +107,8 @@ core::Expected<WorldMesh> toWorld(const MeshObject& object) {
     if (finite3(n) && std::isfinite(len) && len > 1e-20) out.normals[v] = glm::vec3(n / len);
   }
   out.indices = object.indices;
+  out.material = object.material;
+  out.texcoords = object.texcoords;
   return out;
 }
 
@@ -144,10 +146,73 @@ glm::vec3 offsetRayOrigin(const glm::vec3& p, const glm::vec3& n) {
   return out;
 }
 
+namespace {
+
+// What a hit filter needs of one mesh: its face normals (single-sided) and what decides its
+// transmittance (MASK, BLEND, transmission).
+struct FilterData {
+  bool singleSided = false;
+  bool partial = false;
+  std::vector<glm::vec3> faceNormals;  // counter-clockwise, unnormalised
+  std::vector<std::uint32_t> indices;
+  std::vector<glm::vec2> texcoords;
+  SurfaceMaterial material;
+};
+
+// A uniform number in [0, 1) fixed by the ray and the triangle: the same decision whichever thread
+// traces the ray, in whatever batch.
+float passSample(float ox, float oy, float oz, float dx, float dy, float dz, unsigned prim) {
+  std::uint64_t h = 14695981039346656037ull;
+  for (float f : {ox, oy, oz, dx, dy, dz}) {
+    std::uint32_t b;
+    std::memcpy(&b, &f, 4);
+    h = (h ^ b) * 1099511628211ull;
+  }
+  h = (h ^ prim) * 1099511628211ull;
+  h ^= h >> 33;
+  h *= 0xff51afd7ed558ccdull;
+  h ^= h >> 33;
+  return float(h >> 40) * (1.0f / 16777216.0f);
+}
+
+void hitFilter(const RTCFilterFunctionNArguments* args) {
+  const auto* d = static_cast<const FilterData*>(args->geometryUserPtr);
+  for (unsigned i = 0; i < args->N; ++i) {
+    if (args->valid[i] != -1) continue;
+    const unsigned prim = RTCHitN_primID(args->hit, args->N, i);
+    const float dx = RTCRayN_dir_x(args->ray, args->N, i),
+                dy = RTCRayN_dir_y(args->ray, args->N, i),
+                dz = RTCRayN_dir_z(args->ray, args->N, i);
+    if (d->singleSided) {
+      const glm::vec3& n = d->faceNormals[prim];
+      if (n.x * dx + n.y * dy + n.z * dz > 0.0f) {  // arrives from behind: passes
+        args->valid[i] = 0;
+        continue;
+      }
+    }
+    if (!d->partial) continue;
+    glm::vec2 uv(0.0f);
+    if (!d->texcoords.empty()) {
+      const float u = RTCHitN_u(args->hit, args->N, i), v = RTCHitN_v(args->hit, args->N, i);
+      const std::uint32_t* t = &d->indices[3 * std::size_t(prim)];
+      uv = (1.0f - u - v) * d->texcoords[t[0]] + u * d->texcoords[t[1]] + v * d->texcoords[t[2]];
+    }
+    const float through = d->material.transmittance(uv);
+    if (through <= 0.0f) continue;
+    if (through >= 1.0f ||
+        passSample(RTCRayN_org_x(args->ray, args->N, i), RTCRayN_org_y(args->ray, args->N, i),
+                   RTCRayN_org_z(args->ray, args->N, i), dx, dy, dz, prim) < through)
+      args->valid[i] = 0;
+  }
+}
+
+}  // namespace
+
 struct RayScene::Impl {
   RTCDevice device = nullptr;
   RTCScene scene = nullptr;
   ErrorSink errors;
+  std::vector<std::unique_ptr<FilterData>> filters;  // user data of the filtered geometries
   ~Impl() {
     if (scene) rtcReleaseScene(scene);
     if (device) rtcReleaseDevice(device);
@@ -188,6 +253,31 @@ core::Expected<RayScene> RayScene::build(const std::vector<WorldMesh>& meshes) {
     }
     for (std::size_t v = 0; v < nv; ++v) std::memcpy(vb + 3 * v, &mesh.positions[v], 12);
     for (std::size_t i = 0; i < 3 * nt; ++i) ib[i] = mesh.indices[i];
+    const bool singleSided = !mesh.material.doubleSided;
+    const bool partial = !mesh.material.occludesFully();
+    if (singleSided || partial) {
+      auto fd = std::make_unique<FilterData>();
+      fd->singleSided = singleSided;
+      fd->partial = partial;
+      if (singleSided) {
+        fd->faceNormals.resize(nt);
+        for (std::size_t t = 0; t < nt; ++t) {
+          const glm::vec3 p0 = mesh.positions[mesh.indices[3 * t]],
+                          p1 = mesh.positions[mesh.indices[3 * t + 1]],
+                          p2 = mesh.positions[mesh.indices[3 * t + 2]];
+          fd->faceNormals[t] = glm::cross(p1 - p0, p2 - p0);
+        }
+      }
+      if (partial) {
+        fd->indices = mesh.indices;
+        fd->texcoords = mesh.texcoords.size() == nv ? mesh.texcoords : std::vector<glm::vec2>();
+        fd->material = mesh.material;
+      }
+      rtcSetGeometryUserData(geom, fd.get());
+      rtcSetGeometryIntersectFilterFunction(geom, hitFilter);
+      rtcSetGeometryOccludedFilterFunction(geom, hitFilter);
+      impl->filters.push_back(std::move(fd));
+    }
     rtcCommitGeometry(geom);
     rtcAttachGeometryByID(impl->scene, geom, static_cast<unsigned>(g));
     rtcReleaseGeometry(geom);

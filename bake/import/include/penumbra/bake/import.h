@@ -21,8 +21,9 @@ struct ImportOptions {
   bool prepare = true;
   PrepOptions prep;
   // Albedo (linear ρ). Precedence: albedoByName[object name] > albedoOverride > the file's
-  // material (glTF: baseColorFactor.rgb × mean of the sRGB-decoded base-colour texture; other
-  // formats: MeshObject's default 0.8).
+  // material (glTF: baseColorFactor.rgb, and per vertex × the base-colour texture filtered over
+  // the vertex's area, MeshObject::vertexAlbedo; other formats: MeshObject's default 0.8). An
+  // override is the whole ρ: it drops the texture.
   std::map<std::string, glm::vec3> albedoByName;
   std::optional<glm::vec3> albedoOverride;
 };
@@ -32,7 +33,11 @@ struct ImportOptions {
 //
 // glTF: walks the default scene (scene 0 when none is named; all parentless nodes when there are
 // no scenes) and emits one MeshObject per node × primitive with the node's world transform
-// (matrix, or T·R·S, accumulated down the hierarchy). TRIANGLES, TRIANGLE_STRIP and TRIANGLE_FAN
+// (matrix, or T·R·S, accumulated down the hierarchy), its material (doubleSided, alphaMode and
+// alphaCutoff, baseColorFactor, the base-colour texture with KHR_texture_transform and its
+// TEXCOORD set, KHR_materials_transmission's factor; quantized attributes of
+// KHR_mesh_quantization read as their normalized values) and, for skinned meshes, the skin
+// applied in the file's node pose (scene_mesh.h). TRIANGLES, TRIANGLE_STRIP and TRIANGLE_FAN
 // are imported (strips and fans become lists); POINTS and LINE* primitives are skipped and counted
 // in ImportedScene::skippedPrimitives.
 //

@@ -45,4 +45,9 @@ struct PrepOptions {
 // left is NOT an error here (importScene reports it). `stats` may be null. Deterministic.
 core::Status prepareMesh(MeshObject& mesh, const PrepOptions& options, MeshPrepStats* stats);
 
+// MeshObject::vertexAlbedo of a textured mesh: albedo × the base-colour texture averaged (in
+// linear light, trilinear over the mip chain) over the texture-space area the vertex stands for —
+// a third of each adjacent face's, a footprint √area texels wide. Clears it for untextured meshes.
+void computeVertexAlbedo(MeshObject& mesh);
+
 }  // namespace penumbra::bake

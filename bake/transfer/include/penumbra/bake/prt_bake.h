@@ -18,7 +18,9 @@
 //                  the previous bounce is gathered (gathering the running sum counts early bounces
 //                  again). Hits on the back of a surface (where the ray leaves along the hit
 //                  triangle's interpolated vertex normal) occlude but carry zero light.
-// n is the vertex normal, which decides the hemisphere; ρ the object's albedo.
+// n is the vertex normal, which decides the hemisphere; ρ the vertex's albedo
+// (MeshObject::albedoAt: per vertex for textured objects). Materials decide what rays pass
+// (ray_scene.h: single-sided surfaces from behind, MASK holes, BLEND / transmission).
 #pragma once
 
 #include <penumbra/bake/ray_scene.h>
@@ -67,6 +69,11 @@ struct PrtSettings {
 // transfer[v·order²·channels + i·channels + c] (RGB interleaved per coefficient).
 struct PrtObjectTransfer {
   std::string name;
+  // true: T includes the object's own ρ/π as above. false (MeshObject::albedoPerFragment: a
+  // base-colour texture): T is baked for ρ = 1 at the receiver — (1/π)·cosine·visibility plus the
+  // bounces, whose light already carries the albedos of the surfaces it bounced off — and the
+  // runtime multiplies by ρ per fragment (texture × baseColorFactor).
+  bool albedoInTransfer = true;
   std::vector<float> transfer;
   std::vector<std::uint32_t> skippedVertices;  // rows left zero: the normal was zero or not finite
                                                // (e.g. vertices no face uses)

@@ -19,10 +19,19 @@ namespace penumbra::bake {
 // A MeshObject carried to world space: position = worldFromObject·p (in double, then rounded),
 // normal = normalize(inverse-transpose·n). Normals that are not finite or have zero length stay
 // zero (the bake skips those vertices). Indices are copied unchanged.
+//
+// Materials (scene_mesh.h) decide what a ray may pass: through a single-sided surface reached from
+// behind (the ray's direction along its counter-clockwise face normal), through a MASK hole, and
+// — with probability equal to the transmittance 1 − α (BLEND) or the transmission factor — through
+// a partly transparent surface. The probabilistic pass is decided by a hash of the ray and the
+// triangle, so bakes stay deterministic; averaged over a vertex's many rays it gives the surface's
+// transmittance.
 struct WorldMesh {
   std::vector<glm::vec3> positions;
   std::vector<glm::vec3> normals;
   std::vector<std::uint32_t> indices;
+  SurfaceMaterial material;
+  std::vector<glm::vec2> texcoords;  // the base-colour texture's, when it has one
 };
 
 // Invalid input when a position or the transform is not finite, an index is out of range, the
@@ -60,7 +69,8 @@ struct RayHit {
 class RayScene {
  public:
   // One triangle geometry per mesh (geometry id = mesh index), RTC_SCENE_FLAG_ROBUST, build quality
-  // high. Positions must be finite (toWorld checks). Internal error when Embree fails.
+  // high, with a hit filter on the meshes whose material lets rays through (above). Positions must
+  // be finite (toWorld checks). Internal error when Embree fails.
   static core::Expected<RayScene> build(const std::vector<WorldMesh>& meshes);
 
   RayScene(RayScene&&) noexcept;
