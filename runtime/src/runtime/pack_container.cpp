@@ -221,6 +221,26 @@ core::Status PackParser::parseChunkTable() {
                       std::to_string(c.count) + " (expected one 64-byte header); file corrupt");
         }
         break;
+      case pack::kChunkMaterial:
+        if (et != pack::ElementType::kBytes) return wrongType("0 (bytes)");
+        if (c.size != pack::kMatlSize || c.count != 1) {
+          return fail(chunkLabel(i) + " holds " + std::to_string(c.size) + " bytes, count " +
+                      std::to_string(c.count) + " (expected one 64-byte record); file corrupt");
+        }
+        break;
+      case pack::kChunkTexcoords:
+        if (et != pack::ElementType::kFloat32) return wrongType("1 (float32)");
+        if (c.size != std::uint64_t{c.count} * pack::kTexcoordBytes) return sizeMismatch(8);
+        break;
+      case pack::kChunkImage:
+        // The header's width and height are checked against the size where an object binds it.
+        if (et != pack::ElementType::kBytes) return wrongType("0 (bytes)");
+        if (c.size < pack::kImgeHeaderSize || c.count != 1) {
+          return fail(chunkLabel(i) + " holds " + std::to_string(c.size) + " bytes, count " +
+                      std::to_string(c.count) +
+                      " (expected one image of at least a 16-byte header); file corrupt");
+        }
+        break;
       case pack::kChunkSceneUnits:
       case pack::kChunkSceneEnvironments:
       case pack::kChunkSceneObjects:

@@ -24,11 +24,13 @@ inline constexpr char kMagic[8] = {'P', 'N', 'M', 'B', 'R', 'P', 'A', 'K'};
 inline constexpr std::uint32_t kVersionMajor = 1;
 // The newest minor this code reads and writes. A writer stamps the oldest minor that holds what it
 // writes, so a pack without the newer chunks is exactly an older file: 1.0 (mesh and SH transfer),
-// 1.1 (adds the wavelet chunks), 1.2 (adds environment lighting and the scene manifest).
-inline constexpr std::uint32_t kVersionMinor = 2;
+// 1.1 (adds the wavelet chunks), 1.2 (adds environment lighting and the scene manifest), 1.3 (adds
+// surface materials, texture coordinates and base-colour images).
+inline constexpr std::uint32_t kVersionMinor = 3;
 inline constexpr std::uint32_t kVersionMinorBase = 0;
 inline constexpr std::uint32_t kVersionMinorWavelet = 1;
 inline constexpr std::uint32_t kVersionMinorScene = 2;
+inline constexpr std::uint32_t kVersionMinorMaterial = 3;
 
 inline constexpr std::size_t kAlignment = 64;  // of every chunk and of the chunk table
 inline constexpr std::uint32_t kNoChunk = 0xFFFFFFFFu;
@@ -106,6 +108,10 @@ inline constexpr std::uint32_t kChunkSceneUnits = fourcc("SUNT");         // kSu
 inline constexpr std::uint32_t kChunkSceneEnvironments = fourcc("SENV");  // kSenvSize records
 inline constexpr std::uint32_t kChunkSceneObjects = fourcc("SOBJ");       // kSobjSize records
 inline constexpr std::uint32_t kChunkSceneParts = fourcc("SPRT");         // kSprtSize records
+// 1.3: an object's surface material, its base-colour texture coordinates and image.
+inline constexpr std::uint32_t kChunkMaterial = fourcc("MATL");   // kMatlSize bytes
+inline constexpr std::uint32_t kChunkTexcoords = fourcc("VTEX");  // f32 u v per vertex
+inline constexpr std::uint32_t kChunkImage = fourcc("IMGE");      // kImgeHeaderSize + w·h·4 bytes
 
 // ---- Object record (OBJS): kObjectRecordSize bytes in 1.0, the stride is OBJS size / count ------
 inline constexpr std::size_t kObjectRecordSize = 256;  // the minimum stride
@@ -124,13 +130,17 @@ inline constexpr std::size_t kObjectNormalsChunk = 176;    // VNRM
 inline constexpr std::size_t kObjectIndicesChunk = 180;    // INDX
 inline constexpr std::size_t kObjectTransferChunk = 184;   // TRSF or kNoChunk
 inline constexpr std::size_t kObjectWaveletChunk = 188;    // 1.1: WVLT when kObjectFlagWavelet
-inline constexpr std::size_t kObjectReserved = 192;        // u8[64]: 0
+inline constexpr std::size_t kObjectMaterialChunk = 192;   // 1.3: MATL when kObjectFlagMaterial
+inline constexpr std::size_t kObjectReserved = 196;        // u8[60]: 0
 static_assert(kObjectWorldFromObject % 8 == 0 && kObjectWorldFromObject + 16 * 8 == kObjectAlbedo);
 static_assert(kObjectAlbedo + 3 * 4 == kObjectPositionsChunk);
-static_assert(kObjectReserved + 64 == kObjectRecordSize && kObjectRecordSize % 8 == 0);
+static_assert(kObjectWaveletChunk + 4 == kObjectMaterialChunk &&
+              kObjectMaterialChunk + 4 == kObjectReserved);
+static_assert(kObjectReserved + 60 == kObjectRecordSize && kObjectRecordSize % 8 == 0);
 
 inline constexpr std::uint32_t kObjectFlagAlbedoInTransfer = 1u << 0;
-inline constexpr std::uint32_t kObjectFlagWavelet = 1u << 1;  // 1.1
+inline constexpr std::uint32_t kObjectFlagWavelet = 1u << 1;   // 1.1
+inline constexpr std::uint32_t kObjectFlagMaterial = 1u << 2;  // 1.3
 
 // ---- Wavelet transport header (WVLT, 1.1) -------------------------------------------------------
 inline constexpr std::size_t kWaveletHeaderSize = 128;
@@ -250,6 +260,43 @@ inline constexpr std::size_t kSprtName = 0;              // string
 inline constexpr std::size_t kSprtPackObject = 8;        // string: the object's name in its packs
 inline constexpr std::size_t kSprtWorldFromObject = 16;  // f64[16], column-major (glm::dmat4)
 static_assert(kSprtWorldFromObject % 8 == 0 && kSprtWorldFromObject + 16 * 8 == kSprtSize);
+
+// ---- Surface material (MATL, 1.3) ---------------------------------------------------------------
+// glTF 2.0 §3.9 as bake::SurfaceMaterial holds it; runtime::PackMaterial is the decoded form.
+inline constexpr std::size_t kMatlSize = 64;
+inline constexpr std::uint32_t kMatlLayoutVersion = 1;
+inline constexpr std::size_t kMatlLayout = 0;            // u32
+inline constexpr std::size_t kMatlFlags = 4;             // u32 kMatlFlag*
+inline constexpr std::size_t kMatlAlphaMode = 8;         // u32 runtime::PackAlphaMode
+inline constexpr std::size_t kMatlAlphaCutoff = 12;      // f32, finite, >= 0
+inline constexpr std::size_t kMatlBaseColorFactor = 16;  // f32[4] linear RGBA, each in [0, 1]
+inline constexpr std::size_t kMatlTransmission = 32;     // f32 in [0, 1]
+inline constexpr std::size_t kMatlTexcoordsChunk = 36;   // u32 VTEX or kNoChunk
+inline constexpr std::size_t kMatlImageChunk = 40;       // u32 IMGE or kNoChunk (as VTEX)
+inline constexpr std::size_t kMatlReserved = 44;         // u8[20]: 0
+static_assert(kMatlBaseColorFactor + 4 * 4 == kMatlTransmission &&
+              kMatlTransmission + 4 == kMatlTexcoordsChunk);
+static_assert(kMatlImageChunk + 4 == kMatlReserved && kMatlReserved + 20 == kMatlSize);
+inline constexpr std::uint32_t kMatlFlagDoubleSided = 1u << 0;
+// Every other flag bit is 0: a new bit would change how the surface is drawn, which an older
+// reader must not miss, so it comes with a new layout version.
+inline constexpr std::uint32_t kMatlFlagsKnown = kMatlFlagDoubleSided;
+inline constexpr std::uint32_t kMaxAlphaMode = 2;  // kOpaque 0, kMask 1, kBlend 2
+
+// VTEX: u v float32 per vertex.
+inline constexpr std::size_t kTexcoordBytes = 2 * 4;
+
+// ---- Base-colour image (IMGE, 1.3): a header, then the texels -----------------------------------
+inline constexpr std::size_t kImgeHeaderSize = 16;
+inline constexpr std::size_t kImgeWidth = 0;      // u32, >= 1
+inline constexpr std::size_t kImgeHeight = 4;     // u32, >= 1
+inline constexpr std::size_t kImgeFormat = 8;     // u32 kImageFormat*
+inline constexpr std::size_t kImgeReserved = 12;  // u32: 0
+inline constexpr std::size_t kImgeTexels = 16;    // u8[w·h·4], row-major, row 0 the top row
+static_assert(kImgeReserved + 4 == kImgeTexels && kImgeTexels == kImgeHeaderSize);
+// RGBA8: r g b sRGB-encoded, a linear (glTF's base-colour texture as its PNG or JPEG holds it).
+inline constexpr std::uint32_t kImageFormatSrgba8 = 0;
+inline constexpr std::size_t kImageTexelBytes = 4;
 
 // A string field: u32 offset into STRS, then u32 length.
 inline constexpr std::size_t kStringOffset = 0;

@@ -1,6 +1,7 @@
-// The object stages of the .pnb reader (docs/PACK_FORMAT.md, checks 5 and 7): every OBJS record
-// bound to its VPOS, VNRM, INDX and TRSF chunks with consistent counts, unique names, then the
-// contents (finite values, indices < vertex count), each shared chunk scanned once.
+// The object stages of the .pnb reader (docs/PACK_FORMAT.md, checks 5 and 8): every OBJS record
+// bound to its VPOS, VNRM, INDX and TRSF chunks (and its WVLT and MATL) with consistent counts,
+// unique names, then the contents (finite values, indices < vertex count), each shared chunk
+// scanned once.
 #include <penumbra/core/sh.h>
 
 #include <algorithm>
@@ -26,6 +27,7 @@ core::Status PackParser::parseObjects(PackView& view) {
   view.objects_.resize(static_cast<std::size_t>(count));
   chunkOf_.assign(static_cast<std::size_t>(count), {0, 0, 0, 0});
   waveletChunkOf_.assign(static_cast<std::size_t>(count), {});
+  materialChunkOf_.assign(static_cast<std::size_t>(count), {SIZE_MAX, SIZE_MAX, SIZE_MAX});
   for (std::size_t i = 0; i < count; ++i) {
     const std::uint64_t r = objs.offset + i * stride;
     PackView::Object& o = view.objects_[i];
@@ -92,6 +94,13 @@ core::Status PackParser::parseObjects(PackView& view) {
       if (core::Status s = parseWavelet(i, u32(r + pack::kObjectWaveletChunk), owner, o); !s) {
         return s;
       }
+    }
+    const std::uint32_t chunkMat = u32(r + pack::kObjectMaterialChunk);
+    if ((flags & pack::kObjectFlagMaterial) != 0) {
+      if (core::Status s = parseMaterial(i, chunkMat, owner, o); !s) return s;
+    } else if (chunkMat != 0) {
+      return fail(owner + " names chunk " + std::to_string(chunkMat) +
+                  " for a material but its record's material flag is clear; file corrupt");
     }
 
     if (chunkTrs == pack::kNoChunk) {
@@ -194,6 +203,9 @@ core::Status PackParser::checkContents(const PackView& view) {
     }
     if (info.hasWavelet) {
       if (core::Status s = checkWaveletContents(oi, o, owner); !s) return s;
+    }
+    if (info.hasTexture) {
+      if (core::Status s = checkMaterialContents(oi, o, owner); !s) return s;
     }
     if (!o.transfer) continue;
     Chunk& trs = chunks_[chunkOf_[oi][3]];

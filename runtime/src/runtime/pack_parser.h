@@ -1,8 +1,8 @@
 // The validating .pnb reader's private parser (docs/PACK_FORMAT.md, "What the reader checks"). One
 // PackParser walks one buffer through the stages in run(), each stage in its own file:
 // pack_container.cpp (header, chunk table, overlaps, checksums, chunk binding), pack_objects.cpp
-// (object table and contents), pack_wavelet.cpp (WVLT), pack_environment.cpp (ENVH),
-// pack_scene.cpp (SCNH). Every offset, size and count is checked
+// (object table and contents), pack_wavelet.cpp (WVLT), pack_material.cpp (MATL, 1.3),
+// pack_environment.cpp (ENVH), pack_scene.cpp (SCNH). Every offset, size and count is checked
 // against the buffer before it is used, in 64-bit arithmetic that cannot overflow, so adversarial
 // bytes (tests/fuzz/pack_reader_fuzz.cpp) yield an error, never an out-of-bounds read.
 #pragma once
@@ -89,6 +89,11 @@ class PackParser {
                             PackView::Object& o);
   core::Status checkWaveletContents(std::size_t object, const PackView::Object& o,
                                     const std::string& owner);
+  // pack_material.cpp
+  core::Status parseMaterial(std::size_t object, std::uint32_t materialChunk,
+                             const std::string& owner, PackView::Object& o);
+  core::Status checkMaterialContents(std::size_t object, const PackView::Object& o,
+                                     const std::string& owner);
   // pack_environment.cpp
   core::Status parseEnvironment(PackView& view);
   core::Status checkEnvironmentContents(const PackView& view);
@@ -107,6 +112,8 @@ class PackParser {
   std::vector<std::array<std::size_t, 4>> chunkOf_;  // per object: VPOS VNRM INDX TRSF chunk
   // Per object: WVLT + the arrays.
   std::vector<std::array<std::size_t, 1 + pack::kWaveletArrayCount>> waveletChunkOf_;
+  // Per object: MATL VTEX IMGE, SIZE_MAX where absent.
+  std::vector<std::array<std::size_t, 3>> materialChunkOf_;
   std::size_t objsChunk_ = 0, strsChunk_ = 0, metaChunk_ = SIZE_MAX;
   std::size_t envChunk_ = SIZE_MAX, sceneChunk_ = SIZE_MAX;  // ENVH, SCNH (at most one each)
 };

@@ -1,6 +1,7 @@
-// What a 1.2 environment or scene manifest must satisfy to be stored in a pack, as one routine each
-// that the writer runs on its input (bake/pack) and the reader on what it decoded
-// (pack_environment.cpp, pack_scene.cpp): a bake can then never write a pack the runtime refuses.
+// What a 1.2 environment or scene manifest or a 1.3 surface material must satisfy to be stored in a
+// pack, as one routine each that the writer runs on its input (bake/pack) and the reader on what it
+// decoded (pack_environment.cpp, pack_scene.cpp, pack_material.cpp): a bake can then never write a
+// pack the runtime refuses.
 // The reader's own checks of the bytes (bounds, counts, reserved bytes) come first; these see
 // well-formed values only. Messages name the record ("scene object 'x': ..."), without the pack.
 #pragma once
@@ -25,5 +26,10 @@ core::Status validateEnvironment(const core::EnvironmentLighting& lighting);
 // order and covering every part once; all doubles finite and bakedFromWorld a proper rotation
 // (RᵀR = I and det R = 1 within 1e-6).
 core::Status validateScene(const SceneManifestView& scene);
+
+// Alpha mode a PackAlphaMode, alpha cutoff finite and >= 0, every baseColorFactor component and the
+// transmission in [0, 1] (NaN refused). The message says what is wrong without naming the object
+// ("has transmission 1.500000, outside [0, 1]"): callers put "<object>'s material " before it.
+core::Status validateMaterial(const PackMaterial& material);
 
 }  // namespace penumbra::runtime::pack

@@ -1,6 +1,6 @@
-// PackView's accessors (penumbra/runtime/pack.h): spans into the validated buffer, the transfer
-// widened from IEEE binary16 on request, and copies of the wavelet transport and of the
-// environment lighting.
+// PackView's accessors (penumbra/runtime/pack.h): spans into the validated buffer (geometry,
+// texture coordinates and images), the transfer widened from IEEE binary16 on request, and copies
+// of the wavelet transport and of the environment lighting.
 #include <penumbra/runtime/pack.h>
 
 #include <cstring>
@@ -53,6 +53,17 @@ void PackView::copyTransferFloat32(std::size_t i, float* out, std::size_t outCou
     const std::uint16_t* h = static_cast<const std::uint16_t*>(o.transfer);
     for (std::size_t k = 0; k < n; ++k) out[k] = pack::halfToFloat(h[k]);
   }
+}
+
+Span<float> PackView::texcoords(std::size_t i) const {
+  const Object& o = at(i);
+  if (!o.info.hasTexture) return {};
+  return {o.texcoords, std::size_t{o.info.vertexCount} * 2};
+}
+
+PackImage PackView::baseColorImage(std::size_t i) const {
+  const Object& o = at(i);
+  return o.info.hasTexture ? o.image : PackImage{};
 }
 
 PackView::WaveletArrays PackView::waveletArrays(std::size_t i) const {

@@ -1,7 +1,7 @@
-// The .pnb pack file: baked objects (mesh + SH transfer, wavelet transport) that the runtime
-// relights, environment lighting and scene manifests (1.2). Byte layout in docs/PACK_FORMAT.md
-// (named offsets: runtime/src/runtime/pack_layout.h, private to the reader and the writer);
-// bake/pack (penumbra::bake::PackBuilder) writes it, this header reads it.
+// The .pnb pack file: baked objects (mesh + SH transfer, wavelet transport, surface material) that
+// the runtime relights, environment lighting and scene manifests (1.2). Byte layout in
+// docs/PACK_FORMAT.md (named offsets: runtime/src/runtime/pack_layout.h, private to the reader and
+// the writer); bake/pack (penumbra::bake::PackBuilder) writes it, this header reads it.
 //
 // Reading validates everything before handing out a pointer: magic, version (the major must match,
 // a newer minor is accepted), sizes, header and chunk-table checksums, every chunk inside the file,
@@ -21,6 +21,10 @@
 //   included. Value of vertex v, coefficient k, channel c is at (v·order² + k)·channels + c. With
 //   albedoInTransfer false, T was baked for ρ = 1 and the caller multiplies B by `albedo` (the
 //   natural choice for one channel and a coloured albedo).
+// - Material (1.3, glTF 2.0 §3.9): see PackMaterial and PackImage. With a texture, ρ per fragment
+//   is albedo × the texture's decoded (linear) rgb at the interpolated texcoords: albedo already
+//   is baseColorFactor.rgb, and such objects are baked with albedoInTransfer false (T for ρ = 1).
+//   α = baseColorFactor.a × the texture's alpha (× 1 without one).
 // - Everything is little-endian; this reader only runs on little-endian hosts.
 #pragma once
 
@@ -78,6 +82,32 @@ class Span {
   std::size_t size_ = 0;
 };
 
+// 1.3: how a surface is drawn (glTF 2.0 §3.9.4 alpha coverage). The numbers are the file's.
+enum class PackAlphaMode : std::uint32_t {
+  kOpaque = 0,  // α ignored
+  kMask = 1,    // α < alphaCutoff is a hole (discarded), else opaque
+  kBlend = 2,   // α blends the surface over what lies behind it
+};
+
+// 1.3: the surface material the bake honoured (bake::SurfaceMaterial), validated on parse.
+struct PackMaterial {
+  bool doubleSided = true;  // false: cull back faces (counter-clockwise front faces)
+  PackAlphaMode alphaMode = PackAlphaMode::kOpaque;
+  float alphaCutoff = 0.5f;  // kMask only; finite, >= 0
+  // glTF's baseColorFactor, linear RGBA, each in [0, 1]; its alpha times the texture's is α.
+  float baseColorFactor[4] = {1, 1, 1, 1};
+  // KHR_materials_transmission's factor in [0, 1]: the fraction of light that passes through a
+  // thin-walled surface where it is not cut out (no refraction).
+  float transmission = 0.0f;
+};
+
+// 1.3: a base-colour image, RGBA8 with r g b sRGB-encoded and a linear, row 0 the top row (glTF's
+// v = 0): texel (x, y) is srgba8[4·(y·width + x) + c]. Sampled with glTF's default REPEAT wrap.
+struct PackImage {
+  std::uint32_t width = 0, height = 0;  // >= 1 each when present
+  Span<std::uint8_t> srgba8;            // width·height·4 bytes in the pack's buffer
+};
+
 struct PackObjectInfo {
   std::string_view name;  // unique within the pack; points into the pack's buffer
   std::uint32_t vertexCount = 0;
@@ -91,6 +121,9 @@ struct PackObjectInfo {
   float albedo[3] = {0, 0, 0};  // linear diffuse reflectance ρ per channel
 
   bool hasWavelet = false;  // 1.1: see PackView::wavelet()
+
+  PackMaterial material;    // 1.3: the default unless the object has a MATL
+  bool hasTexture = false;  // 1.3: VTEX + IMGE present, see PackView::texcoords()
 
   bool hasTransfer() const { return order != 0; }
   // order² × channels: the values per vertex.
@@ -198,6 +231,12 @@ class PackView {
   // object(i).transferValueCount() floats.
   void copyTransferFloat32(std::size_t i, float* out, std::size_t outCount) const;
 
+  // 1.3: the base-colour texture's coordinates, u v per vertex (2 × vertexCount floats, finite;
+  // KHR_texture_transform already applied; v = 0 is the image's top row), and its image (several
+  // objects may share one). Both empty unless object(i).hasTexture.
+  Span<float> texcoords(std::size_t i) const;
+  PackImage baseColorImage(std::size_t i) const;
+
   // The object's wavelet transport header, or null when it has none.
   const PackWaveletInfo* wavelet(std::size_t i) const {
     return at(i).info.hasWavelet ? &at(i).wavelet : nullptr;
@@ -251,6 +290,8 @@ class PackView {
     const float* normals = nullptr;
     const std::uint32_t* indices = nullptr;
     const void* transfer = nullptr;
+    const float* texcoords = nullptr;  // VTEX payload (hasTexture)
+    PackImage image;                   // IMGE texels (hasTexture)
     PackWaveletInfo wavelet;
     const unsigned char* wv[8] = {};  // WRUN WBLK WSCL WNZB WIDX WVAL WNRM WALB payloads
   };
