@@ -1,6 +1,7 @@
 // The pack writer's private pieces (docs/PACK_FORMAT.md): a chunk as it will be laid out, the
-// little-endian field writers, the 1.2 string table, and the builders of the environment and scene
-// chunks (pack_environment_scene.cpp) that PackBuilder::stream() appends after the objects'.
+// little-endian field writers, the 1.2 string table, the builders of the environment and scene
+// chunks (pack_environment_scene.cpp) that PackBuilder::stream() appends after the objects', and
+// the 1.3 material chunks (pack_material.cpp) it appends after each object's own.
 #pragma once
 
 #include <penumbra/bake/pack_writer.h>
@@ -12,6 +13,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
+#include <deque>
 #include <functional>
 #include <map>
 #include <string>
@@ -23,14 +25,20 @@
 namespace penumbra::bake::pack_chunks {
 
 // One chunk: its table entry, and the payload bytes owned by the caller until the pack is emitted.
+// The payload is `prefix` (prefixSize bytes, e.g. an image's header) followed by `data`, so a
+// header needs no copy of the array behind it.
 struct ChunkSpec {
   std::uint32_t type;
   runtime::pack::ElementType element;
   std::uint32_t count;
   const void* data;
   std::size_t size;
+  const void* prefix = nullptr;
+  std::size_t prefixSize = 0;
   std::uint64_t offset = 0;
   std::uint32_t crc = 0;
+
+  std::uint64_t payloadSize() const { return std::uint64_t{prefixSize} + size; }
 };
 
 inline void put32(std::string& s, std::size_t off, std::uint32_t v) { std::memcpy(&s[off], &v, 4); }
@@ -59,5 +67,28 @@ nlohmann::json appendEnvironment(const core::EnvironmentLighting& lighting,
 // the scene's META summary.
 nlohmann::json appendScene(const PackSceneDesc& scene, StringTable& strings,
                            std::array<std::string, 5>& storage, std::vector<ChunkSpec>& chunks);
+
+// ---- 1.3: surface materials (pack_material.cpp) ------------------------------------------------
+
+// Whether `m` is written as MATL: anything but the default material (double-sided, opaque, factor
+// 1, no transmission, no texture; the cutoff of an opaque material does not count).
+bool writesMaterial(const SurfaceMaterial& m);
+
+// The material part of PackBuilder::addObject: the reader's value rules (validateMaterial), the
+// texture's size and the texture coordinates. `who` names the object.
+core::Status checkMaterial(const PackObject& o, const std::string& who);
+
+// What the MATL and IMGE chunks of a pack point into while it is emitted (a deque, so appending
+// never moves them), and the chunk index of each image already written.
+struct MaterialStorage {
+  std::deque<std::string> records;       // MATL payloads
+  std::deque<std::string> imageHeaders;  // IMGE headers, the texels follow from the Texture
+  std::map<const Texture*, std::uint32_t> images;
+};
+
+// Appends MATL for `o` (checked; writesMaterial true), with a texture its VTEX and, unless an
+// earlier object wrote the same image, its IMGE. Returns the material's META summary.
+nlohmann::json appendMaterial(const PackObject& o, MaterialStorage& storage,
+                              std::vector<ChunkSpec>& chunks);
 
 }  // namespace penumbra::bake::pack_chunks

@@ -29,8 +29,9 @@ using pack_chunks::put64;
 
 namespace {
 
-std::uint32_t zcrc(const void* data, std::size_t size) {
-  uLong crc = ::crc32(0L, Z_NULL, 0);
+// Pass the previous result as `start` to continue over several pieces (zlib's CRC of nothing is 0).
+std::uint32_t zcrc(const void* data, std::size_t size, std::uint32_t start = 0) {
+  uLong crc = start;
   const Bytef* p = static_cast<const Bytef*>(data);
   while (size > 0) {  // zlib takes uInt lengths
     const uInt n = static_cast<uInt>(std::min<std::size_t>(size, 1u << 30));
@@ -209,6 +210,7 @@ core::Status PackBuilder::addObject(PackObject o) {
   if (o.hasWavelet) {
     if (core::Status s = checkWavelet(o, who); !s) return s;
   }
+  if (core::Status s = pack_chunks::checkMaterial(o, who); !s) return s;
   stored.object = std::move(o);
   objects_.push_back(std::move(stored));
   return core::Status::ok();
@@ -232,11 +234,11 @@ core::Status emitPack(const std::vector<ChunkSpec>& chunksIn, std::uint32_t mino
   std::uint64_t cursor = alignUp(pk::kHeaderSize + tableSize);
   for (ChunkSpec& c : chunks) {
     c.offset = cursor;
-    c.crc = zcrc(c.data, c.size);
-    cursor = alignUp(cursor + c.size);
+    c.crc = zcrc(c.data, c.size, zcrc(c.prefix, c.prefixSize));
+    cursor = alignUp(cursor + c.payloadSize());
   }
   const std::uint64_t fileSize =
-      chunks.empty() ? cursor : chunks.back().offset + chunks.back().size;
+      chunks.empty() ? cursor : chunks.back().offset + chunks.back().payloadSize();
 
   std::string table(tableSize, '\0');
   for (std::size_t i = 0; i < chunks.size(); ++i) {
@@ -244,7 +246,7 @@ core::Status emitPack(const std::vector<ChunkSpec>& chunksIn, std::uint32_t mino
     put32(table, e + pk::kEntryType, chunks[i].type);
     put32(table, e + pk::kEntryFlags, static_cast<std::uint32_t>(chunks[i].element));
     put64(table, e + pk::kEntryOffset, chunks[i].offset);
-    put64(table, e + pk::kEntrySize, chunks[i].size);
+    put64(table, e + pk::kEntrySize, chunks[i].payloadSize());
     put32(table, e + pk::kEntryCrc, chunks[i].crc);
     put32(table, e + pk::kEntryCount, chunks[i].count);
   }
@@ -273,6 +275,7 @@ core::Status emitPack(const std::vector<ChunkSpec>& chunksIn, std::uint32_t mino
   if (core::Status s = write(table.data(), table.size()); !s) return s;
   for (const ChunkSpec& c : chunks) {
     if (core::Status s = padTo(c.offset); !s) return s;
+    if (core::Status s = write(c.prefix, c.prefixSize); !s) return s;
     if (core::Status s = write(c.data, c.size); !s) return s;
   }
   return core::Status::ok();
@@ -292,7 +295,8 @@ core::Status PackBuilder::stream(
   std::vector<ChunkSpec> chunks;
   std::vector<std::string> waveletHeaders;
   waveletHeaders.reserve(objects_.size());
-  bool anyWavelet = false;
+  pack_chunks::MaterialStorage materials;
+  bool anyWavelet = false, anyMaterial = false;
   // Fixed first three chunks; object chunks follow in object order.
   chunks.push_back({pk::kChunkMeta, pk::ElementType::kBytes, 0, nullptr, 0});
   chunks.push_back({pk::kChunkStrings, pk::ElementType::kBytes, 0, nullptr, 0});
@@ -313,8 +317,10 @@ core::Status PackBuilder::stream(
     put32(records, r + pk::kObjectChannels, o.transferChannels);
     put32(records, r + pk::kObjectStorage,
           o.transferOrder == 0 ? 0u : static_cast<std::uint32_t>(o.transferStorage));
+    const bool material = pack_chunks::writesMaterial(o.material);
     const std::uint32_t flags = (o.albedoInTransfer ? pk::kObjectFlagAlbedoInTransfer : 0u) |
-                                (o.hasWavelet ? pk::kObjectFlagWavelet : 0u);
+                                (o.hasWavelet ? pk::kObjectFlagWavelet : 0u) |
+                                (material ? pk::kObjectFlagMaterial : 0u);
     put32(records, r + pk::kObjectFlags, flags);
     for (int c = 0; c < 4; ++c) {
       for (int row = 0; row < 4; ++row) {
@@ -411,6 +417,12 @@ core::Status PackBuilder::stream(
       if (o.waveletRows == WaveletRows::kPixels)
         waveletJson["image"] = {o.imageWidth, o.imageHeight};
     }
+    nlohmann::json materialJson = nullptr;
+    if (material) {
+      anyMaterial = true;
+      put32(records, r + pk::kObjectMaterialChunk, static_cast<std::uint32_t>(chunks.size()));
+      materialJson = pack_chunks::appendMaterial(o, materials, chunks);
+    }
     list.push_back({{"name", o.name},
                     {"vertices", nv},
                     {"triangles", nt},
@@ -421,6 +433,7 @@ core::Status PackBuilder::stream(
                                                                                  : "float32"},
                     {"albedoInTransfer", o.albedoInTransfer}});
     if (o.hasWavelet) list.back()["wavelet"] = waveletJson;
+    if (material) list.back()["material"] = materialJson;
   }
   // 1.2: the environment and the scene manifest, after every object's chunks.
   pack_chunks::StringTable stringTable(strings);
@@ -432,9 +445,10 @@ core::Status PackBuilder::stream(
                                                      stringTable, environmentHeader, chunks);
   }
   if (scene_) sceneJson = pack_chunks::appendScene(*scene_, stringTable, sceneStorage, chunks);
-  const std::uint32_t minor = environment_ || scene_ ? pk::kVersionMinorScene
-                              : anyWavelet           ? pk::kVersionMinorWavelet
-                                                     : pk::kVersionMinorBase;
+  const std::uint32_t minor = anyMaterial              ? pk::kVersionMinorMaterial
+                              : environment_ || scene_ ? pk::kVersionMinorScene
+                              : anyWavelet             ? pk::kVersionMinorWavelet
+                                                       : pk::kVersionMinorBase;
 
   if (chunks.size() > std::numeric_limits<std::uint32_t>::max() ||
       strings.size() > std::numeric_limits<std::uint32_t>::max()) {

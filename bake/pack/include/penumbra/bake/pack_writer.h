@@ -2,12 +2,13 @@
 //
 // Collect objects, an environment's lighting, a scene manifest and a metadata JSON document, then
 // write(): the file is assembled in a fixed order (header, chunk table, META, STRS, OBJS, then per
-// object VPOS VNRM INDX TRSF and the wavelet chunks WVLT WRUN WBLK WSCL WNZB WIDX WVAL WNRM WALB
-// when present, then ENVH ESHR ESHW EWIN ECUB, then SCNH SUNT SENV SOBJ SPRT), every chunk 64-byte
+// object VPOS VNRM INDX TRSF, the wavelet chunks WVLT WRUN WBLK WSCL WNZB WIDX WVAL WNRM WALB and
+// the material chunks MATL VTEX IMGE when present (an image shared by several objects once, with
+// the first), then ENVH ESHR ESHW EWIN ECUB, then SCNH SUNT SENV SOBJ SPRT), every chunk 64-byte
 // aligned with zeroed padding, no timestamps in the binary part, so identical input gives a
 // byte-identical file. The version is the oldest that holds the content: 1.0, 1.1 with wavelet
-// transport, 1.2 with an environment or a scene. The output goes through writeFileAtomic: a failed
-// write leaves the old pack in place.
+// transport, 1.2 with an environment or a scene, 1.3 with a surface material. The output goes
+// through writeFileAtomic: a failed write leaves the old pack in place.
 #pragma once
 
 #include <penumbra/bake/scene_mesh.h>
@@ -18,6 +19,7 @@
 
 #include <glm/mat3x3.hpp>
 #include <glm/mat4x4.hpp>
+#include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 
 #include <cstdint>
@@ -59,10 +61,19 @@ struct PackObject {
   WaveletRows waveletRows = WaveletRows::kVertices;
   std::uint32_t imageWidth = 0, imageHeight = 0;
   bool waveletDithered = false;
+
+  // 1.3: the surface material (bake/scene_mesh.h). Written as MATL (+ VTEX + IMGE with a texture)
+  // when it differs from the default (double-sided, opaque, factor 1, no transmission, no texture);
+  // the alpha cutoff alone (meaningless for OPAQUE) does not count, and the reader then gives 0.5.
+  // Alpha cutoff finite and >= 0, factor and transmission in [0, 1]; a texture at least 1×1 with
+  // width·height·4 bytes. Objects sharing one texture (the same shared_ptr) share one IMGE.
+  SurfaceMaterial material;
+  std::vector<glm::vec2> texcoords;  // one per position when material.baseColorTexture is set
+                                     // (finite, glTF's uv: v = 0 the image's top row), else empty
 };
 
-// A pack object holding `mesh`'s name, world transform, albedo and geometry, without transfer: what
-// every bake starts from before it adds its SH or wavelet data.
+// A pack object holding `mesh`'s name, world transform, albedo, geometry, material and texture
+// coordinates, without transfer: what every bake starts from before it adds its SH or wavelet data.
 inline PackObject packObjectOf(const MeshObject& mesh) {
   PackObject o;
   o.name = mesh.name;
@@ -71,6 +82,8 @@ inline PackObject packObjectOf(const MeshObject& mesh) {
   o.positions = mesh.positions;
   o.normals = mesh.normals;
   o.indices = mesh.indices;
+  o.material = mesh.material;
+  o.texcoords = mesh.texcoords;
   return o;
 }
 
@@ -126,7 +139,8 @@ struct PackSceneDesc {
 class PackBuilder {
  public:
   // Validates the object (sizes, index range, finite values, names unique, float16 range: |T| <=
-  // 65504) and takes it. Status::invalid naming the object and the problem otherwise.
+  // 65504, the material's ranges and texture) and takes it. Status::invalid naming the object and
+  // the problem otherwise.
   core::Status addObject(PackObject object);
 
   // A JSON object (settings, tool version, conventions, timings...). The writer sets its "pack" key
