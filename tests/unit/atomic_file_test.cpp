@@ -5,7 +5,9 @@
 
 #include <gtest/gtest.h>
 
+#include <fcntl.h>
 #include <sys/stat.h>
+#include <sys/sysmacros.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -112,15 +114,64 @@ TEST_F(AtomicFile, ProducerThrowingKeepsOldFile) {
   EXPECT_EQ(entries(), std::vector<std::string>{"a.png"});
 }
 
-TEST_F(AtomicFile, RenameFailureRemovesTemp) {
-  // The target is a non-empty directory: the temp is written, then rename(2) fails.
+TEST_F(AtomicFile, DirectoryTargetIsRefusedBeforeWriting) {
   fs::create_directories(dir_ / "target" / "inside");
   const Status s = writeFileAtomic(path("target"), "data");
   EXPECT_EQ(s.errorClass(), ErrorClass::kIo);
   EXPECT_NE(s.message().find(path("target")), std::string::npos) << s.message();
-  EXPECT_NE(s.message().find("rename"), std::string::npos) << s.message();
+  EXPECT_NE(s.message().find("names a directory"), std::string::npos) << s.message();
   EXPECT_TRUE(fs::is_directory(dir_ / "target" / "inside"));
   EXPECT_EQ(entries(), std::vector<std::string>{"target"});
+}
+
+TEST_F(AtomicFile, SymlinkIsFollowedAndKept) {
+  put(path("real.json"), "old");
+  fs::create_symlink("real.json", dir_ / "link.json");
+  ASSERT_TRUE(writeFileAtomic(path("link.json"), "new").isOk());
+  EXPECT_TRUE(fs::is_symlink(dir_ / "link.json"));
+  EXPECT_EQ(read(path("real.json")), "new");
+  EXPECT_EQ(entries(), (std::vector<std::string>{"link.json", "real.json"}));
+}
+
+// A copy of /dev/full at the target used to be renamed over (a JSON file, exit 0); the device is
+// written in place and the full disk is an I/O error.
+TEST_F(AtomicFile, DeviceNodeIsWrittenInPlaceAndAFullDeviceFails) {
+  if (::mknod(path("full").c_str(), S_IFCHR | 0666, makedev(1, 7)) != 0)
+    GTEST_SKIP() << "cannot create a device node here (needs CAP_MKNOD)";
+  const Status s = writeFileAtomic(path("full"), std::string(1 << 16, 'x'));
+  EXPECT_EQ(s.errorClass(), ErrorClass::kIo) << s.message();
+  EXPECT_NE(s.message().find("No space left on device"), std::string::npos) << s.message();
+  struct stat st {};
+  ASSERT_EQ(::stat(path("full").c_str(), &st), 0);
+  EXPECT_TRUE(S_ISCHR(st.st_mode)) << "the device node was replaced";
+  EXPECT_EQ(entries(), std::vector<std::string>{"full"});
+}
+
+TEST_F(AtomicFile, FifoIsWrittenInPlace) {
+  ASSERT_EQ(::mkfifo(path("pipe").c_str(), 0600), 0);
+  std::string got;
+  std::thread reader([&] { got = read(path("pipe")); });
+  const Status s = writeFileAtomic(path("pipe"), "through the pipe");
+  reader.join();
+  EXPECT_TRUE(s.isOk()) << s.message();
+  EXPECT_EQ(got, "through the pipe");
+  struct stat st {};
+  ASSERT_EQ(::lstat(path("pipe").c_str(), &st), 0);
+  EXPECT_TRUE(S_ISFIFO(st.st_mode));
+}
+
+// -o /dev/stdout (a link into /proc/self/fd) as root replaced the system's /dev/stdout link.
+TEST_F(AtomicFile, LinkIntoProcIsWrittenThroughNotReplaced) {
+  put(path("real.txt"), "");
+  const int fd = ::open(path("real.txt").c_str(), O_WRONLY);
+  ASSERT_GE(fd, 0);
+  fs::create_symlink("/proc/self/fd/" + std::to_string(fd), dir_ / "stdout");
+  const Status s = writeFileAtomic(path("stdout"), "via the descriptor");
+  ::close(fd);
+  EXPECT_TRUE(s.isOk()) << s.message();
+  EXPECT_TRUE(fs::is_symlink(dir_ / "stdout"));
+  EXPECT_EQ(read(path("real.txt")), "via the descriptor");
+  EXPECT_EQ(entries(), (std::vector<std::string>{"real.txt", "stdout"}));
 }
 
 TEST_F(AtomicFile, MissingDirectoryIsAnIoErrorNamingThePath) {

@@ -7,3 +7,5 @@ penumbra_add_gtest(import_malformed_test SOURCES ${PENUMBRA_TEST_DIR}/import_mal
                    LIBS penumbra_import LABELS unit)
 penumbra_add_gtest(mesh_prep_test SOURCES ${PENUMBRA_TEST_DIR}/mesh_prep_test.cpp
                    LIBS penumbra_import LABELS unit)
+penumbra_add_gtest(import_hostile_test SOURCES ${PENUMBRA_TEST_DIR}/import_hostile_test.cpp
+                   LIBS penumbra_import penumbra_io nlohmann_json::nlohmann_json LABELS unit)

@@ -1,7 +1,10 @@
 // glTF 2.0 import (Khronos glTF 2.0 specification, §3.6 accessors, §3.5 node hierarchy, §3.7.2
 // primitive modes) through tinygltf, with KHR_draco_mesh_compression decoded by tinygltf + Draco.
+#include "gltf_guard.h"
 #include "importers.h"
 #include "tinygltf_config.h"
+
+#include <penumbra/bake/input_file.h>
 
 #include <draco/compression/decode.h>
 #include <draco/core/decoder_buffer.h>
@@ -114,8 +117,9 @@ std::string bufferBytes(const Json& buffer, const std::filesystem::path& base,
     const std::size_t comma = uri.find(',');
     return comma == std::string::npos ? std::string() : decodeBase64(uri.substr(comma + 1));
   }
-  std::ifstream in(base / uri, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), {});
+  std::string bytes;
+  if (!readInputFile((base / decodeUriPercent(uri)).string(), &bytes)) bytes.clear();
+  return bytes;
 }
 
 // tinygltf 2.7.0 dereferences a null attribute when an extension's attribute id is not in the
@@ -162,10 +166,21 @@ Status precheckJson(const std::string& path, const std::string& text, const std:
     if (!buffer.is_object() || !buffer.contains("uri") || !buffer["uri"].is_string()) continue;
     const std::string uri = buffer["uri"].get<std::string>();
     if (uri.rfind("data:", 0) == 0) continue;
-    const auto file = base / uri;
+    const auto file = base / decodeUriPercent(uri);
     if (!std::filesystem::exists(file))
       return Status::io(path + ": buffer " + std::to_string(b) + " refers to '" + uri +
                         "', which does not exist (looked for " + file.string() + ")");
+    if (Status s = checkInputFile(file.string()); !s)
+      return Status(s.errorClass(), path + ": buffer " + std::to_string(b) + ": " + s.message());
+  }
+  // Images are optional to tinygltf (a failed read is only a warning), so a URI outside the
+  // confinement root is reported here rather than silently dropped.
+  for (const Json& image : array("images")) {
+    if (!image.is_object() || !image.contains("uri") || !image["uri"].is_string()) continue;
+    const std::string uri = image["uri"].get<std::string>();
+    if (uri.rfind("data:", 0) == 0) continue;
+    if (Status s = checkConfined((base / decodeUriPercent(uri)).string()); !s)
+      return Status::invalid(path + ": image '" + uri + "': " + s.message());
   }
   for (std::size_t m = 0; m < meshes.size(); ++m) {
     if (!meshes[m].is_object() || !meshes[m].contains("primitives") ||
@@ -468,6 +483,8 @@ class GltfWalker {
       if (static_cast<std::size_t>(n.mesh) >= model_.meshes.size())
         return Status::invalid(path_ + ": node " + std::to_string(node) + " names mesh " +
                                std::to_string(n.mesh) + ", which does not exist");
+      if (n.skin < 0)  // a skin places its mesh itself (§3.7.3); the node transform is unused
+        if (Status s = checkMeshTransform(path_, node, world); !s) return s;
       if (Status s = emitMesh(node, world); !s) return s;
     }
     for (int child : n.children)
@@ -746,6 +763,7 @@ Status importGltf(const std::string& path, const std::vector<unsigned char>& byt
   } else {
     json.assign(bytes.begin(), bytes.end());
   }
+  if (Status s = checkJsonDepth(path, json); !s) return s;
   if (Status s = precheckJson(path, json, glbBin); !s) return s;
   if (bytes.size() > 0xFFFFFFFFu) return Status::invalid(path + ": larger than 4 GiB");
 
@@ -756,6 +774,7 @@ Status importGltf(const std::string& path, const std::vector<unsigned char>& byt
   bool ok = false;
   try {
     tinygltf::TinyGLTF loader;
+    guardLoader(loader, &baseDir);
     ok = binary ? loader.LoadBinaryFromMemory(&model, &err, &warn, bytes.data(),
                                               static_cast<unsigned int>(bytes.size()), baseDir)
                 : loader.LoadASCIIFromString(&model, &err, &warn, json.data(),
@@ -789,6 +808,7 @@ Status importGltf(const std::string& path, const std::vector<unsigned char>& byt
     for (std::size_t i = 0; i < model.nodes.size(); ++i)
       if (!isChild[i]) roots.push_back(static_cast<int>(i));
   }
+  if (Status s = checkNodeForest(path, model, roots); !s) return s;
   GltfWalker walker(path, model, scene);
   walker.computeWorlds(roots);
   for (int root : roots)

@@ -12,6 +12,8 @@
 #include <cerrno>
 #include <cstring>
 #include <exception>
+#include <filesystem>
+#include <system_error>
 #include <vector>
 
 namespace penumbra::bake {
@@ -149,15 +151,98 @@ core::Status syncDirectory(const std::string& path, const std::string& dir) {
   return core::Status::ok();
 }
 
+core::Status callProducer(const std::string& path,
+                          const std::function<core::Status(AtomicFileSink&)>& produce,
+                          AtomicFileSink& sink) {
+  try {
+    return produce(sink);
+  } catch (const std::exception& e) {
+    return core::Status::internal("writing '" + path + "' failed: " + e.what());
+  } catch (...) {
+    return core::Status::internal("writing '" + path + "' failed: unknown exception");
+  }
+}
+
+// What the path names now. Renaming over anything but a regular file (or a missing one) would
+// replace it: a device node, a FIFO, or /dev/stdout (a link into /proc/self/fd) is written in
+// place instead.
+struct Target {
+  enum Kind { kAtomic, kInPlace, kDirectory } kind = kAtomic;
+  std::string path;  // where the atomic write goes: the request, or the file a link names
+};
+
+bool linksIntoProc(const std::string& path) {
+  std::string p = path;
+  for (int hop = 0; hop < 40; ++hop) {
+    struct stat st {};
+    if (::lstat(p.c_str(), &st) != 0 || !S_ISLNK(st.st_mode)) return false;
+    char buf[4096];
+    const ssize_t n = ::readlink(p.c_str(), buf, sizeof buf - 1);
+    if (n <= 0) return false;
+    std::string to(buf, static_cast<std::size_t>(n));
+    if (to[0] != '/') {
+      const std::size_t slash = p.find_last_of('/');
+      to = (slash == std::string::npos ? std::string() : p.substr(0, slash + 1)) + to;
+    }
+    if (to.rfind("/proc/", 0) == 0) return true;
+    p = to;
+  }
+  return false;
+}
+
+Target classifyTarget(const std::string& path) {
+  Target t;
+  t.path = path;
+  struct stat st {};
+  if (::stat(path.c_str(), &st) == 0) {
+    if (S_ISDIR(st.st_mode)) {
+      t.kind = Target::kDirectory;
+      return t;
+    }
+    if (!S_ISREG(st.st_mode) || linksIntoProc(path)) {
+      t.kind = Target::kInPlace;
+      return t;
+    }
+  }
+  struct stat lst {};
+  if (::lstat(path.c_str(), &lst) == 0 && S_ISLNK(lst.st_mode)) {
+    std::error_code ec;
+    const std::filesystem::path resolved = std::filesystem::weakly_canonical(path, ec);
+    if (!ec && !resolved.empty()) t.path = resolved.string();
+  }
+  return t;
+}
+
+// Not atomic (nothing can be): the bytes go straight to the device, FIFO or descriptor.
+core::Status writeInPlace(const std::string& path,
+                          const std::function<core::Status(AtomicFileSink&)>& produce) {
+  const int fd = ::open(path.c_str(), O_WRONLY | O_TRUNC | O_NOCTTY | O_CLOEXEC);
+  if (fd < 0) return ioError(path, "cannot open", errno);
+  FdSink sink(fd, path);
+  core::Status s = callProducer(path, produce, sink);
+  if (s.isOk()) s = sink.status();
+  if (s.isOk()) s = sink.flush();
+  if (s.isOk() && ::fsync(fd) != 0 && errno != EINVAL && errno != EROFS && errno != ENOTSUP)
+    s = ioError(path, "fsync failed", errno);
+  if (::close(fd) != 0 && s.isOk()) s = ioError(path, "close failed", errno);
+  return s;
+}
+
 }  // namespace
 
-core::Status writeFileAtomic(const std::string& path,
+core::Status writeFileAtomic(const std::string& requested,
                              const std::function<core::Status(AtomicFileSink&)>& produce) {
-  if (path.empty()) return core::Status::io("cannot write a file with an empty path");
+  if (requested.empty()) return core::Status::io("cannot write a file with an empty path");
+  const Target target = classifyTarget(requested);
+  if (target.kind == Target::kDirectory)
+    return core::Status::io("cannot write '" + requested + "': the path names a directory");
+  if (target.kind == Target::kInPlace) return writeInPlace(requested, produce);
+  // A symbolic link is followed: the file it names is replaced and the link stays.
+  const std::string& path = target.path;
   std::string dir, name;
   splitPath(path, dir, name);
   if (name.empty() || name == "." || name == "..") {
-    return core::Status::io("cannot write '" + path + "': the path names a directory");
+    return core::Status::io("cannot write '" + requested + "': the path names a directory");
   }
 
   std::string tempPath;
@@ -180,14 +265,7 @@ core::Status writeFileAtomic(const std::string& path,
   }
 
   FdSink sink(fd, path);
-  core::Status produced;
-  try {
-    produced = produce(sink);
-  } catch (const std::exception& e) {
-    produced = core::Status::internal("writing '" + path + "' failed: " + e.what());
-  } catch (...) {
-    produced = core::Status::internal("writing '" + path + "' failed: unknown exception");
-  }
+  const core::Status produced = callProducer(path, produce, sink);
   if (!produced.isOk()) return abandon(produced);
   if (!sink.status().isOk()) return abandon(sink.status());
   if (core::Status s = sink.flush(); !s.isOk()) return abandon(s);

@@ -6,8 +6,14 @@
 // target (atomic on POSIX within one file system) and then the directory is fsync'ed so the rename
 // itself survives a power cut. On any failure the temporary file is removed, the old target is left
 // untouched, and a Status::io naming the path and the reason is returned. If the target already
-// exists, the new file takes over its permission bits; a symbolic link at the target is replaced by
-// the file, not followed.
+// exists, the new file takes over its permission bits. A symbolic link at the target is followed:
+// the file it names is replaced and the link stays.
+//
+// Targets that are not regular files are never renamed over (that would replace a device node,
+// or the /dev/stdout link, with a file): a character or block device, a FIFO or socket, and any
+// path whose links lead into /proc (/dev/stdout, /dev/fd/N) is opened and written in place
+// (O_TRUNC, no temporary; not atomic, and a full device is a Status::io as for a full disk). A
+// directory is a Status::io.
 #pragma once
 
 #include <penumbra/core/status.h>
