@@ -18,6 +18,9 @@ core::Status PackParser::parseMaterial(std::size_t object, std::uint32_t materia
                                        const std::string& owner, PackView::Object& o) {
   std::size_t mc = 0;
   if (core::Status s = bindChunk(materialChunk, pack::kChunkMaterial, owner, mc); !s) return s;
+  // The record's and the image header's checksums before their fields, so a flipped byte reads as
+  // corruption (each CRC is computed once, however many objects share the chunk).
+  if (core::Status s = verifyCrc(mc); !s) return s;
   const std::uint64_t h = chunks_[mc].offset;
   const std::string who = owner + "'s material";
   const std::uint32_t layout = u32(h + pack::kMatlLayout);
@@ -61,6 +64,7 @@ core::Status PackParser::parseMaterial(std::size_t object, std::uint32_t materia
   }
   std::size_t ic = 0;
   if (core::Status s = bindChunk(imge, pack::kChunkImage, owner, ic); !s) return s;
+  if (core::Status s = verifyCrc(ic); !s) return s;
   const Chunk& image = chunks_[ic];  // at least kImgeHeaderSize bytes (parseChunkTable)
   const std::uint64_t g = image.offset;
   const std::uint32_t width = u32(g + pack::kImgeWidth), height = u32(g + pack::kImgeHeight);

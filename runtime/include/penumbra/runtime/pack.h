@@ -1,5 +1,5 @@
-// The .pnb pack file: baked objects (mesh + SH transfer, wavelet transport, surface material) that
-// the runtime relights, environment lighting and scene manifests (1.2). Byte layout in
+// The .pnb pack file: baked objects (mesh + SH transfer, wavelet transport, surface material (1.3))
+// that the runtime relights, environment lighting and scene manifests (1.2). Byte layout in
 // docs/PACK_FORMAT.md (named offsets: runtime/src/runtime/pack_layout.h, private to the reader and
 // the writer); bake/pack (penumbra::bake::PackBuilder) writes it, this header reads it.
 //
@@ -7,10 +7,10 @@
 // a newer minor is accepted), sizes, header and chunk-table checksums, every chunk inside the file,
 // 64-byte aligned and non-overlapping, payload CRC-32s, counts consistent between the object table
 // and the chunks, every index < vertex count, names inside the string chunk, SH order in 1..8,
-// finite floats, and the environment and scene records (docs/PACK_FORMAT.md). Any failure is a
-// Status::invalid (bad bytes) or Status::io (cannot read the file) whose message names the pack and
-// what is wrong. No exceptions; adversarial bytes never make the reader touch memory outside the
-// buffer.
+// finite floats, the surface materials (1.3) and images, and the environment and scene records
+// (docs/PACK_FORMAT.md). Any failure is a Status::invalid (bad bytes) or Status::io (cannot read
+// the file) whose message names the pack and what is wrong. No exceptions; adversarial bytes never
+// make the reader touch memory outside the buffer.
 //
 // Conventions of the data handed out (the writer's contract):
 // - Positions and normals are object space, x y z per vertex; worldFromObject maps object to world
