@@ -1,10 +1,13 @@
 // Writes a few small, valid .pnb packs (PackBuilder) as the pack reader fuzzer's seed corpus: one
-// float32 mono object, one float16 RGB object, two objects with metadata, one without transfer, and
-// the 1.2 chunks: an environment's lighting (order 2, 2×2 cube faces) and a scene manifest.
+// float32 mono object, one float16 RGB object, two objects with metadata, one without transfer, the
+// 1.2 chunks: an environment's lighting (order 2, 2×2 cube faces) and a scene manifest, and the 1.3
+// chunks: materials with texture coordinates and a 2×2 base-colour image shared by two objects.
 #include <penumbra/bake/pack_writer.h>
+#include <penumbra/bake/scene_mesh.h>
 #include <penumbra/core/environment_lighting.h>
 
 #include <cstdio>
+#include <memory>
 #include <string>
 #include <utility>
 
@@ -87,6 +90,35 @@ penumbra::bake::PackSceneDesc smallScene() {
   return d;
 }
 
+// Two single-sided MASK objects sharing one 2×2 image (MATL VTEX IMGE, then MATL VTEX) and a
+// BLEND object with transmission and no texture (MATL alone).
+penumbra::bake::PackBuilder materialPack() {
+  using penumbra::bake::AlphaMode;
+  using penumbra::bake::TransferStorage;
+  auto texture = std::make_shared<penumbra::bake::Texture>();
+  texture->name = "seed.png";
+  texture->width = 2;
+  texture->height = 2;
+  texture->srgba8 = {255, 0, 0, 255, 0, 255, 0, 128, 0, 0, 255, 0, 255, 255, 255, 255};
+  penumbra::bake::PackBuilder b;
+  for (const char* name : {"leaf", "leaf2"}) {
+    penumbra::bake::PackObject o = tetrahedron(name, 2, 1, TransferStorage::kFloat32);
+    o.albedoInTransfer = false;
+    o.material.doubleSided = false;
+    o.material.alphaMode = AlphaMode::kMask;
+    o.material.alphaCutoff = 0.25f;
+    o.material.baseColorTexture = texture;
+    o.texcoords = {{0, 0}, {1, 0}, {0, 1}, {1.5f, -0.5f}};
+    if (!b.addObject(o)) std::fprintf(stderr, "material seed: %s refused\n", name);
+  }
+  penumbra::bake::PackObject glass = tetrahedron("glass", 0, 0, TransferStorage::kFloat32);
+  glass.material.alphaMode = AlphaMode::kBlend;
+  glass.material.baseColorFactor = {0.5f, 0.75f, 1.0f, 0.25f};
+  glass.material.transmission = 0.875f;
+  if (!b.addObject(glass)) std::fprintf(stderr, "material seed: glass refused\n");
+  return b;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -116,6 +148,11 @@ int main(int argc, char** argv) {
     penumbra::bake::PackBuilder b;
     bad += b.setScene(smallScene()) ? 0 : 1;
     bad += write(dir + "/scene.pnb", b);
+  }
+  {
+    const penumbra::bake::PackBuilder b = materialPack();
+    bad += b.objectCount() == 3 ? 0 : 1;
+    bad += write(dir + "/material.pnb", b);
   }
   return bad ? 1 : 0;
 }

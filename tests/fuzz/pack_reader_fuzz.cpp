@@ -31,6 +31,16 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       view->copyTransferFloat32(i, t.data(), t.size());
       for (float x : t) sink = sink + x;
       (void)view->findObject(view->object(i).name);
+      const penumbra::runtime::PackObjectInfo& info = view->object(i);
+      sink = sink + info.material.alphaCutoff + info.material.baseColorFactor[3] +
+             info.material.transmission;
+      for (float x : view->texcoords(i)) sink = sink + x;
+      const penumbra::runtime::PackImage image = view->baseColorImage(i);
+      if (info.hasTexture) {
+        // The last texel of the last row, then every byte.
+        sink = sink + image.srgba8[std::size_t{image.width} * image.height * 4 - 1];
+      }
+      for (std::uint8_t c : image.srgba8) sink = sink + c;
     }
     for (char c : view->metadataJson()) sink = sink + c;
     if (view->hasEnvironment()) {

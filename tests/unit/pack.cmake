@@ -13,3 +13,6 @@ foreach(t pack_roundtrip_test pack_corrupt_test)
 endforeach()
 penumbra_add_gtest(atomic_file_test SOURCES ${PENUMBRA_TEST_DIR}/atomic_file_test.cpp
   LIBS penumbra_io LABELS unit)
+# Format 1.3: surface materials, texture coordinates and base-colour images.
+penumbra_add_gtest(pack_material_test SOURCES ${PENUMBRA_TEST_DIR}/pack_material_test.cpp
+  LIBS penumbra_pack_writer penumbra_runtime ZLIB::ZLIB LABELS unit)
