@@ -1,7 +1,7 @@
-# bake/import: glTF/GLB (+Draco) and OpenMesh importers, malformed-input errors, mesh preparation.
+# bake/import: glTF/GLB (+Draco) and PLY/OBJ/OFF/STL importers, hostile input, malformed-input errors, mesh preparation.
 penumbra_add_gtest(import_gltf_test SOURCES ${PENUMBRA_TEST_DIR}/import_gltf_test.cpp
                    LIBS penumbra_import nlohmann_json::nlohmann_json penumbra_stb_impl LABELS unit)
-penumbra_add_gtest(import_openmesh_test SOURCES ${PENUMBRA_TEST_DIR}/import_openmesh_test.cpp
+penumbra_add_gtest(import_mesh_formats_test SOURCES ${PENUMBRA_TEST_DIR}/import_mesh_formats_test.cpp
                    LIBS penumbra_import LABELS unit)
 penumbra_add_gtest(import_malformed_test SOURCES ${PENUMBRA_TEST_DIR}/import_malformed_test.cpp
                    LIBS penumbra_import LABELS unit)

@@ -2,6 +2,7 @@
 // node transforms (matrix and TRS) match hand-computed ones, strips/fans become lists, albedo.
 #include <penumbra/bake/import.h>
 
+#include "run_process.h"
 #include "test_data.h"
 
 #include <gtest/gtest.h>
@@ -64,7 +65,8 @@ std::string writeGltf(const std::string& file, const std::vector<float>& pos,
       {"accessors",
        {{{"bufferView", 0}, {"componentType", 5126}, {"count", pos.size() / 3}, {"type", "VEC3"}},
         {{"bufferView", 1}, {"componentType", 5123}, {"count", idx.size()}, {"type", "SCALAR"}}}}};
-  const std::string path = ::testing::TempDir() + file;
+  static const test::TempDir dir;  // this process's own, removed at exit
+  const std::string path = dir.file(file);
   std::ofstream(path) << doc.dump();
   return path;
 }

@@ -12,6 +12,7 @@
 #include <sys/stat.h>
 
 #include <chrono>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 
@@ -166,6 +167,127 @@ TEST_F(ImportHostile, ConfinementRefusesUrisAboveTheRoot) {
   // Inside the root is still read.
   ASSERT_TRUE(setInputRoot(dir_.path().string()));
   EXPECT_TRUE(importScene(p, ImportOptions{}));
+}
+
+// ---- PLY / OBJ / OFF / STL: counts are checked against the bytes present ----
+
+std::string binaryPlyHeader(const std::string& vertexCount, const std::string& faceList) {
+  return "ply\nformat binary_little_endian 1.0\nelement vertex " + vertexCount +
+         "\nproperty float x\nproperty float y\nproperty float z\nelement face 1\nproperty list " +
+         faceList + " vertex_indices\nend_header\n";
+}
+
+std::string threeVertices() {
+  const float xyz[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+  return std::string(reinterpret_cast<const char*>(xyz), sizeof xyz);
+}
+
+TEST_F(ImportHostile, PlyVertexCountThatWrapsIsTruncated) {
+  // 2^62 + 1 vertices: ×12 bytes wraps to 12 in 64 bits.
+  std::string ply = binaryPlyHeader("4611686018427387905", "uchar int") + threeVertices();
+  ply.push_back(3);
+  ply.append(std::string(12, '\0'));
+  ASSERT_LT(ply.size(), 300u);
+  const std::string p = dir_.file("wrap.ply");
+  put(p, ply);
+  expectError(p, ErrorClass::kInvalidInput, "truncated PLY");
+}
+
+TEST_F(ImportHostile, PlyFaceListLengthsOutOfReason) {
+  for (const auto& [name, count] :
+       {std::pair<std::string, std::int32_t>{"minus5.ply", -5}, {"huge_list.ply", 2147483647}}) {
+    std::string ply = binaryPlyHeader("3", "int int") + threeVertices();
+    ply.append(reinterpret_cast<const char*>(&count), 4);
+    ply.append(std::string(12, '\0'));
+    const std::string p = dir_.file(name);
+    put(p, ply);
+    expectError(p, ErrorClass::kInvalidInput, count < 0 ? "list of -5" : "more than the file");
+  }
+}
+
+TEST_F(ImportHostile, OffCountsOutOfReason) {
+  const std::string faces = dir_.file("faces.off");
+  put(faces, "OFF\n3 300000000 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
+  expectError(faces, ErrorClass::kInvalidInput, "truncated OFF");
+  const std::string polygon = dir_.file("polygon.off");
+  put(polygon, "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n2000000000 0 1 2\n");
+  expectError(polygon, ErrorClass::kInvalidInput, "more than the file holds");
+  const std::string negative = dir_.file("negative.off");
+  put(negative, "OFF\n-3 1 0\n");
+  expectError(negative, ErrorClass::kInvalidInput, "non-negative");
+}
+
+TEST_F(ImportHostile, DroppedFacesAreCounted) {
+  const std::string obj = dir_.file("dropped.obj");
+  put(obj, "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 2 3\nf 1 2 99\nf 1 -9 3\nf 1 2\nf 1 3 4\n");
+  auto r = importScene(obj, ImportOptions{});
+  ASSERT_TRUE(r) << r.status().message();
+  EXPECT_EQ(r->droppedFaces, 3u);
+  EXPECT_EQ(r->objects[0].triangleCount(), 2u);
+  ASSERT_FALSE(r->warnings.empty());
+  EXPECT_NE(r->warnings.back().find("3 faces dropped"), std::string::npos) << r->warnings.back();
+
+  const std::string ply = dir_.file("dropped.ply");
+  put(ply,
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+      "property float z\nelement face 2\nproperty list uchar int vertex_indices\n"
+      "end_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n3 0 1 7\n");
+  auto p = importScene(ply, ImportOptions{});
+  ASSERT_TRUE(p) << p.status().message();
+  EXPECT_EQ(p->droppedFaces, 1u);
+
+  const std::string off = dir_.file("dropped.off");
+  put(off, "OFF\n3 2 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n3 0 1 -1\n");
+  auto o = importScene(off, ImportOptions{});
+  ASSERT_TRUE(o) << o.status().message();
+  EXPECT_EQ(o->droppedFaces, 1u);
+}
+
+TEST_F(ImportHostile, PolygonsAreFannedAndNormalsKept) {
+  const std::string off = dir_.file("quad.off");
+  put(off,
+      "NOFF\n# a quad\n4 1 0\n0 0 0 0 0 1\n1 0 0 0 0 1\n1 1 0 0 0 1\n0 1 0 0 0 1\n"
+      "4 0 1 2 3 0.5 0.5 0.5\n");
+  ImportOptions raw;
+  raw.prepare = false;
+  auto r = importScene(off, raw);
+  ASSERT_TRUE(r) << r.status().message();
+  EXPECT_EQ(r->objects[0].triangleCount(), 2u);
+  ASSERT_EQ(r->objects[0].normals.size(), 4u);
+  EXPECT_EQ(r->objects[0].normals[2].z, 1.0f);
+  const std::string obj = dir_.file("quad.obj");
+  put(obj, "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvn 0 0 1\nf 1//1 2//1 3//1 -1//1\n");
+  auto q = importScene(obj, raw);
+  ASSERT_TRUE(q) << q.status().message();
+  EXPECT_EQ(q->objects[0].triangleCount(), 2u);
+  ASSERT_EQ(q->objects[0].normals.size(), 4u);
+  EXPECT_EQ(q->objects[0].normals[3].z, 1.0f);
+}
+
+TEST_F(ImportHostile, StlTruncatedAndBigEndianPly) {
+  const std::string stl = dir_.file("cut.stl");
+  put(stl, std::string(80, 'x') + std::string("\x10\x00\x00\x00", 4) + std::string(60, '\0'));
+  expectError(stl, ErrorClass::kInvalidInput, "truncated binary STL");
+  // Big-endian PLY: one triangle.
+  std::string ply =
+      "ply\nformat binary_big_endian 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+      "property float z\nelement face 1\nproperty list uchar ushort vertex_indices\nend_header\n";
+  const float xyz[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+  for (float f : xyz) {
+    unsigned char b[4];
+    std::memcpy(b, &f, 4);
+    for (int k = 3; k >= 0; --k) ply.push_back(char(b[k]));
+  }
+  ply += std::string("\x03\x00\x00\x00\x01\x00\x02", 7);
+  const std::string be = dir_.file("be.ply");
+  put(be, ply);
+  ImportOptions raw;
+  raw.prepare = false;
+  auto r = importScene(be, raw);
+  ASSERT_TRUE(r) << r.status().message();
+  ASSERT_EQ(r->objects[0].triangleCount(), 1u);
+  EXPECT_EQ(r->objects[0].positions[1].x, 1.0f);
+  EXPECT_EQ(r->objects[0].indices[2], 2u);
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 // node cycles, and assimp-testmodels' malformed glTF samples.
 #include <penumbra/bake/import.h>
 
+#include "run_process.h"
 #include "test_data.h"
 
 #include <gtest/gtest.h>
@@ -21,8 +22,15 @@ using core::ErrorClass;
 
 const std::string kAssimp = "/usr/share/assimp/models/glTF2/";
 
+// Every file goes into this process's own directory, removed at exit (two runs at once, or
+// ctest -j, must not share names).
+const test::TempDir& scratch() {
+  static const test::TempDir dir;
+  return dir;
+}
+
 std::string writeFile(const std::string& name, const std::string& bytes) {
-  const std::string path = ::testing::TempDir() + name;
+  const std::string path = scratch().file(name);
   std::ofstream(path, std::ios::binary) << bytes;
   return path;
 }
@@ -45,7 +53,7 @@ void expectError(const std::string& path, ErrorClass cls, const std::string& nee
 }
 
 TEST(ImportMalformed, MissingFileIsIo) {
-  expectError(::testing::TempDir() + "does_not_exist.glb", ErrorClass::kIo, "no such file");
+  expectError(scratch().file("does_not_exist.glb"), ErrorClass::kIo, "no such file");
 }
 
 TEST(ImportMalformed, WrongMagic) {

@@ -1,7 +1,9 @@
-// PLY / OBJ / OFF / STL import through OpenMesh, then preparation: the Stanford bunny (extra vertex
-// properties, unreferenced vertices) and the Utah teapot (positions only), plus small files.
+// PLY / OBJ / OFF / STL import through Penumbra's readers, then preparation: the Stanford bunny
+// (extra vertex properties, unreferenced vertices) and the Utah teapot (positions only), plus small
+// files.
 #include <penumbra/bake/import.h>
 
+#include "run_process.h"
 #include "test_data.h"
 
 #include <gtest/gtest.h>
@@ -42,7 +44,7 @@ std::size_t countDegenerate(const MeshObject& m, std::vector<bool>* referencedBy
   return bad;
 }
 
-TEST(ImportOpenMesh, BunnyDropsUnreferencedVerticesAndHasNoNanNormals) {
+TEST(ImportMeshFormats, BunnyDropsUnreferencedVerticesAndHasNoNanNormals) {
   PENUMBRA_REQUIRE_DATA(path, "meshes/bun_zipper.ply");
   auto rawScene = importScene(path, raw());
   ASSERT_TRUE(rawScene) << rawScene.status().message();
@@ -76,7 +78,7 @@ TEST(ImportOpenMesh, BunnyDropsUnreferencedVerticesAndHasNoNanNormals) {
             << m.triangleCount() << " tri\n";
 }
 
-TEST(ImportOpenMesh, TeapotGetsUnitNormals) {
+TEST(ImportMeshFormats, TeapotGetsUnitNormals) {
   PENUMBRA_REQUIRE_DATA(path, "meshes/teapot.obj");
   auto rawScene = importScene(path, raw());
   ASSERT_TRUE(rawScene) << rawScene.status().message();
@@ -107,8 +109,9 @@ TEST(ImportOpenMesh, TeapotGetsUnitNormals) {
             << m.triangleCount() << " tri\n";
 }
 
-TEST(ImportOpenMesh, OffAndStlAndNormalsFromPly) {
-  const std::string dir = ::testing::TempDir();
+TEST(ImportMeshFormats, OffAndStlAndNormalsFromPly) {
+  const test::TempDir temp;
+  const std::string dir = temp.path().string() + "/";
   {
     std::ofstream off(dir + "tet.off");
     off << "OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n";

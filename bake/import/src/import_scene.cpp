@@ -1,6 +1,7 @@
 // importScene(): reads the file, picks the format by extension and confirms it by magic bytes,
 // runs the format's importer, then prepares each object and applies albedo overrides.
 #include <penumbra/bake/import.h>
+#include <penumbra/bake/input_file.h>
 
 #include "importers.h"
 
@@ -124,20 +125,9 @@ core::Expected<MeshFormat> detect(const std::string& path, const std::vector<uns
   return byName;
 }
 
+// Regular files only, read once (bake/io: no device, FIFO or directory is ever opened).
 Status readAll(const std::string& path, std::vector<unsigned char>& out) {
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) return Status::io(path + ": no such file");
-  if (std::filesystem::is_directory(path, ec)) return Status::io(path + ": is a directory");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return Status::io(path + ": cannot open for reading");
-  in.seekg(0, std::ios::end);
-  const std::streamoff size = in.tellg();
-  in.seekg(0, std::ios::beg);
-  if (size < 0) return Status::io(path + ": cannot determine its size");
-  out.resize(static_cast<std::size_t>(size));
-  if (size > 0 && !in.read(reinterpret_cast<char*>(out.data()), size))
-    return Status::io(path + ": read failed");
-  return Status::ok();
+  return readInputFile(path, &out);
 }
 
 }  // namespace
@@ -155,7 +145,7 @@ core::Expected<ImportedScene> importScene(const std::string& path, const ImportO
     if (*format == MeshFormat::kGltfJson || *format == MeshFormat::kGlb)
       s = detail::importGltf(path, bytes, *format == MeshFormat::kGlb, scene);
     else
-      s = detail::importOpenMesh(path, bytes, *format, scene);
+      s = detail::importMeshFile(path, bytes, *format, scene);
     if (!s) return s;
 
     // Names are unique within a scene: later duplicates (one mesh under several same-named

@@ -15,8 +15,8 @@ enum class MeshFormat { kUnknown, kGltfJson, kGlb, kPly, kObj, kOff, kStl };
 core::Status importGltf(const std::string& path, const std::vector<unsigned char>& bytes,
                         bool binary, ImportedScene& scene);
 
-// `format` is one of kPly, kObj, kOff, kStl.
-core::Status importOpenMesh(const std::string& path, const std::vector<unsigned char>& bytes,
+// `format` is one of kPly, kObj, kOff, kStl (Penumbra's own readers, mesh_readers.h).
+core::Status importMeshFile(const std::string& path, const std::vector<unsigned char>& bytes,
                             MeshFormat format, ImportedScene& scene);
 
 }  // namespace penumbra::bake::detail

@@ -1,5 +1,6 @@
 // Scene import: glTF 2.0 (.gltf JSON with external/embedded buffers, .glb,
-// KHR_draco_mesh_compression) through tinygltf, and PLY / OBJ / OFF / STL through OpenMesh IO.
+// KHR_draco_mesh_compression) through tinygltf, and PLY / OBJ / OFF / STL through Penumbra's own
+// readers.
 // Produces MeshObjects in glTF's frame (right-handed, +Y up, metres; other formats are taken as
 // given) — see scene_mesh.h.
 #pragma once
@@ -41,10 +42,25 @@ struct ImportOptions {
 // are imported (strips and fans become lists); POINTS and LINE* primitives are skipped and counted
 // in ImportedScene::skippedPrimitives.
 //
-// Errors: missing/unreadable file → Status::io; wrong magic, truncated or malformed data (bad
-// JSON, accessor out of its buffer, index >= vertex count, failed Draco decode, NaN/Inf position,
-// node cycle), or no triangle left after preparation → Status::invalid. Messages name the file
-// and, where it applies, the mesh and primitive. No exception escapes.
+// PLY / OBJ / OFF / STL: one object named after the file's stem. Every count the file states is
+// checked against the bytes present before anything is allocated; polygons are fanned; a face
+// with an index out of range or fewer than three vertices is dropped, counted in
+// ImportedScene::droppedFaces and named in a warning.
+//
+// Hostile input (docs/RELIABILITY.md): files are read through bake/io's input_file.h — regular
+// files only, never more than their size, inside the confinement root when the program set one
+// (setInputRoot). glTF URIs may name any file the process can read, relative ones above the
+// asset's directory included (legal glTF; shared texture folders); confinement is how a pipeline
+// baking untrusted content stops that. glTF JSON may nest at most 256 levels; the node hierarchy
+// must be a forest (a node reached twice is an error, not an instance); at most 100 000 mesh
+// primitive instances and 2^24 instanced vertices; a mesh's world transform must be finite,
+// non-singular and scale by 1e-30..1e30.
+//
+// Errors: missing/unreadable file, or not a regular file → Status::io; wrong magic, truncated or
+// malformed data (bad JSON, accessor out of its buffer, glTF index >= vertex count, failed Draco
+// decode, NaN/Inf position, node cycle or DAG, degenerate transform, a limit above), a path
+// outside the confinement root, or no triangle left after preparation → Status::invalid.
+// Messages name the file and, where it applies, the mesh and primitive. No exception escapes.
 core::Expected<ImportedScene> importScene(const std::string& path, const ImportOptions& options);
 
 }  // namespace penumbra::bake

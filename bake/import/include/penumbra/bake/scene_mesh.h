@@ -124,6 +124,7 @@ struct ImportedScene {
   std::size_t sourceMeshes = 0;       // meshes the file defines (glTF meshes; 1 for other formats)
   std::size_t sourcePrimitives = 0;   // primitives over those meshes (1 per file for other formats)
   std::size_t skippedPrimitives = 0;  // instanced primitives not imported (points, lines)
+  std::size_t droppedFaces = 0;       // PLY/OBJ/OFF/STL faces dropped (bad index, < 3 corners)
   std::vector<std::string> warnings;  // non-fatal notes (faces a reader dropped, objects emptied)
 };
 
