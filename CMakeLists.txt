@@ -78,3 +78,4 @@ endif()
 if(PENUMBRA_INSTALL)
   include(PenumbraInstall)
 endif()
+include(PenumbraVersion)  # --version: the source revision, for the programs above

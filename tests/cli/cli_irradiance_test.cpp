@@ -47,7 +47,7 @@ void expectWellFormed(const nlohmann::json& j, int order) {
   EXPECT_GT(j["texels"].get<double>(), 0);
   EXPECT_GE(j["nonfinite_texels"].get<double>(), 0);
   EXPECT_GE(j["negative_texels"].get<double>(), 0);
-  EXPECT_GE(j["seconds"].get<double>(), 0);
+  EXPECT_FALSE(j.contains("seconds")) << "timing only with --timing (the JSON is deterministic)";
   EXPECT_NEAR(j["solid_angle"].get<double>(), 4 * kPi, 1e-6);
 }
 

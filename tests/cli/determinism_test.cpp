@@ -1,11 +1,13 @@
 // Reproducible bakes: `penumbra-bake prt` packs are byte-identical at --threads 1, 2 and 8
 // (shadowed and interreflected, on the teapot and on Suzanne from a Draco GLB), so are
 // `penumbra-bake wavelet` packs (teapot, 6·8² lights, dithered 8-bit), and
-// `penumbra-bake irradiance` JSON is identical between runs apart from its "seconds" timing (the
-// projection has no thread option: it uses every core, with fixed 8-row blocks reduced in order).
+// `penumbra-bake irradiance` JSON is identical between runs byte for byte (timing enters it only
+// with --timing; the projection has no thread option: it uses every core, with fixed 8-row blocks
+// reduced in order), and a pack's bytes do not depend on the directory its input lives in.
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -68,19 +70,39 @@ TEST(Determinism, SeedChangesThePack) {
 }
 
 TEST(Determinism, IrradianceJsonIdenticalBetweenRuns) {
+  // Byte for byte: timing enters the JSON only with --timing.
   for (const char* rel : {"envmaps/pedestrian_overpass_1k.hdr", "envmaps/StageEnvLatLong.exr"}) {
     PENUMBRA_REQUIRE_DATA(map, rel);
     std::vector<std::string> docs;
-    for (int run = 0; run < 3; ++run) {
-      nlohmann::json j =
-          nlohmann::json::parse(bake("irradiance " + shellQuote(map) + " --order 5 --window auto"));
-      ASSERT_TRUE(j.contains("seconds"));
-      j.erase("seconds");
-      docs.push_back(j.dump());
-    }
+    for (int run = 0; run < 3; ++run)
+      docs.push_back(bake("irradiance " + shellQuote(map) + " --order 5 --window auto"));
     EXPECT_EQ(docs[0], docs[1]) << rel;
     EXPECT_EQ(docs[0], docs[2]) << rel;
+    EXPECT_EQ(docs[0].find("seconds"), std::string::npos) << rel;
+    nlohmann::json timed = nlohmann::json::parse(
+        bake("irradiance " + shellQuote(map) + " --order 5 --window auto --timing"));
+    ASSERT_TRUE(timed.contains("seconds"));
+    timed.erase("seconds");
+    EXPECT_EQ(timed, nlohmann::json::parse(docs[0])) << rel;
   }
+}
+
+TEST(Determinism, PackBytesDoNotDependOnWhereTheInputLives) {
+  // META names the input and hashes its bytes; it holds no absolute path.
+  PENUMBRA_REQUIRE_DATA(mesh, "meshes/teapot.obj");
+  TempDir a, b;
+  std::filesystem::create_directories(b.file("deeper/still"));
+  std::filesystem::copy_file(mesh, a.file("teapot.obj"));
+  std::filesystem::copy_file(mesh, b.file("deeper/still/teapot.obj"));
+  bake("prt " + shellQuote(a.file("teapot.obj")) + " --mode unshadowed --quiet -o " +
+       shellQuote(a.file("p.pnb")));
+  bake("prt " + shellQuote(b.file("deeper/still/teapot.obj")) + " --mode unshadowed --quiet -o " +
+       shellQuote(b.file("p.pnb")));
+  const std::string pa = readWholeFile(a.file("p.pnb")), pb = readWholeFile(b.file("p.pnb"));
+  ASSERT_FALSE(pa.empty());
+  EXPECT_EQ(pa, pb);
+  EXPECT_EQ(pa.find(a.path().string()), std::string::npos) << "an absolute path in the pack";
+  EXPECT_NE(pa.find("\"fnv1a64\""), std::string::npos);
 }
 
 }  // namespace

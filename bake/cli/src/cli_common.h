@@ -2,6 +2,7 @@
 #pragma once
 
 #include <penumbra/bake/import.h>
+#include <penumbra/bake/pack_writer.h>
 #include <penumbra/core/status.h>
 
 #include <CLI/CLI.hpp>
@@ -33,15 +34,38 @@ Command registerWavelet(CLI::App& root);
 // Prints "penumbra-bake: <message>" on stderr and returns the status's exit code.
 int reportFailure(const core::Status& status);
 
-// Writes `doc` (pretty, 2-space indent, trailing newline) to `path`, or to stdout when empty;
-// files go through a temporary file and a rename.
+// "penumbra-bake 0.2.0 (<git describe --always --dirty>)", what --version prints.
+const char* versionText();
+
+// Writes `doc` (pretty, 2-space indent, trailing newline) to `path`, or to stdout when `path` is
+// empty or "-"; files go through writeFileAtomic (bake/io).
 core::Status writeJson(const nlohmann::json& doc, const std::string& path);
+// The same for text (CSV): stdout for "" or "-".
+core::Status writeText(const std::string& path, const std::string& text);
+inline bool isStdout(const std::string& path) { return path.empty() || path == "-"; }
+
+// What a subcommand reads and writes, checked before any work starts, so a bake never runs for
+// minutes to fail on its output. Outputs ("-o", "--report", "--depfile", ... with their option
+// names): Status::usage when one names an input (it would replace it) or the same file as another
+// output (one would silently win); Status::io when one cannot be written (a missing directory, a
+// directory, a parent that is not a directory or not writable). "-" (stdout) is never a clash.
+// Inputs ("" entries are skipped) are compared by resolved path and by device and inode.
+struct NamedPath {
+  std::string option;  // e.g. "-o", "--report"
+  std::string path;
+};
+core::Status checkOutputs(const std::vector<std::string>& inputs,
+                          const std::vector<NamedPath>& outputs);
+
+// A pack to `path`, or to stdout for "-" (binary, as written to a file).
+core::Status writePack(const bake::PackBuilder& pack, const std::string& path);
 
 // JSON array of n² [r, g, b] triples.
 nlohmann::json rgbArray(const std::vector<glm::dvec3>& values);
 
 // The progress line of long bakes on stderr: rewritten in place on a terminal (at most every
-// 0.2 s), one line every 5 s otherwise, so logs stay readable. Thread-safe.
+// 0.2 s), one line every 5 s otherwise, so logs stay readable; from 1 % on it says the time left,
+// extrapolated linearly from the fraction done so far. Thread-safe.
 class ProgressLine {
  public:
   ProgressLine(std::string prefix, bool quiet);
@@ -60,6 +84,16 @@ class ProgressLine {
 // and an albedo override (`albedo` empty, or R,G,B in [0, 1] — a usage error otherwise).
 core::Expected<bake::ImportedScene> importForBake(const std::string& mesh, std::size_t subdivideTo,
                                                   const std::vector<double>& albedo);
+
+// Faces the mesh readers dropped, said once on stderr ("penumbra-bake: warning: ...") after a bake
+// succeeded (a failure stays one line), --quiet or not.
+void warnDroppedFaces(const bake::ImportedScene& scene);
+
+// What identifies a bake's input in pack metadata without saying where it lives: the file's name
+// and the FNV-1a of every file it reads (inputFilesOf: a .gltf's buffers and images too, each
+// hashed with its path relative to the input's directory). Packs from the same bytes are the same
+// bytes wherever the input was.
+nlohmann::json sourceJson(const std::string& input);
 
 // Seconds since `start` on the steady clock.
 double secondsSince(const std::chrono::steady_clock::time_point& start);

@@ -2,6 +2,7 @@
 // data of a range of vertices (for pipelines and for tests that check a bake against a reference).
 #include "cli_common.h"
 
+#include <penumbra/bake/input_file.h>
 #include <penumbra/runtime/pack.h>
 
 #include <memory>
@@ -55,6 +56,8 @@ nlohmann::json vertexJson(const runtime::PackView& pack, std::size_t obj, std::s
 }
 
 int runInfo(const InfoArgs& args) {
+  // Before the pack reader opens it: a FIFO would block open(2), a device is no pack.
+  if (core::Status s = bake::checkInputFile(args.pack); !s) return reportFailure(s);
   core::Expected<runtime::PackFile> file = runtime::PackFile::open(args.pack);
   if (!file) return reportFailure(file.status());
   const runtime::PackView& pack = file->view();

@@ -30,6 +30,7 @@ struct IrradianceArgs {
   std::string output;
   bool replaceNonFinite = false;
   bool clampNegative = false;
+  bool timing = false;
 };
 
 // Rotation about +Y by `deg` (right-handed): a light at direction d moves to R·d.
@@ -142,6 +143,7 @@ nlohmann::json exportsJson(core::MapReading reading, const std::vector<glm::dvec
 
 int runIrradiance(const IrradianceArgs& args) {
   const auto start = std::chrono::steady_clock::now();
+  if (core::Status s = checkOutputs({args.map}, {{"-o", args.output}}); !s) return reportFailure(s);
   bake::EnvLoadOptions options;
   if (!bake::parseEnvLayout(args.layout, &options.layout))
     return reportFailure(core::Status::usage("unknown --layout '" + args.layout + "'"));
@@ -202,7 +204,8 @@ int runIrradiance(const IrradianceArgs& args) {
   doc["solid_angle"] = projStats.solidAngle;
   doc["nonfinite_texels"] = loadStats.nonfiniteTexels;
   doc["negative_texels"] = loadStats.negativeTexels;
-  doc["seconds"] = secondsSince(start);
+  // Only on request: without it the JSON is the same bytes on every run (build pipelines diff it).
+  if (args.timing) doc["seconds"] = secondsSince(start);
 
   const core::Status written = writeJson(doc, args.output);
   if (!written) return reportFailure(written);
@@ -224,7 +227,9 @@ Command registerIrradiance(CLI::App& root) {
       ->capture_default_str();
   app->add_option("--window", args->window, "none|hann|lanczos|auto")->capture_default_str();
   app->add_option("--rotate-y", args->rotateYDeg, "rotate the map about +Y by DEG degrees");
-  app->add_option("-o,--output", args->output, "write the JSON here instead of stdout");
+  app->add_option("-o,--output", args->output,
+                  "write the JSON here instead of stdout ('-': stdout)");
+  app->add_flag("--timing", args->timing, "add \"seconds\" (the run's wall time) to the JSON");
   app->add_flag("--replace-nonfinite", args->replaceNonFinite,
                 "replace NaN/Inf texels by 0 instead of failing");
   app->add_flag("--clamp-negative", args->clampNegative, "clamp negative texels to 0");

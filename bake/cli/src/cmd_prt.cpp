@@ -50,6 +50,12 @@ int runPrt(const PrtArgs& args) {
   bake::PrtSettings settings;
   if (!bake::parsePrtMode(args.mode, &settings.mode))
     return reportFailure(core::Status::usage("unknown --mode '" + args.mode + "'"));
+  // Before the bake: an output that replaces an input, clashes with another or cannot be written.
+  if (core::Status s = checkOutputs(
+          inputFilesOf(args.mesh),
+          {{"-o", args.output}, {"--report", args.report}, {"--depfile", args.depfile}});
+      !s)
+    return reportFailure(s);
   settings.order = args.order;
   settings.bounces = args.bounces;
   settings.rays = args.rays;
@@ -100,6 +106,10 @@ int runPrt(const PrtArgs& args) {
   if (scene->skippedPrimitives)
     skipped.push_back(std::to_string(scene->skippedPrimitives) +
                       " point/line primitives (not triangles)");
+  if (scene->droppedFaces)
+    skipped.push_back(std::to_string(scene->droppedFaces) +
+                      " faces dropped by the reader (a vertex index out of range, or fewer than 3 "
+                      "vertices)");
 
   nlohmann::json settingsJson = {
       {"order", settings.order},
@@ -114,7 +124,7 @@ int runPrt(const PrtArgs& args) {
   nlohmann::json meta = {
       {"tool", "penumbra-bake " PENUMBRA_VERSION},
       {"kind", "sh-prt"},
-      {"source", args.mesh},
+      {"source", sourceJson(args.mesh)},
       {"settings", settingsJson},
       {"convention",
        {{"basis", "real orthonormal SH, index l(l+1)+m, Condon-Shortley phase"},
@@ -125,7 +135,7 @@ int runPrt(const PrtArgs& args) {
       {"objects", objects}};
   // Timings live in the report, not the pack, so identical inputs give identical packs.
   if (core::Status s = pack.setMetadataJson(meta.dump()); !s) return reportFailure(s);
-  if (core::Status s = pack.write(args.output); !s) return reportFailure(s);
+  if (core::Status s = writePack(pack, args.output); !s) return reportFailure(s);
 
   if (!args.report.empty()) {
     const double total = secondsSince(start);
@@ -137,6 +147,7 @@ int runPrt(const PrtArgs& args) {
         {"vertices", stats.vertices},
         {"rays_cast", stats.raysCast},
         {"rays_occluded", stats.raysOccluded},
+        {"dropped_faces", scene->droppedFaces},
         {"rays_per_second",
          stats.secondsVisibility > 0 ? stats.raysCast / stats.secondsVisibility : 0},
         {"seconds",
@@ -151,6 +162,7 @@ int runPrt(const PrtArgs& args) {
   if (!args.depfile.empty())
     if (core::Status s = writeDepfile(args.depfile, args.output, args.mesh); !s)
       return reportFailure(s);
+  warnDroppedFaces(*scene);
   return 0;
 }
 
@@ -180,9 +192,10 @@ Command registerPrt(CLI::App& root) {
   app->add_option("--seed", args->seed, "seed of the direction sets")->capture_default_str();
   app->add_flag("--rgb", args->rgb, "three transfer channels even for grey albedos");
   app->add_flag("--half", args->half, "store the transfer as float16");
-  app->add_option("-o,--output", args->output, "the .pnb pack to write")->required();
-  app->add_option("--report", args->report, "write a JSON report here");
-  app->add_option("--depfile", args->depfile, "write a Make-style dependency file here");
+  app->add_option("-o,--output", args->output, "the .pnb pack to write ('-': stdout)")->required();
+  app->add_option("--report", args->report, "write a JSON report here ('-': stdout)");
+  app->add_option("--depfile", args->depfile,
+                  "write a Make-style dependency file here ('-': stdout)");
   app->add_flag("--quiet", args->quiet, "no progress line");
   return {app, [args] { return runPrt(*args); }};
 }

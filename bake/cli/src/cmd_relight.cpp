@@ -10,6 +10,7 @@
 #include <penumbra/bake/atomic_file.h>
 #include <penumbra/bake/env_loader.h>
 #include <penumbra/bake/exr_writer.h>
+#include <penumbra/bake/input_file.h>
 #include <penumbra/core/environment_lighting.h>
 #include <penumbra/core/job_system.h>
 #include <penumbra/core/rotation.h>
@@ -60,13 +61,15 @@ void appendNumber(std::string* out, double v) {
   *out += buf;
 }
 
-core::Status writeText(const std::string& path, const std::string& text) {
-  if (path.empty()) {
-    std::cout << text;
-    std::cout.flush();
-    return std::cout ? core::Status::ok() : core::Status::io("cannot write to standard output");
-  }
-  return bake::writeFileAtomic(path, text);
+// Relit radiance past FLT_MAX (a finite map near FLT_MAX, RGBE 255,255,255,255) would print "inf"
+// on every row with exit 0: an overflow is invalid input.
+core::Status checkFinite(const std::string& env, const float* rgb, std::size_t n) {
+  for (std::size_t i = 0; i < n; ++i)
+    if (!std::isfinite(rgb[i]))
+      return core::Status::invalid(env +
+                                   ": relit radiance overflows float (the map's radiance is " +
+                                   "too large to relight)");
+  return core::Status::ok();
 }
 
 int runWaveletRelight(const RelightArgs& args, const runtime::PackView& view,
@@ -110,6 +113,7 @@ int runWaveletRelight(const RelightArgs& args, const runtime::PackView& view,
     options.terms = args.termsOption->count() ? args.terms : std::size_t(w->lights);
     std::vector<float> rgb(std::size_t(w->rows) * 3);
     relighter.relight(options, rgb.data());
+    if (core::Status s = checkFinite(args.env, rgb.data(), rgb.size()); !s) return reportFailure(s);
     const bool pixels = w->rowKind == runtime::WaveletRows::kPixels;
     if (exr) {
       if (!pixels)
@@ -152,6 +156,9 @@ int runRelight(const RelightArgs& args) {
   bake::EnvLoadOptions envOptions;
   if (!bake::parseEnvLayout(args.layout, &envOptions.layout))
     return reportFailure(core::Status::usage("unknown --layout '" + args.layout + "'"));
+  if (core::Status s = checkOutputs({args.pack, args.env}, {{"-o", args.output}}); !s)
+    return reportFailure(s);
+  if (core::Status s = bake::checkInputFile(args.pack); !s) return reportFailure(s);
   core::Expected<runtime::PackFile> file = runtime::PackFile::open(args.pack);
   if (!file) return reportFailure(file.status());
   bool wavelet = false;
@@ -198,6 +205,10 @@ int runRelight(const RelightArgs& args) {
     // Transfer was baked in world space at the pack's pose: no per-object rotation.
     lighting->inObjectFrame(glm::dmat3(1.0), o.order, &coeffs);
     scene->relight(i, coeffs, &colors);
+    if (core::Status s =
+            checkFinite(args.env, reinterpret_cast<const float*>(colors.data()), colors.size() * 3);
+        !s)
+      return reportFailure(s);
     for (std::size_t v = 0; v < o.vertexCount(); ++v) {
       csv += o.name;
       csv += ',';
@@ -210,12 +221,7 @@ int runRelight(const RelightArgs& args) {
       csv += '\n';
     }
   }
-  if (args.output.empty()) {
-    std::cout << csv;
-    std::cout.flush();
-    return std::cout ? 0 : reportFailure(core::Status::io("cannot write to standard output"));
-  }
-  if (core::Status s = bake::writeFileAtomic(args.output, csv); !s) return reportFailure(s);
+  if (core::Status s = writeText(args.output, csv); !s) return reportFailure(s);
   return 0;
 }
 
@@ -236,7 +242,8 @@ Command registerRelight(CLI::App& root) {
       ->capture_default_str();
   app->add_option(
       "-o,--output", args->output,
-      "write the CSV here instead of stdout (*.exr: image of a per-pixel wavelet pack)");
+      "write the CSV here instead of stdout ('-': stdout; *.exr: image of a per-pixel wavelet "
+      "pack)");
   args->termsOption =
       app->add_option("--terms", args->terms, "wavelet packs: lighting terms K (default: all)");
   args->selectOption = app->add_option("--select", args->select,

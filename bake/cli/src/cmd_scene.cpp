@@ -3,6 +3,7 @@
 #include "cli_common.h"
 #include "depfile.h"
 
+#include <penumbra/bake/input_file.h>
 #include <penumbra/bake/scene_bake.h>
 #include <penumbra/bake/scene_file.h>
 
@@ -10,6 +11,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <system_error>
+#include <vector>
 
 namespace penumbra::cli {
 namespace {
@@ -23,10 +26,39 @@ struct SceneArgs {
   bool quiet = false;
 };
 
+// What the scene names, before anything is baked: every mesh file (and a .gltf's buffers) and
+// every single-file map must be a regular file inside the confinement root (cube-face directories
+// and %s patterns are checked face by face by the loader), and the output directory and the
+// depfile must be writable and replace no input.
+core::Status checkSceneFiles(const SceneArgs& args, const bake::SceneDesc& scene) {
+  std::vector<std::string> inputs{args.scene};
+  for (const bake::SceneObject& o : scene.objects)
+    for (const std::string& f : inputFilesOf(o.mesh)) inputs.push_back(f);
+  for (const std::string& f : inputs)
+    if (core::Status s = bake::checkInputFile(f); !s) return s;
+  for (const bake::SceneEnvironment& e : scene.environments) {
+    inputs.push_back(e.path);
+    std::error_code ec;
+    if (e.path.find("%s") != std::string::npos || std::filesystem::is_directory(e.path, ec))
+      continue;
+    if (core::Status s = bake::checkInputFile(e.path); !s) return s;
+  }
+  std::error_code ec;
+  if (std::filesystem::exists(args.output, ec) && !std::filesystem::is_directory(args.output, ec))
+    return core::Status::io("-o " + args.output + ": exists and is not a directory");
+  for (const std::string& in : inputs)
+    if (std::filesystem::equivalent(in, args.output, ec))
+      return core::Status::usage("-o " + args.output + " names an input (" + in + ")");
+  return checkOutputs(inputs, {{"--depfile", args.depfile}});
+}
+
 int runScene(const SceneArgs& args) {
   const auto start = std::chrono::steady_clock::now();
+  // A FIFO or device as the scene file would block or never end (loadScene opens it as given).
+  if (core::Status s = bake::checkInputFile(args.scene); !s) return reportFailure(s);
   core::Expected<bake::SceneDesc> scene = bake::loadScene(args.scene);
   if (!scene) return reportFailure(scene.status());
+  if (core::Status s = checkSceneFiles(args, *scene); !s) return reportFailure(s);
   bake::SceneBakeOptions options;
   options.outDir = args.output;
   options.force = args.force;

@@ -1,6 +1,7 @@
 // `penumbra-bake wavelet`: all-frequency wavelet transport (Ng, Ramamoorthi & Hanrahan 2003) of the
 // hero objects of a mesh file (or of the pixels of a fixed view), written as a .pnb 1.1 pack.
 #include "cli_common.h"
+#include "depfile.h"
 
 #include <penumbra/bake/import.h>
 #include <penumbra/bake/pack_writer.h>
@@ -50,6 +51,11 @@ nlohmann::json transportJson(const std::string& name, const core::WaveletTranspo
 
 int runWavelet(const WaveletArgs& args) {
   const auto start = std::chrono::steady_clock::now();
+  // Before the bake: an output that replaces an input, clashes with another or cannot be written.
+  if (core::Status s =
+          checkOutputs(inputFilesOf(args.mesh), {{"-o", args.output}, {"--report", args.report}});
+      !s)
+    return reportFailure(s);
   if (args.cube < bake::kWaveletMinCube || args.cube > bake::kWaveletMaxCube ||
       (args.cube & (args.cube - 1)) != 0)
     return reportFailure(core::Status::usage("--cube " + std::to_string(args.cube) +
@@ -148,7 +154,7 @@ int runWavelet(const WaveletArgs& args) {
   nlohmann::json meta = {
       {"tool", "penumbra-bake " PENUMBRA_VERSION},
       {"kind", image ? "wavelet-image" : "wavelet-prt"},
-      {"source", args.mesh},
+      {"source", sourceJson(args.mesh)},
       {"settings", settingsJson},
       {"convention",
        {{"basis", "orthonormal non-standard Haar per cube face (core/haar2d.h), j = face*N^2+k"},
@@ -160,7 +166,7 @@ int runWavelet(const WaveletArgs& args) {
                              "Ttilde_j, Ltilde = Haar of raw texel radiance"}}},
       {"objects", objects}};
   if (core::Status s = pack.setMetadataJson(meta.dump()); !s) return reportFailure(s);
-  if (core::Status s = pack.write(args.output); !s) return reportFailure(s);
+  if (core::Status s = writePack(pack, args.output); !s) return reportFailure(s);
 
   if (!args.report.empty()) {
     const double rows = double(stats.rows);
@@ -176,6 +182,7 @@ int runWavelet(const WaveletArgs& args) {
         {"rays_cast", stats.raysCast},
         {"rays_occluded", stats.raysOccluded},
         {"texels_traced", stats.texelsTraced},
+        {"dropped_faces", scene->droppedFaces},
         {"texels_below_horizon", stats.texelsSkipped},
         {"faces_below_horizon", stats.facesSkipped},
         {"rays_per_second",
@@ -190,6 +197,7 @@ int runWavelet(const WaveletArgs& args) {
           {"total", secondsSince(start)}}}};
     if (core::Status s = writeJson(report, args.report); !s) return reportFailure(s);
   }
+  warnDroppedFaces(*scene);
   return 0;
 }
 
@@ -226,8 +234,8 @@ Command registerWavelet(CLI::App& root) {
   app->add_option("--threads", args->threads, "worker threads (0: all cores)")
       ->check(CLI::Range(0, 1024));
   app->add_option("--seed", args->seed, "seed of the texel jitter")->capture_default_str();
-  app->add_option("-o,--output", args->output, "the .pnb pack to write")->required();
-  app->add_option("--report", args->report, "write a JSON report here");
+  app->add_option("-o,--output", args->output, "the .pnb pack to write ('-': stdout)")->required();
+  app->add_option("--report", args->report, "write a JSON report here ('-': stdout)");
   app->add_flag("--quiet", args->quiet, "no progress line");
   return {app, [args] { return runWavelet(*args); }};
 }

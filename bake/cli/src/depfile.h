@@ -12,7 +12,8 @@ namespace penumbra::cli {
 // names (data: URIs excluded). Paths are as they would be opened.
 std::vector<std::string> inputFilesOf(const std::string& input);
 
-// Writes "target: dep dep ...\n" (spaces and '#' escaped as Make expects) atomically.
+// Writes "target: dep dep ...\n" (spaces and '#' escaped as Make expects) atomically, or to
+// standard output when `depfile` is "-".
 core::Status writeDepfile(const std::string& depfile, const std::string& target,
                           const std::vector<std::string>& inputs);
 inline core::Status writeDepfile(const std::string& depfile, const std::string& target,
