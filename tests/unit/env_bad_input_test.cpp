@@ -9,6 +9,7 @@
 #include <ImfOutputFile.h>
 #include <gtest/gtest.h>
 
+#include "run_process.h"
 #include "test_data.h"
 
 #include <unistd.h>
@@ -23,11 +24,10 @@ using core::ImageRgb;
 
 namespace {
 
+// This process's own directory, removed at exit (two runs at once, or ctest -j, never share it).
 std::string tempDir() {
-  const auto d =
-      std::filesystem::temp_directory_path() / ("penumbra_env_bad_" + std::to_string(::getpid()));
-  std::filesystem::create_directories(d);
-  return d.string();
+  static const penumbra::test::TempDir dir;
+  return dir.path().string();
 }
 
 void writeBytes(const std::string& path, const std::string& bytes) {
@@ -68,7 +68,7 @@ void expectFailure(const std::string& path, ErrorClass cls, const std::string& w
 }  // namespace
 
 TEST(EnvBadInput, MissingFileIsAnIoError) {
-  expectFailure(tempDir() + "/missing.hdr", ErrorClass::kIo, "cannot open");
+  expectFailure(tempDir() + "/missing.hdr", ErrorClass::kIo, "no such file");
   const std::string dir = tempDir() + "/emptyfaces";
   std::filesystem::create_directories(dir);
   expectFailure(dir, ErrorClass::kIo, "face px not found");

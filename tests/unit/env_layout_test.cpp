@@ -12,7 +12,9 @@
 #include <ImfOutputFile.h>
 #include <ImfStandardAttributes.h>
 #include <gtest/gtest.h>
+
 #include <glm/geometric.hpp>
+#include "run_process.h"
 
 #include <unistd.h>
 #include <cmath>
@@ -25,11 +27,10 @@ using core::ImageRgb;
 
 namespace {
 
+// This process's own directory, removed at exit (two runs at once, or ctest -j, never share it).
 std::string tempDir() {
-  const auto d = std::filesystem::temp_directory_path() /
-                 ("penumbra_env_layout_" + std::to_string(::getpid()));
-  std::filesystem::create_directories(d);
-  return d.string();
+  static const penumbra::test::TempDir dir;
+  return dir.path().string();
 }
 
 double angle(const glm::dvec3& a, const glm::dvec3& b) {

@@ -9,6 +9,7 @@
 #include <ImfOutputFile.h>
 #include <gtest/gtest.h>
 
+#include "run_process.h"
 #include "test_data.h"
 
 #include <unistd.h>
@@ -48,11 +49,10 @@ MapStats equirectStats(const core::EnvironmentMap& env) {
   return s;
 }
 
+// This process's own directory, removed at exit (two runs at once, or ctest -j, never share it).
 std::string tempDir() {
-  const auto d = std::filesystem::temp_directory_path() /
-                 ("penumbra_env_loader_" + std::to_string(::getpid()));
-  std::filesystem::create_directories(d);
-  return d.string();
+  static const penumbra::test::TempDir dir;
+  return dir.path().string();
 }
 
 }  // namespace

@@ -1,5 +1,7 @@
 // OpenEXR decoding through Imf::InputFile into FLOAT frame-buffer slices (RgbaInputFile would round
-// to half), honouring the data window and the `envmap` standard attribute.
+// to half; it is used only for luminance/chroma files, which it converts to RGB), honouring the
+// data window and the `envmap` standard attribute (OpenEXR file layout, "Reading and Writing
+// OpenEXR Image Files with the IlmImf Library").
 #include "hdr_image_reader.h"
 
 #include <Iex.h>
@@ -8,11 +10,14 @@
 #include <ImfHeader.h>
 #include <ImfIO.h>
 #include <ImfInputFile.h>
+#include <ImfRgbaFile.h>
 #include <ImfStandardAttributes.h>
 #include <ImfTileDescription.h>
 
+#include <cstddef>
 #include <cstring>
 #include <exception>
+#include <vector>
 
 namespace penumbra::bake::detail {
 
@@ -78,6 +83,78 @@ const char* pixelTypeName(Imf::PixelType t) {
   }
 }
 
+// The most a codec can expand its stored bytes (a bound, not a typical ratio): deflate cannot
+// exceed 1032:1, OpenEXR's RLE 64:1 (a 128-byte run in 2 bytes), B44A 32 bytes from 3; PIZ's
+// Huffman run codes and DWA's DC + zlib stages have no tight bound, so theirs is generous.
+double maxExpansion(Imf::Compression c) {
+  switch (c) {
+    case Imf::NO_COMPRESSION:
+      return 1.0;
+    case Imf::RLE_COMPRESSION:
+      return 65.0;
+    case Imf::ZIPS_COMPRESSION:
+    case Imf::ZIP_COMPRESSION:
+      return 1100.0;
+    case Imf::PXR24_COMPRESSION:
+      return 1400.0;  // float → 24 bits, then deflate
+    case Imf::B44_COMPRESSION:
+    case Imf::B44A_COMPRESSION:
+      return 12.0;
+    case Imf::PIZ_COMPRESSION:
+      return 4096.0;
+    default:
+      return double(1 << 18);
+  }
+}
+
+// Counts in the header are checked against the bytes present before the image is allocated: a
+// 131-byte file declaring 16384² texels used to cost 3 GB before OpenEXR noticed the pixels were
+// missing. Either the chunk table shows chunks missing (isComplete), or the file is too short to
+// hold the declared pixels even at its codec's largest expansion.
+core::Status checkPixelsPresent(const std::string& path, const Imf::InputFile& file, std::int64_t w,
+                                std::int64_t h, std::size_t fileBytes) {
+  if (!file.isComplete())
+    return core::Status::invalid(path + ": truncated OpenEXR file (pixel data missing)");
+  double perTexel = 0;
+  for (auto c = file.header().channels().begin(); c != file.header().channels().end(); ++c)
+    if (c.channel().xSampling == 1 && c.channel().ySampling == 1)
+      perTexel += c.channel().type == Imf::HALF ? 2.0 : 4.0;
+  const double raw = double(w) * double(h) * perTexel;
+  const Imf::Compression codec = file.header().compression();
+  if (raw > double(fileBytes) * maxExpansion(codec))
+    return core::Status::invalid(path + ": truncated OpenEXR file: " + std::to_string(w) + "x" +
+                                 std::to_string(h) + " texels cannot fit in " +
+                                 std::to_string(fileBytes) + " bytes of " + compressionName(codec) +
+                                 " data");
+  return core::Status::ok();
+}
+
+// Luminance/chroma files (Y, RY, BY: OpenEXR's "YC" encoding) through Imf::RgbaInputFile, which
+// converts them to RGB; reading Y alone would give a grey map. Half precision: that is what the
+// file holds.
+core::Status readLuminanceChroma(const std::string& path, const std::string& bytes,
+                                 core::ImageRgb& image) {
+  MemoryStream stream(path, bytes);
+  Imf::RgbaInputFile file(stream);
+  const Imath::Box2i dw = file.dataWindow();
+  const std::size_t w = static_cast<std::size_t>(image.width);
+  std::vector<Imf::Rgba> row(w);
+  // y stride 0: every scanline lands in the same one-row buffer.
+  file.setFrameBuffer(row.data() - dw.min.x, 1, 0);
+  for (int y = dw.min.y; y <= dw.max.y; ++y) {
+    file.readPixels(y);
+    float* out = image.rgb.data() + std::size_t(y - dw.min.y) * w * 3;
+    for (std::size_t x = 0; x < w; ++x) {
+      out[3 * x] = row[x].r;
+      out[3 * x + 1] = row[x].g;
+      out[3 * x + 2] = row[x].b;
+    }
+  }
+  if (!file.isComplete())
+    return core::Status::invalid(path + ": truncated OpenEXR file (pixel data missing)");
+  return core::Status::ok();
+}
+
 core::Expected<HdrImage> decode(const std::string& path, const std::string& bytes) {
   MemoryStream stream(path, bytes);
   Imf::InputFile file(stream);
@@ -93,36 +170,45 @@ core::Expected<HdrImage> decode(const std::string& path, const std::string& byte
   const Imf::Channel* b = channels.findChannel("B");
   const Imf::Channel* y = channels.findChannel("Y");
   const bool rgb = r && g && b;
+  const bool chroma = !rgb && y && (channels.findChannel("RY") || channels.findChannel("BY"));
   if (!rgb && !y) {
     return core::Status::invalid(path + ": OpenEXR file has no R, G, B (or Y) channels");
   }
+  if (core::Status s = checkPixelsPresent(path, file, w, h, bytes.size()); !s) return s;
 
   HdrImage out;
   out.image = core::ImageRgb(static_cast<int>(w), static_cast<int>(h));
   float* base = out.image.rgb.data();
-  const std::size_t xStride = 3 * sizeof(float);
-  const std::size_t yStride = xStride * static_cast<std::size_t>(w);
-  Imf::FrameBuffer fb;
-  if (rgb) {
-    fb.insert("R", Imf::Slice::Make(Imf::FLOAT, base + 0, dw, xStride, yStride));
-    fb.insert("G", Imf::Slice::Make(Imf::FLOAT, base + 1, dw, xStride, yStride));
-    fb.insert("B", Imf::Slice::Make(Imf::FLOAT, base + 2, dw, xStride, yStride));
+  if (chroma) {
+    if (core::Status s = readLuminanceChroma(path, bytes, out.image); !s) return s;
   } else {
-    fb.insert("Y", Imf::Slice::Make(Imf::FLOAT, base, dw, xStride, yStride));
-  }
-  file.setFrameBuffer(fb);
-  file.readPixels(dw.min.y, dw.max.y);
-  if (!file.isComplete()) {
-    return core::Status::invalid(path + ": truncated OpenEXR file (pixel data missing)");
-  }
-  if (!rgb) {
-    for (std::size_t t = 0; t < out.image.texels(); ++t) {
-      base[3 * t + 1] = base[3 * t + 2] = base[3 * t];
+    const std::size_t xStride = 3 * sizeof(float);
+    const std::size_t yStride = xStride * static_cast<std::size_t>(w);
+    Imf::FrameBuffer fb;
+    if (rgb) {
+      fb.insert("R", Imf::Slice::Make(Imf::FLOAT, base + 0, dw, xStride, yStride));
+      fb.insert("G", Imf::Slice::Make(Imf::FLOAT, base + 1, dw, xStride, yStride));
+      fb.insert("B", Imf::Slice::Make(Imf::FLOAT, base + 2, dw, xStride, yStride));
+    } else {
+      fb.insert("Y", Imf::Slice::Make(Imf::FLOAT, base, dw, xStride, yStride));
+    }
+    file.setFrameBuffer(fb);
+    file.readPixels(dw.min.y, dw.max.y);
+    if (!file.isComplete()) {
+      return core::Status::invalid(path + ": truncated OpenEXR file (pixel data missing)");
+    }
+    if (!rgb) {
+      for (std::size_t t = 0; t < out.image.texels(); ++t) {
+        base[3 * t + 1] = base[3 * t + 2] = base[3 * t];
+      }
     }
   }
 
   out.format = std::string("OpenEXR (") + pixelTypeName((rgb ? r : y)->type) + ", " +
-               compressionName(header.compression()) + (rgb ? "" : ", Y only");
+               compressionName(header.compression()) +
+               (rgb      ? ""
+                : chroma ? ", luminance/chroma"
+                         : ", Y only");
   if (header.hasTileDescription()) {
     const Imf::TileDescription td = header.tileDescription();
     out.format += ", tiled";

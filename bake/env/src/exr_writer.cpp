@@ -1,30 +1,40 @@
-// Float RGB OpenEXR output (ZIP), written to a temporary file, fsync'ed and renamed into place.
+// Float RGB OpenEXR output (ZIP), encoded in memory through an Imf::OStream and written with the
+// one atomic writer (bake/io: O_TMPFILE or an exclusive temporary, fsync, rename).
 #include <penumbra/bake/exr_writer.h>
+
+#include <penumbra/bake/atomic_file.h>
 
 #include <ImfChannelList.h>
 #include <ImfFrameBuffer.h>
 #include <ImfHeader.h>
+#include <ImfIO.h>
 #include <ImfOutputFile.h>
 
-#include <fcntl.h>
-#include <unistd.h>
-
-#include <cerrno>
-#include <cstdio>
 #include <cstring>
 #include <exception>
-#include <filesystem>
 
 namespace penumbra::bake {
 
 namespace {
 
-bool syncPath(const std::string& p, int flags) {
-  const int fd = ::open(p.c_str(), flags);
-  if (fd < 0) return false;
-  const bool ok = ::fsync(fd) == 0;
-  return ::close(fd) == 0 && ok;
-}
+// OpenEXR seeks back to fill in its line-offset table, so the file is assembled in memory.
+class MemoryOStream : public Imf::OStream {
+ public:
+  explicit MemoryOStream(const std::string& name) : Imf::OStream(name.c_str()) {}
+  void write(const char c[], int n) override {
+    const std::size_t end = pos_ + static_cast<std::size_t>(n);
+    if (end > bytes_.size()) bytes_.resize(end);
+    std::memcpy(&bytes_[pos_], c, static_cast<std::size_t>(n));
+    pos_ = end;
+  }
+  std::uint64_t tellp() override { return pos_; }
+  void seekp(std::uint64_t pos) override { pos_ = static_cast<std::size_t>(pos); }
+  const std::string& bytes() const { return bytes_; }
+
+ private:
+  std::string bytes_;
+  std::size_t pos_ = 0;
+};
 
 }  // namespace
 
@@ -32,14 +42,14 @@ core::Status writeExrRgb(const std::string& path, const core::ImageRgb& image) {
   if (image.empty() || image.rgb.size() != image.texels() * 3) {
     return core::Status::invalid(path + ": cannot write an empty or inconsistent image");
   }
-  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
+  MemoryOStream stream(path);
   try {
     Imf::Header header(image.width, image.height);
     header.compression() = Imf::ZIP_COMPRESSION;
     header.channels().insert("R", Imf::Channel(Imf::FLOAT));
     header.channels().insert("G", Imf::Channel(Imf::FLOAT));
     header.channels().insert("B", Imf::Channel(Imf::FLOAT));
-    Imf::OutputFile file(tmp.c_str(), header);
+    Imf::OutputFile file(stream, header);
     char* base = const_cast<char*>(reinterpret_cast<const char*>(image.rgb.data()));
     const std::size_t xs = 3 * sizeof(float), ys = xs * std::size_t(image.width);
     Imf::FrameBuffer fb;
@@ -49,23 +59,9 @@ core::Status writeExrRgb(const std::string& path, const core::ImageRgb& image) {
     file.setFrameBuffer(fb);
     file.writePixels(image.height);
   } catch (const std::exception& e) {
-    std::remove(tmp.c_str());
-    return core::Status::io(path + ": cannot write OpenEXR file (" + e.what() + ")");
+    return core::Status::internal(path + ": cannot encode OpenEXR (" + e.what() + ")");
   }
-  if (!syncPath(tmp, O_RDONLY)) {
-    const std::string why = std::strerror(errno);
-    std::remove(tmp.c_str());
-    return core::Status::io(path + ": cannot flush " + tmp + " (" + why + ")");
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    const std::string why = std::strerror(errno);
-    std::remove(tmp.c_str());
-    return core::Status::io(path + ": cannot rename " + tmp + " into place (" + why + ")");
-  }
-  // Make the rename itself durable; a failure here leaves a complete file, so it is not an error.
-  std::string dir = std::filesystem::path(path).parent_path().string();
-  syncPath(dir.empty() ? "." : dir, O_RDONLY | O_DIRECTORY);
-  return core::Status::ok();
+  return writeFileAtomic(path, stream.bytes());
 }
 
 }  // namespace penumbra::bake

@@ -1,11 +1,11 @@
 // HDR file recognition by magic number (OpenEXR 0x762f3101, Radiance "#?RADIANCE"/"#?RGBE") and
-// the size limits every decoder applies before allocating.
+// the size limits every decoder applies before allocating; files are read through bake/io's
+// input_file.h (regular files only, confined when the program asks).
 #include "hdr_image_reader.h"
 
-#include <cerrno>
-#include <cstdio>
+#include <penumbra/bake/input_file.h>
+
 #include <cstring>
-#include <memory>
 
 namespace penumbra::bake::detail {
 
@@ -24,20 +24,6 @@ core::Status checkImageSize(const std::string& path, std::int64_t width, std::in
 
 namespace {
 
-core::Expected<std::string> readFile(const std::string& path) {
-  std::unique_ptr<std::FILE, int (*)(std::FILE*)> f(std::fopen(path.c_str(), "rb"), &std::fclose);
-  if (!f) return core::Status::io(path + ": cannot open: " + std::strerror(errno));
-  std::string bytes;
-  char buf[1 << 16];
-  for (;;) {
-    const std::size_t n = std::fread(buf, 1, sizeof buf, f.get());
-    bytes.append(buf, n);
-    if (n < sizeof buf) break;
-  }
-  if (std::ferror(f.get())) return core::Status::io(path + ": read error: " + std::strerror(errno));
-  return bytes;
-}
-
 bool startsWith(const std::string& s, const char* prefix) {
   return s.compare(0, std::strlen(prefix), prefix) == 0;
 }
@@ -45,9 +31,9 @@ bool startsWith(const std::string& s, const char* prefix) {
 }  // namespace
 
 core::Expected<HdrImage> readHdrImage(const std::string& path) {
-  auto bytes = readFile(path);
-  if (!bytes) return bytes.status();
-  const std::string& b = *bytes;
+  // A device, FIFO or directory is refused before it is opened (it would be read forever).
+  std::string b;
+  if (core::Status s = readInputFile(path, &b); !s) return s;
   if (b.empty())
     return core::Status::invalid(path + ": empty file (expected OpenEXR or Radiance .hdr)");
   static const char kExrMagic[4] = {0x76, 0x2f, 0x31, 0x01};

@@ -89,8 +89,13 @@ core::Expected<HdrImage> decodeRadiance(const std::string& path, const std::stri
   }
   if (core::Status s = checkImageSize(path, hw, hh); !s) return s;
   int w = static_cast<int>(hw), h = static_cast<int>(hh), comp = 0;
-  // Every scanline takes at least 4 bytes: fail fast on files far shorter than their header says.
-  if (bytes.size() < std::size_t(h) * 4) {
+  // The least a scanline can take: flat RGBE is 4 bytes a texel; an RLE scanline (widths 8..32767)
+  // is a 4-byte marker and, per channel, runs of at most 127 texels in 2 bytes. Checked before stb
+  // allocates the image, so a short file cannot claim a map many times its size.
+  const std::uint64_t flat = 4 * std::uint64_t(hw);
+  const std::uint64_t rle =
+      hw >= 8 && hw < 32768 ? 4 + 4 * 2 * ((std::uint64_t(hw) + 126) / 127) : flat;
+  if (bytes.size() < std::uint64_t(hh) * std::min(flat, rle)) {
     return core::Status::invalid(path + ": truncated Radiance .hdr (" +
                                  std::to_string(bytes.size()) + " bytes for " + std::to_string(w) +
                                  "x" + std::to_string(h) + ")");

@@ -31,9 +31,18 @@
 //    converted texel for texel with Imf::CubeMap); else by aspect: 2:1 equirect, 4:3 hcross,
 //    3:4 vcross, 1:1 probe.
 //
-// Errors (core::Status classes): missing or unreadable file → kIo; not HDR, truncated, zero size,
-// absurd size (> 2^28 texels or a side > 65536), wrong aspect for the layout, unequal or non-square
-// faces, non-finite texels (unless replaceNonFinite) → kInvalidInput. Every message names the file.
+// Files are read through bake/io's input_file.h: only regular files (a device, FIFO or directory
+// given as a map or a face is refused before it is opened), never more than their size, and inside
+// the confinement root when the program set one. Sizes in headers are checked against the bytes
+// present before the image is allocated (an EXR's chunk table and its codec's largest expansion;
+// a Radiance file's least bytes per scanline). Luminance/chroma EXRs (Y, RY, BY) are converted to
+// RGB by OpenEXR's RgbaInputFile.
+//
+// Errors (core::Status classes): missing, unreadable or not a regular file → kIo; not HDR,
+// truncated, zero size, absurd size (> 2^28 texels or a side > 65536), fewer bytes than the
+// declared size needs, wrong aspect for the layout, unequal or non-square faces, non-finite texels
+// (unless replaceNonFinite), a path outside the confinement root → kInvalidInput. Every message
+// names the file.
 #pragma once
 
 #include <penumbra/core/environment.h>

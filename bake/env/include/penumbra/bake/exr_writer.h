@@ -9,9 +9,9 @@
 
 namespace penumbra::bake {
 
-// Written to a temporary file next to `path`, fsync'ed and renamed over it: `path` holds either its
-// old content or the whole new image. Failures → Status::io naming the path; an empty image →
-// Status::invalid.
+// Encoded in memory and written with writeFileAtomic (atomic_file.h): `path` holds either its old
+// content or the whole new image, and no temporary file is left behind. Failures → Status::io
+// naming the path; an empty image → Status::invalid.
 core::Status writeExrRgb(const std::string& path, const core::ImageRgb& image);
 
 }  // namespace penumbra::bake
