@@ -84,7 +84,7 @@ int runPrt(const PrtArgs& args) {
     o.transferChannels = std::uint32_t(result->channels);
     o.transferStorage =
         args.half ? bake::TransferStorage::kFloat16 : bake::TransferStorage::kFloat32;
-    o.albedoInTransfer = true;
+    o.albedoInTransfer = result->objects[i].albedoInTransfer;
     o.transfer = std::move(result->objects[i].transfer);
     objects.push_back({{"name", m.name},
                        {"vertices", m.vertexCount()},
@@ -131,7 +131,8 @@ int runPrt(const PrtArgs& args) {
         {"frame", "world directions, glTF frame (right-handed, +Y up)"},
         {"quantity",
          "transfer T: exit radiance B = sum_i L_i T_i, L_i radiance SH; T includes "
-         "albedo/pi, the clamped cosine and visibility"}}},
+         "albedo/pi, the clamped cosine and visibility (textured objects, albedo_in_transfer "
+         "false: baked for albedo 1, the runtime multiplies albedo x texture per fragment)"}}},
       {"objects", objects}};
   // Timings live in the report, not the pack, so identical inputs give identical packs.
   if (core::Status s = pack.setMetadataJson(meta.dump()); !s) return reportFailure(s);

@@ -74,6 +74,10 @@ int runScene(const SceneArgs& args) {
   if (!args.depfile.empty())
     if (core::Status s = writeDepfile(args.depfile, out->manifestPath, out->inputs); !s)
       return reportFailure(s);
+  // Warnings are said even with --quiet (each also in scene_report.json "warnings").
+  if (args.quiet)
+    for (const std::string& w : out->warnings)
+      std::fprintf(stderr, "penumbra-bake scene: warning: %s\n", w.c_str());
   if (!args.quiet)
     std::fprintf(stderr, "penumbra-bake scene: %zu units baked, %zu up to date, %.1f s -> %s\n",
                  out->unitsBaked, out->unitsUpToDate, secondsSince(start),

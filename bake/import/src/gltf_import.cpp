@@ -588,7 +588,12 @@ class GltfWalker {
   // KHR_materials_transmission's factor. albedo = baseColorFactor.rgb (a texture's colour is
   // applied per vertex by the bake and per fragment by the runtime).
   Status materialFor(int material, const std::string& where, MeshObject& obj, UvTransform* uvt) {
-    if (material < 0) return Status::ok();  // keep MeshObject's default (glTF's white is not a ρ)
+    if (material < 0) {
+      // glTF's default material (§3.9.6) is single-sided; its white is not a ρ, so the albedo
+      // stays MeshObject's default.
+      obj.material.doubleSided = false;
+      return Status::ok();
+    }
     if (static_cast<std::size_t>(material) >= model_.materials.size())
       return Status::invalid(where + ": material " + std::to_string(material) + " does not exist");
     const tinygltf::Material& m = model_.materials[material];
@@ -599,6 +604,9 @@ class GltfWalker {
                    : m.alphaMode == "BLEND" ? AlphaMode::kBlend
                                             : AlphaMode::kOpaque;
     sm.alphaCutoff = float(m.alphaCutoff);
+    if (!(sm.alphaCutoff >= 0.0f) || !std::isfinite(sm.alphaCutoff))
+      return Status::invalid(where + ": material " + std::to_string(material) +
+                             " alphaCutoff must be a finite number >= 0");
     if (pbr.baseColorFactor.size() == 4)
       sm.baseColorFactor = glm::vec4(pbr.baseColorFactor[0], pbr.baseColorFactor[1],
                                      pbr.baseColorFactor[2], pbr.baseColorFactor[3]);

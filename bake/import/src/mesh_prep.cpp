@@ -322,4 +322,65 @@ void computeVertexAlbedo(MeshObject& mesh) {
   }
 }
 
+std::size_t splitEdges(MeshObject& m,
+                       const std::vector<std::pair<std::uint32_t, std::uint32_t>>& edges) {
+  auto keyOf = [](std::uint32_t a, std::uint32_t b) {
+    return (std::uint64_t(std::min(a, b)) << 32) | std::max(a, b);
+  };
+  std::unordered_map<std::uint64_t, std::uint32_t> midpoint;
+  midpoint.reserve(edges.size());
+  for (const auto& [a, b] : edges) {
+    const std::uint64_t key = keyOf(a, b);
+    if (midpoint.count(key)) continue;
+    const auto idx = static_cast<std::uint32_t>(m.positions.size());
+    m.positions.push_back(0.5f * (m.positions[a] + m.positions[b]));
+    glm::dvec3 ns = glm::dvec3(m.normals[a]) + glm::dvec3(m.normals[b]);
+    const double len = glm::length(ns);
+    m.normals.push_back(len > 1e-12 ? glm::vec3(ns / len) : m.normals[a]);
+    if (!m.texcoords.empty()) m.texcoords.push_back(0.5f * (m.texcoords[a] + m.texcoords[b]));
+    midpoint.emplace(key, idx);
+  }
+  const std::size_t added = midpoint.size();
+  if (added == 0) return 0;
+  // Each triangle by how many of its edges were split: 1 → 2, 2 → 3, 3 → 4 triangles, counter-
+  // clockwise kept. Edges are shared through the map, so the result has no T-junctions.
+  std::vector<std::uint32_t> out;
+  out.reserve(m.indices.size() * 2);
+  auto mid = [&](std::uint32_t a, std::uint32_t b) {
+    const auto it = midpoint.find(keyOf(a, b));
+    return it == midpoint.end() ? std::numeric_limits<std::uint32_t>::max() : it->second;
+  };
+  constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
+  for (std::size_t f = 0; f < m.triangleCount(); ++f) {
+    std::uint32_t v[3] = {m.indices[3 * f], m.indices[3 * f + 1], m.indices[3 * f + 2]};
+    std::uint32_t e[3] = {mid(v[0], v[1]), mid(v[1], v[2]), mid(v[2], v[0])};
+    const int n = (e[0] != kNone) + (e[1] != kNone) + (e[2] != kNone);
+    if (n == 0) {
+      out.insert(out.end(), {v[0], v[1], v[2]});
+      continue;
+    }
+    if (n == 3) {
+      out.insert(out.end(),
+                 {v[0], e[0], e[2], e[0], v[1], e[1], e[2], e[1], v[2], e[0], e[1], e[2]});
+      continue;
+    }
+    // Rotate so that edge 0 (v0→v1) is split (and, with two, edge 1 too or edge 2 too).
+    int r = 0;
+    if (n == 1) {
+      while (e[r] == kNone) ++r;
+    } else {
+      while (!(e[r] != kNone && e[(r + 1) % 3] != kNone)) ++r;
+    }
+    const std::uint32_t a = v[r], b = v[(r + 1) % 3], c = v[(r + 2) % 3];
+    const std::uint32_t ab = e[r], bc = e[(r + 1) % 3];
+    if (n == 1) {
+      out.insert(out.end(), {a, ab, c, ab, b, c});
+    } else {
+      out.insert(out.end(), {ab, b, bc, a, ab, bc, a, bc, c});
+    }
+  }
+  m.indices = std::move(out);
+  return added;
+}
+
 }  // namespace penumbra::bake

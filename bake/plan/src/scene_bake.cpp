@@ -92,6 +92,7 @@ core::Expected<SceneBakeOutcome> bakeScene(const SceneDesc& scene,
   }
   nlohmann::json report = {{"scene", scene.file},
                            {"output_dir", options.outDir},
+                           {"warnings", nlohmann::json::array()},
                            {"environments", nlohmann::json::array()},
                            {"units", nlohmann::json::array()}};
   std::vector<detail::UnitRecord> units;
@@ -122,6 +123,7 @@ core::Expected<SceneBakeOutcome> bakeScene(const SceneDesc& scene,
   out.reportPath = c.path("scene_report.json");
   out.unitsBaked = c.baked;
   out.unitsUpToDate = c.fresh;
+  for (const nlohmann::json& w : report["warnings"]) out.warnings.push_back(w.get<std::string>());
   std::set<std::string> inputs = {scene.file};
   for (const LoadedObject& l : c.loaded) inputs.insert(l.inputFiles.begin(), l.inputFiles.end());
   for (const SceneEnvironment& e : scene.environments) inputs.insert(e.path);

@@ -7,11 +7,14 @@
 #include "wavelet_step.h"
 
 #include <penumbra/bake/content_hash.h>
+#include <penumbra/bake/mesh_prep.h>
 #include <penumbra/bake/pack_writer.h>
 #include <penumbra/bake/prt_bake.h>
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -40,6 +43,10 @@ json unitSettings(const PlannedUnit& u, std::uint64_t seed) {
   if (u.kind == UnitKind::kShadowed || u.kind == UnitKind::kInterreflected) {
     s["order"] = u.order;
     s["rays_per_vertex"] = u.analytic ? 0 : u.rays;
+    if (u.refine.enabled)
+      s["refine"] = {{"tolerance", u.refine.tolerance},
+                     {"max_vertices", u.refine.maxVertices},
+                     {"min_edge", u.refine.minEdge}};
     s["analytic"] = u.analytic;
   }
   if (u.kind == UnitKind::kInterreflected) {
@@ -68,6 +75,8 @@ double dcEnergy(const PrtResult& r, const std::vector<std::size_t>& which) {
 }
 
 struct UnitRun {
+  json refinement = json();  // receiver refinement per target part (null: not run)
+  std::vector<std::string> warnings;
   std::string status;  // "baked", "up to date"
   double seconds = 0;
   std::size_t raysCast = 0;
@@ -77,6 +86,158 @@ struct UnitRun {
   json extra = json::object();
   std::string note;
 };
+
+// ‖T_a − T_b‖ / max(‖T_a‖, ‖T_b‖, floor) over every coefficient and channel of two rows.
+double rowDifference(const float* a, const float* b, std::size_t n, double floor) {
+  double d = 0, na = 0, nb = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    d += (double(a[k]) - b[k]) * (double(a[k]) - b[k]);
+    na += double(a[k]) * a[k];
+    nb += double(b[k]) * b[k];
+  }
+  return std::sqrt(d) / std::max({std::sqrt(na), std::sqrt(nb), floor});
+}
+
+// Receiver refinement (scene_file.h ReceiverRefinement): split every target edge longer than
+// 8 × minEdge (so a shadow is seen by some vertex), then bake the unit's shadowed transfer, split
+// every target edge longer than minEdge whose ends differ by more than the tolerance (largest
+// differences first while the vertex budget lasts), bake again, until no edge differs or the
+// budget is spent. Only the
+// targets are traced each round (the rest of the ray scene only occludes). Returns the last round's
+// transfer of the final meshes (sceneParts' targets are refined in place).
+core::Expected<PrtResult> refineReceivers(std::vector<MeshObject>& sceneParts,
+                                          const std::vector<std::size_t>& targets, PrtSettings ps,
+                                          const ReceiverRefinement& refine, UnitRun* run) {
+  constexpr int kMaxRounds = 12;
+  ps.bakeObjects.assign(sceneParts.size(), 0);
+  for (std::size_t t : targets) ps.bakeObjects[t] = 1;
+  std::vector<std::size_t> before(targets.size());
+  for (std::size_t k = 0; k < targets.size(); ++k) before[k] = sceneParts[targets[k]].vertexCount();
+  std::vector<std::size_t> unresolved(targets.size(), 0);
+  // A shadow inside one coarse triangle leaves its vertices alike: first make every edge at most
+  // 8 × minEdge long (uniformly, while the budget lasts), so features down to that size are seen.
+  for (std::size_t t : targets) {
+    MeshObject& m = sceneParts[t];
+    for (int level = 0; level < 16; ++level) {
+      glm::dvec3 lo(1e300), hi(-1e300);
+      std::vector<glm::dvec3> world(m.vertexCount());
+      for (std::size_t v = 0; v < world.size(); ++v) {
+        world[v] = glm::dvec3(m.worldFromObject * glm::dvec4(glm::dvec3(m.positions[v]), 1.0));
+        lo = glm::min(lo, world[v]);
+        hi = glm::max(hi, world[v]);
+      }
+      const double longest = 8.0 * refine.minEdge * glm::length(hi - lo);
+      std::set<std::pair<std::uint32_t, std::uint32_t>> longEdges;
+      for (std::size_t f = 0; f < m.triangleCount(); ++f)
+        for (int e = 0; e < 3; ++e) {
+          std::uint32_t a = m.indices[3 * f + e], b = m.indices[3 * f + (e + 1) % 3];
+          if (glm::length(world[a] - world[b]) > longest)
+            longEdges.insert({std::min(a, b), std::max(a, b)});
+        }
+      if (longEdges.empty() || m.vertexCount() + longEdges.size() > std::size_t(refine.maxVertices))
+        break;
+      splitEdges(m, std::vector<std::pair<std::uint32_t, std::uint32_t>>(longEdges.begin(),
+                                                                         longEdges.end()));
+    }
+    computeVertexAlbedo(m);
+  }
+  PrtResult prt;
+  int rounds = 0;
+  for (;;) {
+    PrtStats st;
+    auto r = bakePrt(sceneParts, ps, &st);
+    if (!r) return r.status();
+    prt = std::move(*r);
+    run->raysCast += st.raysCast;
+    ++rounds;
+    const std::size_t row =
+        std::size_t(prt.order) * std::size_t(prt.order) * std::size_t(prt.channels);
+    bool split = false;
+    for (std::size_t k = 0; k < targets.size(); ++k) {
+      MeshObject& m = sceneParts[targets[k]];
+      const std::vector<float>& t = prt.objects[targets[k]].transfer;
+      double maxNorm = 0;
+      for (std::size_t v = 0; v < m.vertexCount(); ++v) {
+        double n = 0;
+        for (std::size_t j = 0; j < row; ++j) n += double(t[v * row + j]) * t[v * row + j];
+        maxNorm = std::max(maxNorm, std::sqrt(n));
+      }
+      glm::dvec3 lo(1e300), hi(-1e300);
+      for (const glm::vec3& p : m.positions) {
+        const glm::dvec3 w(m.worldFromObject * glm::dvec4(glm::dvec3(p), 1.0));
+        lo = glm::min(lo, w);
+        hi = glm::max(hi, w);
+      }
+      const double minEdge = refine.minEdge * glm::length(hi - lo);
+      std::map<std::pair<std::uint32_t, std::uint32_t>, double> marked;
+      for (std::size_t f = 0; f < m.triangleCount(); ++f)
+        for (int e = 0; e < 3; ++e) {
+          std::uint32_t a = m.indices[3 * f + e], b = m.indices[3 * f + (e + 1) % 3];
+          if (a > b) std::swap(a, b);
+          const glm::dvec3 pa(m.worldFromObject * glm::dvec4(glm::dvec3(m.positions[a]), 1.0));
+          const glm::dvec3 pb(m.worldFromObject * glm::dvec4(glm::dvec3(m.positions[b]), 1.0));
+          if (glm::length(pa - pb) <= minEdge) continue;  // resolved to the asked resolution
+          const double d = rowDifference(&t[a * row], &t[b * row], row, 1e-3 * maxNorm + 1e-30);
+          if (d > refine.tolerance) marked[{a, b}] = d;
+        }
+      unresolved[k] = marked.size();
+      if (marked.empty() || rounds >= kMaxRounds) continue;
+      const std::size_t room = m.vertexCount() < std::size_t(refine.maxVertices)
+                                   ? refine.maxVertices - m.vertexCount()
+                                   : 0;
+      if (room == 0) continue;
+      // Every triangle on a marked edge is split into four (all three edges: its shape is kept,
+      // where splitting the marked edge alone would leave ever thinner triangles), most
+      // different edges first while the budget lasts; neighbours close the mesh with 1→2 / 1→3.
+      std::vector<std::pair<double, std::pair<std::uint32_t, std::uint32_t>>> byDifference;
+      for (const auto& [edge, d] : marked) byDifference.push_back({-d, edge});
+      std::sort(byDifference.begin(), byDifference.end());
+      std::map<std::pair<std::uint32_t, std::uint32_t>, std::vector<std::size_t>> faces;
+      for (std::size_t f = 0; f < m.triangleCount(); ++f)
+        for (int e = 0; e < 3; ++e) {
+          const std::uint32_t a = m.indices[3 * f + e], b = m.indices[3 * f + (e + 1) % 3];
+          faces[{std::min(a, b), std::max(a, b)}].push_back(f);
+        }
+      std::set<std::pair<std::uint32_t, std::uint32_t>> chosen;
+      std::vector<std::pair<std::uint32_t, std::uint32_t>> edges;
+      for (const auto& [negD, edge] : byDifference) {
+        for (std::size_t f : faces[edge])
+          for (int e = 0; e < 3; ++e) {
+            const std::uint32_t a = m.indices[3 * f + e], b = m.indices[3 * f + (e + 1) % 3];
+            if (chosen.insert({std::min(a, b), std::max(a, b)}).second)
+              edges.push_back({std::min(a, b), std::max(a, b)});
+          }
+        if (edges.size() >= room) break;
+      }
+      if (edges.size() > room) edges.resize(room);
+      splitEdges(m, edges);
+      computeVertexAlbedo(m);
+      split = true;
+    }
+    if (!split) break;
+  }
+  json per = json::array();
+  for (std::size_t k = 0; k < targets.size(); ++k) {
+    const MeshObject& m = sceneParts[targets[k]];
+    per.push_back({{"part", m.name},
+                   {"vertices_before", before[k]},
+                   {"vertices_after", m.vertexCount()},
+                   {"unresolved_edges", unresolved[k]}});
+    if (unresolved[k] > 0) {
+      std::ostringstream w;
+      w << "object '" << m.name << "': " << unresolved[k] << " shadow edges longer than "
+        << refine.minEdge << " of its size still differ by more than " << refine.tolerance
+        << " after refining to " << m.vertexCount() << " vertices (max_vertices "
+        << refine.maxVertices << "): its shadows are blurred; raise max_vertices";
+      run->warnings.push_back(w.str());
+    }
+  }
+  run->refinement = {{"rounds", rounds},
+                     {"tolerance", refine.tolerance},
+                     {"max_vertices", refine.maxVertices},
+                     {"parts", per}};
+  return prt;
+}
 
 }  // namespace
 
@@ -148,11 +309,17 @@ core::Status bakeUnit(BakeContext* c, const PlannedUnit& u, UnitRecord* record, 
         prt = std::move(*r);
       } else {
         ps.mode = PrtMode::kShadowed;
-        PrtStats st;
-        auto r = bakePrt(sceneParts, ps, &st);
-        if (!r) return r.status();
-        prt = std::move(*r);
-        run.raysCast += st.raysCast;
+        if (u.refine.enabled) {
+          auto r = refineReceivers(sceneParts, targetPartIdx, ps, u.refine, &run);
+          if (!r) return r.status();
+          prt = std::move(*r);
+        } else {
+          PrtStats st;
+          auto r = bakePrt(sceneParts, ps, &st);
+          if (!r) return r.status();
+          prt = std::move(*r);
+          run.raysCast += st.raysCast;
+        }
         if (u.kind == UnitKind::kInterreflected) {
           double energy = dcEnergy(prt, targetPartIdx);
           run.bounceStop = "reached the maximum of " + std::to_string(u.maxBounces) + " bounces";
@@ -187,7 +354,7 @@ core::Status bakeUnit(BakeContext* c, const PlannedUnit& u, UnitRecord* record, 
       if (sh) {
         o.transferOrder = std::uint32_t(prt.order);
         o.transferChannels = std::uint32_t(prt.channels);
-        o.albedoInTransfer = true;
+        o.albedoInTransfer = prt.objects[targetPartIdx[t]].albedoInTransfer;
         o.transfer = std::move(prt.objects[targetPartIdx[t]].transfer);
       }
       packObjects.push_back(std::move(o));
@@ -220,7 +387,9 @@ core::Status bakeUnit(BakeContext* c, const PlannedUnit& u, UnitRecord* record, 
           {"frame", "world directions of the unit's prototype, glTF frame"},
           {"quantity",
            "transfer T: exit radiance B = sum_i L_i T_i; T includes albedo/pi, the "
-           "clamped cosine and visibility"}};
+           "clamped cosine and visibility; objects whose albedo_in_transfer is false (textured) "
+           "were baked for albedo 1 at the receiver: B = albedo x base-colour texture x "
+           "sum_i L_i T_i per fragment"}};
     if (core::Status s = pack.setMetadataJson(meta.dump()); !s) return s;
     if (core::Status s = pack.write(c->path(file)); !s) return s;
     run.status = "baked";
@@ -256,6 +425,11 @@ core::Status bakeUnit(BakeContext* c, const PlannedUnit& u, UnitRecord* record, 
              {"ray_scene", sceneNames}};
   if (!run.note.empty()) ru["note"] = run.note;
   if (!run.extra.empty()) ru["wavelet"] = run.extra;
+  if (!run.refinement.is_null()) ru["refinement"] = run.refinement;
+  for (const std::string& w : run.warnings) {
+    (*report)["warnings"].push_back(w);
+    c->log("warning: " + w);
+  }
   if (u.kind == UnitKind::kInterreflected && !u.analytic && run.status == "baked") {
     ru["bounces_gathered"] = run.bouncesGathered;
     ru["bounce_energy_fractions"] = run.bounceFractions;

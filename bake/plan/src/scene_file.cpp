@@ -178,6 +178,33 @@ const json& effectBody(const json& e, const std::string& ptr, const json& empty)
   return e;
 }
 
+// "refine": false | true | {"tolerance": t, "max_vertices": n, "min_edge": f}.
+ReceiverRefinement parseRefine(const json& body, const std::string& ptr) {
+  ReceiverRefinement r;
+  const auto it = body.find("refine");
+  if (it == body.end()) return r;
+  const std::string p = child(ptr, "refine");
+  if (it->is_boolean()) {
+    r.enabled = it->get<bool>();
+    return r;
+  }
+  expectObject(*it, p, {"tolerance", "max_vertices", "min_edge"});
+  if (it->contains("tolerance")) {
+    const std::string q = child(p, "tolerance");
+    const double t = getNumber((*it)["tolerance"], q);
+    if (!(t > 0 && t <= 1)) fail(q, "must be a number in (0, 1]");
+    r.tolerance = t;
+  }
+  r.maxVertices = getInt(*it, p, "max_vertices", 8, 4000000, r.maxVertices);
+  if (it->contains("min_edge")) {
+    const std::string q = child(p, "min_edge");
+    const double e = getNumber((*it)["min_edge"], q);
+    if (!(e > 0 && e <= 1)) fail(q, "must be a number in (0, 1] (of the receiver's diagonal)");
+    r.minEdge = e;
+  }
+  return r;
+}
+
 SceneEffects parseEffects(const json& e, const std::string& ptr, bool hero) {
   SceneEffects out;
   expectObject(e, ptr, {"irradiance", "shadowed", "interreflected", "all-frequency"});
@@ -196,17 +223,19 @@ SceneEffects parseEffects(const json& e, const std::string& ptr, bool hero) {
   if (e.contains("shadowed")) {
     const std::string p = child(ptr, "shadowed");
     const json& b = effectBody(e["shadowed"], p, empty);
-    expectObject(b, p, {"order", "rays"});
+    expectObject(b, p, {"order", "rays", "refine"});
     ShadowedEffect s;
     s.order = getInt(b, p, "order", 2, 8, s.order);
     s.rays = getInt(b, p, "rays", 16, 65536, s.rays);
+    s.refine = parseRefine(b, p);
     out.shadowed = s;
   }
   if (e.contains("interreflected")) {
     const std::string p = child(ptr, "interreflected");
     const json& b = effectBody(e["interreflected"], p, empty);
-    expectObject(b, p, {"order", "rays", "bounces", "stop_fraction"});
+    expectObject(b, p, {"order", "rays", "bounces", "stop_fraction", "refine"});
     InterreflectedEffect s;
+    s.refine = parseRefine(b, p);
     s.order = getInt(b, p, "order", 2, 8, s.order);
     s.rays = getInt(b, p, "rays", 16, 65536, s.rays);
     s.bounces = getInt(b, p, "bounces", 1, 16, s.bounces);
@@ -255,9 +284,15 @@ SceneDesc parseDocument(const json& doc, const std::string& sceneFile) {
   std::set<std::string> envNames;
   for (std::size_t i = 0; i < envs.size(); ++i) {
     const std::string p = child("/environments", i);
-    expectObject(envs[i], p, {"name", "map", "layout", "clamp_negative"});
+    expectObject(envs[i], p, {"name", "map", "sh", "layout", "clamp_negative"});
     SceneEnvironment env;
-    env.pathAsWritten = getString(envs[i], p, "map", true);
+    env.cmgenSh = envs[i].contains("sh");
+    if (env.cmgenSh == envs[i].contains("map"))
+      fail(p, "needs exactly one of \"map\" (an environment map) and \"sh\" (cmgen's sh.txt)");
+    for (const char* key : {"layout", "clamp_negative"})
+      if (env.cmgenSh && envs[i].contains(key))
+        fail(child(p, key), "applies to \"map\" only, not to \"sh\"");
+    env.pathAsWritten = getString(envs[i], p, env.cmgenSh ? "sh" : "map", true);
     env.path = resolvePath(env.pathAsWritten, base);
     env.name = getString(envs[i], p, "name", false, fs::path(env.pathAsWritten).stem().string());
     checkName(env.name, child(p, "name"));

@@ -48,14 +48,21 @@ bool similarityRotation(const glm::dmat4& proto, const glm::dmat4& inst, glm::dm
 
 std::string effectsKey(const SceneEffects& e) {
   std::string k;
+  auto refineKey = [](const ReceiverRefinement& r) {
+    char buf[96];
+    std::snprintf(buf, sizeof buf, ",r%d,%.17g,%d,%.17g", int(r.enabled), r.tolerance,
+                  r.maxVertices, r.minEdge);
+    return std::string(buf);
+  };
   if (e.shadowed)
-    k += "s" + std::to_string(e.shadowed->order) + "," + std::to_string(e.shadowed->rays);
+    k += "s" + std::to_string(e.shadowed->order) + "," + std::to_string(e.shadowed->rays) +
+         refineKey(e.shadowed->refine);
   if (e.interreflected) {
     const auto& i = *e.interreflected;
     char buf[64];
     std::snprintf(buf, sizeof buf, "%.17g", i.stopFraction);
     k += "i" + std::to_string(i.order) + "," + std::to_string(i.rays) + "," +
-         std::to_string(i.bounces) + "," + buf;
+         std::to_string(i.bounces) + "," + buf + refineKey(i.refine);
   }
   if (e.allFrequency) k += "w";
   return k;
@@ -175,6 +182,8 @@ ScenePlan planScene(const SceneDesc& scene, const std::vector<LoadedObject>& loa
       u.order = e.shadowed->order;
       u.rays = e.shadowed->rays;
       u.analytic = analytic;
+      u.refine = e.shadowed->refine;
+      u.refine.enabled = u.refine.enabled && !analytic && !scene.objects[i].hero;
     }
     if (e.interreflected) {
       PlannedUnit& u = add(i, UnitKind::kInterreflected, effectsKey({{}, e.interreflected, {}}));
@@ -183,6 +192,8 @@ ScenePlan planScene(const SceneDesc& scene, const std::vector<LoadedObject>& loa
       u.maxBounces = e.interreflected->bounces;
       u.stopFraction = e.interreflected->stopFraction;
       u.analytic = analytic;
+      u.refine = e.interreflected->refine;
+      u.refine.enabled = u.refine.enabled && !analytic && !scene.objects[i].hero;
     }
     if (e.allFrequency) {
       // Per hero: wavelet lighting cannot be rotated cheaply, so heroes never share a bake.

@@ -299,7 +299,9 @@ core::Expected<PrtResult> Baker::run(PrtStats* stats) {
   for (std::size_t o = 0; o < world_.size(); ++o) {
     objectBase_.push_back(total);
     const std::size_t nv = world_[o].positions.size();
-    for (std::size_t v0 = 0; v0 < nv; v0 += kBlockVertices)
+    const bool baked = s_.mode == PrtMode::kInterreflected || s_.bakeObjects.empty() ||
+                       (o < s_.bakeObjects.size() && s_.bakeObjects[o] != 0);
+    for (std::size_t v0 = 0; baked && v0 < nv; v0 += kBlockVertices)
       blocks_.push_back({static_cast<std::uint32_t>(o), static_cast<std::uint32_t>(v0),
                          static_cast<std::uint32_t>(std::min(nv, v0 + kBlockVertices)),
                          total + v0});

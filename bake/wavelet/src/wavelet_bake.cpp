@@ -16,6 +16,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <mutex>
 
 namespace penumbra::bake {
@@ -222,9 +223,9 @@ class Progress {
 // parallel batches, fed to the builder in row order.
 template <typename RowFn>
 core::Status buildRows(std::size_t rows, const CubeTable& cube, const WaveletBakeSettings& s,
-                       const glm::vec3& albedo, RowFn&& rowFn, Progress& progress,
-                       WaveletObjectTransport& out, RowCounts& counts, double& traceSeconds,
-                       double& compressSeconds) {
+                       const std::function<glm::vec3(std::size_t)>& albedo, RowFn&& rowFn,
+                       Progress& progress, WaveletObjectTransport& out, RowCounts& counts,
+                       double& traceSeconds, double& compressSeconds) {
   const std::size_t lights = core::cubeWaveletCount(cube.n);
   core::WaveletTransportBuilder builder(cube.n, buildOptions(s));
   std::vector<SparseRow> sparse(kBatchRows);
@@ -257,7 +258,7 @@ core::Status buildRows(std::size_t rows, const CubeTable& cube, const WaveletBak
     for (std::size_t row = b0; row < b1; ++row) {
       const std::size_t k = row - b0;
       builder.addSparseHaarRow(sparse[k].light.data(), sparse[k].value.data(),
-                               sparse[k].light.size(), albedo);
+                               sparse[k].light.size(), albedo(row));
       counts.add(rowCounts[k]);
       if (skipped[k]) out.skippedRows.push_back(std::uint32_t(row));
     }
@@ -354,8 +355,14 @@ core::Expected<std::vector<WaveletObjectTransport>> runVertexBake(
                c);
       return true;
     };
-    if (core::Status b = buildRows(mesh.positions.size(), cube, s, objects[h].albedo, rowFn, prog,
-                                   out, counts, st.secondsTrace, st.secondsCompress);
+    // Row albedo: the vertex's ρ; 1 for a textured hero, whose ρ the runtime applies per
+    // fragment (the same rule as SH transfer, prt_bake.h).
+    const MeshObject& hero = objects[h];
+    auto rowAlbedo = [&hero](std::size_t v) {
+      return hero.albedoPerFragment() ? glm::vec3(1.0f) : hero.albedoAt(v);
+    };
+    if (core::Status b = buildRows(mesh.positions.size(), cube, s, rowAlbedo, rowFn, prog, out,
+                                   counts, st.secondsTrace, st.secondsCompress);
         !b)
       return b;
     st.rows += mesh.positions.size();
@@ -416,8 +423,9 @@ core::Expected<WaveletObjectTransport> runImageBake(
     traceRow(*scene, cube, s, shading, origin, n, kPixelObjectKey, p, texels, sc, c);
     return true;
   };
-  if (core::Status b = buildRows(pixels, cube, s, glm::vec3(1.0f), rowFn, prog, out, counts,
-                                 st.secondsTrace, st.secondsCompress);
+  if (core::Status b = buildRows(
+          pixels, cube, s, [](std::size_t) { return glm::vec3(1.0f); }, rowFn, prog, out, counts,
+          st.secondsTrace, st.secondsCompress);
       !b)
     return b;
   st.rows = pixels;

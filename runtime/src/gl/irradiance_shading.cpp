@@ -23,6 +23,7 @@ core::Expected<IrradianceShading> IrradianceShading::create(ShadingRate rate) {
     sources = {
         {ShaderStage::kVertex, "irradiance_per_vertex.vert", shaders::k_irradiance_per_vertex_vert},
         {ShaderStage::kVertex, "sh_irradiance_eval.frag", shaders::k_sh_irradiance_eval_frag},
+        {ShaderStage::kFragment, "surface_material.frag", shaders::k_surface_material_frag},
         {ShaderStage::kFragment, "irradiance_per_vertex.frag",
          shaders::k_irradiance_per_vertex_frag}};
   } else {
@@ -31,7 +32,8 @@ core::Expected<IrradianceShading> IrradianceShading::create(ShadingRate rate) {
          shaders::k_irradiance_per_fragment_vert},
         {ShaderStage::kFragment, "irradiance_per_fragment.frag",
          shaders::k_irradiance_per_fragment_frag},
-        {ShaderStage::kFragment, "sh_irradiance_eval.frag", shaders::k_sh_irradiance_eval_frag}};
+        {ShaderStage::kFragment, "sh_irradiance_eval.frag", shaders::k_sh_irradiance_eval_frag},
+        {ShaderStage::kFragment, "surface_material.frag", shaders::k_surface_material_frag}};
   }
   auto program = Program::link(std::string("irradiance per-") + shadingRateName(rate), sources);
   if (!program) return core::Status::internal(program.status().message());
@@ -51,6 +53,7 @@ IrradianceShading::IrradianceShading(ShadingRate rate, Program program)
   locOrder_ = program_.uniformLocation("uShOrder");
   locCoeffs_ = program_.uniformLocation("uShIrradiance");
   locRotation_ = program_.uniformLocation("uEnvRotation");
+  surfaceUniforms_.locate(program_.id());
 }
 
 core::Status IrradianceShading::setLighting(int order, const std::vector<glm::dvec3>& irradiance,
@@ -92,6 +95,7 @@ void IrradianceShading::draw(const MeshBuffers& mesh, const glm::dmat4& model,
   glUniformMatrix4fv(locModel_, 1, GL_FALSE, glm::value_ptr(m));
   glUniformMatrix3fv(locNormalMatrix_, 1, GL_FALSE, glm::value_ptr(normalMatrix));
   glUniform3f(locAlbedo_, albedo.r, albedo.g, albedo.b);
+  surfaceUniforms_.apply(surface_);
   mesh.draw();
 }
 

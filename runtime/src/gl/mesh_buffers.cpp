@@ -22,7 +22,7 @@ core::Expected<MeshBuffers> MeshBuffers::create(const std::vector<glm::vec3>& po
 
 core::Expected<MeshBuffers> MeshBuffers::create(const float* positions, const float* normals,
                                                 std::size_t vertices, const std::uint32_t* indices,
-                                                std::size_t indexCount) {
+                                                std::size_t indexCount, const float* texcoords) {
   if (vertices == 0 || indexCount == 0) {
     return core::Status::invalid("mesh has no vertices or no triangles");
   }
@@ -39,7 +39,7 @@ core::Expected<MeshBuffers> MeshBuffers::create(const float* positions, const fl
   }
   MeshBuffers m;
   glGenVertexArrays(1, &m.vao_);
-  glGenBuffers(2, m.vbo_);
+  glGenBuffers(texcoords ? 3 : 2, m.vbo_);
   glGenBuffers(1, &m.ibo_);
   glBindVertexArray(m.vao_);
   const float* streams[2] = {positions, normals};
@@ -50,6 +50,13 @@ core::Expected<MeshBuffers> MeshBuffers::create(const float* positions, const fl
                  GL_STATIC_DRAW);
     glEnableVertexAttribArray(locations[s]);
     glVertexAttribPointer(locations[s], 3, GL_FLOAT, GL_FALSE, sizeof(glm::vec3), nullptr);
+  }
+  if (texcoords) {
+    glBindBuffer(GL_ARRAY_BUFFER, m.vbo_[2]);
+    glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(vertices * 2 * sizeof(float)), texcoords,
+                 GL_STATIC_DRAW);
+    glEnableVertexAttribArray(kTexcoordAttribute);
+    glVertexAttribPointer(kTexcoordAttribute, 2, GL_FLOAT, GL_FALSE, 2 * sizeof(float), nullptr);
   }
   glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, m.ibo_);  // recorded in the VAO
   glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(indexCount * sizeof(std::uint32_t)), indices,
@@ -73,6 +80,7 @@ MeshBuffers& MeshBuffers::operator=(MeshBuffers&& other) noexcept {
     vao_ = std::exchange(other.vao_, 0u);
     vbo_[0] = std::exchange(other.vbo_[0], 0u);
     vbo_[1] = std::exchange(other.vbo_[1], 0u);
+    vbo_[2] = std::exchange(other.vbo_[2], 0u);
     ibo_ = std::exchange(other.ibo_, 0u);
     vertexCount_ = other.vertexCount_;
     indexCount_ = other.indexCount_;
@@ -84,9 +92,10 @@ MeshBuffers::~MeshBuffers() { release(); }
 
 void MeshBuffers::release() {
   if (vao_) glDeleteVertexArrays(1, &vao_);
-  if (vbo_[0] || vbo_[1]) glDeleteBuffers(2, vbo_);
+  for (unsigned& b : vbo_)
+    if (b) glDeleteBuffers(1, &b);
   if (ibo_) glDeleteBuffers(1, &ibo_);
-  vao_ = ibo_ = vbo_[0] = vbo_[1] = 0;
+  vao_ = ibo_ = vbo_[0] = vbo_[1] = vbo_[2] = 0;
 }
 
 void MeshBuffers::draw() const {

@@ -95,6 +95,14 @@ core::Expected<PrtMeshBuffers> PrtMeshBuffers::create(const PrtMeshSource& o) {
                GL_STATIC_DRAW);
   glEnableVertexAttribArray(0);  // kPositionAttribute (mesh_buffers.h)
   glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(glm::vec3), nullptr);
+  if (o.texcoords) {
+    glGenBuffers(1, &m.texcoords_);
+    glBindBuffer(GL_ARRAY_BUFFER, m.texcoords_);
+    glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(vertices * 2 * sizeof(float)), o.texcoords,
+                 GL_STATIC_DRAW);
+    glEnableVertexAttribArray(3);  // kTexcoordAttribute (mesh_buffers.h)
+    glVertexAttribPointer(3, 2, GL_FLOAT, GL_FALSE, 2 * sizeof(float), nullptr);
+  }
   glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, m.indices_);  // recorded in the VAO
   glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(o.indexCount * sizeof(std::uint32_t)), o.indices,
                GL_STATIC_DRAW);
@@ -127,6 +135,7 @@ PrtMeshBuffers& PrtMeshBuffers::operator=(PrtMeshBuffers&& other) noexcept {
     release();
     vao_ = std::exchange(other.vao_, 0u);
     positions_ = std::exchange(other.positions_, 0u);
+    texcoords_ = std::exchange(other.texcoords_, 0u);
     indices_ = std::exchange(other.indices_, 0u);
     transferBuffer_ = std::exchange(other.transferBuffer_, 0u);
     texture_ = std::exchange(other.texture_, 0u);
@@ -144,10 +153,10 @@ PrtMeshBuffers::~PrtMeshBuffers() { release(); }
 void PrtMeshBuffers::release() {
   if (texture_) glDeleteTextures(1, &texture_);
   if (vao_) glDeleteVertexArrays(1, &vao_);
-  const GLuint buffers[3] = {positions_, indices_, transferBuffer_};
+  const GLuint buffers[4] = {positions_, texcoords_, indices_, transferBuffer_};
   for (GLuint b : buffers)
     if (b) glDeleteBuffers(1, &b);
-  vao_ = positions_ = indices_ = transferBuffer_ = texture_ = 0;
+  vao_ = positions_ = texcoords_ = indices_ = transferBuffer_ = texture_ = 0;
 }
 
 }  // namespace penumbra::gl

@@ -22,7 +22,8 @@ core::Expected<PrtShading> PrtShading::create() {
       {{ShaderStage::kVertex, "prt_transfer.vert", shaders::k_prt_transfer_vert},
        {ShaderStage::kVertex, "penumbra/gl/prt_transfer.glsl",
         std::string("#version 330 core\n") + shaders::k_prt_transfer_glsl},
-       {ShaderStage::kFragment, "vertex_radiance.frag", shaders::k_vertex_radiance_frag}});
+       {ShaderStage::kFragment, "vertex_radiance.frag", shaders::k_vertex_radiance_frag},
+       {ShaderStage::kFragment, "surface_material.frag", shaders::k_surface_material_frag}});
   if (!program) return core::Status::internal(program.status().message());
   const GLuint id = program->id();
   const GLuint blockIndex = glGetUniformBlockIndex(id, "PenumbraPrtLighting");
@@ -44,12 +45,15 @@ PrtShading::PrtShading(Program program) : program_(std::move(program)) {
   locModel_ = program_.uniformLocation("uModel");
   locView_ = program_.uniformLocation("uView");
   locProjection_ = program_.uniformLocation("uProjection");
+  surfaceUniforms_.locate(program_.id());
 }
 
 PrtShading::PrtShading(PrtShading&& other) noexcept : program_(std::move(other.program_)) {
   locModel_ = other.locModel_;
   locView_ = other.locView_;
   locProjection_ = other.locProjection_;
+  surfaceUniforms_ = other.surfaceUniforms_;
+  surface_ = other.surface_;
   block_ = std::exchange(other.block_, 0u);
   lighting_ = other.lighting_;
 }
@@ -61,6 +65,8 @@ PrtShading& PrtShading::operator=(PrtShading&& other) noexcept {
     locModel_ = other.locModel_;
     locView_ = other.locView_;
     locProjection_ = other.locProjection_;
+    surfaceUniforms_ = other.surfaceUniforms_;
+    surface_ = other.surface_;
     block_ = std::exchange(other.block_, 0u);
     lighting_ = other.lighting_;
   }
@@ -112,6 +118,7 @@ void PrtShading::prepare(const PrtMeshBuffers& mesh, const glm::dmat4& model) {
   glBufferSubData(GL_UNIFORM_BUFFER, 0, sizeof(PrtLightingBlock), &lighting_);
   glBindBuffer(GL_UNIFORM_BUFFER, 0);
   glBindBufferBase(GL_UNIFORM_BUFFER, 0, block_);
+  surfaceUniforms_.apply(surface_);
   glActiveTexture(GL_TEXTURE0);
   glBindTexture(GL_TEXTURE_BUFFER, mesh.transferTexture());
   glBindVertexArray(mesh.vertexArray());

@@ -13,6 +13,7 @@ extern const char* const k_environment_background_frag;
 extern const char* const k_prt_transfer_vert;
 extern const char* const k_prt_transfer_glsl;  // penumbra/gl/prt_transfer.glsl, no #version
 extern const char* const k_vertex_color_vert;
-extern const char* const k_vertex_radiance_frag;  // PRT and streamed colours
+extern const char* const k_vertex_radiance_frag;   // PRT and streamed colours
+extern const char* const k_surface_material_frag;  // function library, no main(), every program
 
 }  // namespace penumbra::gl::shaders

@@ -42,8 +42,8 @@ core::Expected<StreamedColorMesh> StreamedColorMesh::create(
 core::Expected<StreamedColorMesh> StreamedColorMesh::create(const float* positions,
                                                             std::size_t vertices,
                                                             const std::uint32_t* indices,
-                                                            std::size_t indexCount,
-                                                            StreamMode mode) {
+                                                            std::size_t indexCount, StreamMode mode,
+                                                            const float* texcoords) {
   if (vertices == 0 || indexCount == 0)
     return core::Status::invalid("streamed mesh has no vertices or no triangles");
   if (indexCount % 3 != 0)
@@ -75,6 +75,14 @@ core::Expected<StreamedColorMesh> StreamedColorMesh::create(const float* positio
   glBufferData(GL_ARRAY_BUFFER, regionBytes, positions, GL_STATIC_DRAW);
   glEnableVertexAttribArray(0);  // kPositionAttribute (mesh_buffers.h)
   glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(glm::vec3), nullptr);
+  if (texcoords) {
+    glGenBuffers(1, &m.texcoords_);
+    glBindBuffer(GL_ARRAY_BUFFER, m.texcoords_);
+    glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(vertices * 2 * sizeof(float)), texcoords,
+                 GL_STATIC_DRAW);
+    glEnableVertexAttribArray(3);  // kTexcoordAttribute (mesh_buffers.h)
+    glVertexAttribPointer(3, 2, GL_FLOAT, GL_FALSE, 2 * sizeof(float), nullptr);
+  }
 
   glBindBuffer(GL_ARRAY_BUFFER, m.colors_);
   if (mode == StreamMode::kPersistent) {
@@ -154,6 +162,7 @@ StreamedColorMesh& StreamedColorMesh::operator=(StreamedColorMesh&& other) noexc
     release();
     vao_ = std::exchange(other.vao_, 0u);
     positions_ = std::exchange(other.positions_, 0u);
+    texcoords_ = std::exchange(other.texcoords_, 0u);
     colors_ = std::exchange(other.colors_, 0u);
     indices_ = std::exchange(other.indices_, 0u);
     mode_ = other.mode_;
@@ -180,10 +189,10 @@ void StreamedColorMesh::release() {
     mapped_ = nullptr;
   }
   if (vao_) glDeleteVertexArrays(1, &vao_);
-  const GLuint buffers[3] = {positions_, colors_, indices_};
+  const GLuint buffers[4] = {positions_, texcoords_, colors_, indices_};
   for (GLuint b : buffers)
     if (b) glDeleteBuffers(1, &b);
-  vao_ = positions_ = colors_ = indices_ = 0;
+  vao_ = positions_ = texcoords_ = colors_ = indices_ = 0;
 }
 
 }  // namespace penumbra::gl

@@ -55,6 +55,7 @@ core::Status Scene::Impl::upload() {
       const runtime::PackView& mesh = baked.meshPack(o, part, &mi);
       const runtime::PackObjectInfo& minfo = mesh.object(mi);
       d->albedo = glm::vec3(minfo.albedo[0], minfo.albedo[1], minfo.albedo[2]);
+      if (core::Status st = bindMaterial(*d, mesh, mi); !st) return named(st, baked.manifestPath());
       info.vertices = minfo.vertexCount;
       info.triangles = minfo.triangleCount;
       const std::string label = baked.manifestPath() + ": " + info.name;
@@ -78,6 +79,7 @@ core::Status Scene::Impl::upload() {
         }
         src.outputScale = si.albedoInTransfer ? glm::vec3(1.0f)
                                               : glm::vec3(si.albedo[0], si.albedo[1], si.albedo[2]);
+        src.texcoords = d->texcoords;
         auto buffers = gl::PrtMeshBuffers::create(src);
         if (!buffers) return named(buffers.status(), label);
         d->sh.emplace(std::move(*buffers));
@@ -94,7 +96,7 @@ core::Status Scene::Impl::upload() {
         d->relighter = std::make_unique<runtime::WaveletRelighter>(d->transport, options.jobs);
         auto stream = gl::StreamedColorMesh::create(
             v.positions(part.wavelet).data(), d->transport.rows, v.indices(part.wavelet).data(),
-            v.indices(part.wavelet).size());
+            v.indices(part.wavelet).size(), gl::StreamMode::kAuto, d->texcoords);
         if (!stream) return named(stream.status(), label);
         d->stream.emplace(std::move(*stream));
         d->rgb.assign(std::size_t(d->transport.rows) * 3, 0.0f);
@@ -111,6 +113,30 @@ core::Status Scene::Impl::upload() {
     }
   }
   lightingOrder = shOrder > 0 ? shOrder : 3;
+  return core::Status::ok();
+}
+
+core::Status Scene::Impl::bindMaterial(Drawable& d, const runtime::PackView& v, std::size_t i) {
+  const runtime::PackObjectInfo& info = v.object(i);
+  const runtime::PackMaterial& m = info.material;
+  d.singleSided = !m.doubleSided;
+  d.blend = m.alphaMode == runtime::PackAlphaMode::kBlend;
+  d.surface.alpha = m.alphaMode == runtime::PackAlphaMode::kMask    ? gl::SurfaceAlpha::kMask
+                    : m.alphaMode == runtime::PackAlphaMode::kBlend ? gl::SurfaceAlpha::kBlend
+                                                                    : gl::SurfaceAlpha::kOpaque;
+  d.surface.alphaCutoff = m.alphaCutoff;
+  d.surface.baseAlpha = m.baseColorFactor[3];
+  if (!info.hasTexture) return core::Status::ok();
+  const runtime::PackImage img = v.baseColorImage(i);
+  auto& slot = textures[img.srgba8.data()];
+  if (!slot) {
+    auto t = gl::BaseColorTexture::create(int(img.width), int(img.height), img.srgba8.data());
+    if (!t) return t.status();
+    slot = std::make_unique<gl::BaseColorTexture>(std::move(*t));
+  }
+  d.surface.baseColorTexture = slot->id();
+  d.texcoords = v.texcoords(i).data();
+  d.colorScale = glm::vec3(m.baseColorFactor[0], m.baseColorFactor[1], m.baseColorFactor[2]);
   return core::Status::ok();
 }
 

@@ -7,6 +7,7 @@
 #include <penumbra/core/sh_irradiance.h>
 #include <penumbra/gl/draw_state.h>
 
+#include <epoxy/gl.h>
 #include <glm/geometric.hpp>
 
 #include <algorithm>
@@ -189,23 +190,48 @@ void Scene::draw() {
   if (sh) m.prt.setCamera(view, projection);
   if (wavelet) m.vertexColors.setCamera(view, projection);
   if (irradiance) m.irradiance.setCamera(view, projection);
-  for (const auto& d : m.drawables) {
-    const glm::dmat4& world = d->part->worldFromObject;
-    switch (d->path) {
+  // Opaque and masked drawables first, then BLEND ones back to front over them with depth writes
+  // off (glTF's alpha blending: src alpha, one minus src alpha).
+  auto drawOne = [&](Drawable& d) {
+    const glm::dmat4& world = d.part->worldFromObject;
+    if (d.singleSided)
+      glEnable(GL_CULL_FACE);
+    else
+      glDisable(GL_CULL_FACE);
+    switch (d.path) {
       case DrawnPath::kSh:
-        m.prt.setLighting(d->shLighting);
-        m.prt.draw(*d->sh, world);
+        m.prt.setLighting(d.shLighting);
+        m.prt.setSurface(d.surface);
+        m.prt.draw(*d.sh, world);
         break;
       case DrawnPath::kWavelet:
-        m.vertexColors.draw(*d->stream, world);
+        m.vertexColors.setSurface(d.surface, d.colorScale);
+        m.vertexColors.draw(*d.stream, world);
         break;
       case DrawnPath::kIrradiance:
-        m.irradiance.draw(*d->plain, world, d->albedo);
+        m.irradiance.setSurface(d.surface);
+        m.irradiance.draw(*d.plain, world, d.albedo);
         break;
       case DrawnPath::kNone:
         break;
     }
+  };
+  m.blendOrder.clear();
+  for (auto& d : m.drawables) {
+    if (d->blend) {
+      const glm::dvec3 centre = 0.5 * (d->part->worldMin + d->part->worldMax);
+      m.blendOrder.push_back({glm::length(centre - m.camera.eye), d.get()});
+      continue;
+    }
+    drawOne(*d);
   }
+  if (m.blendOrder.empty()) return;
+  std::sort(m.blendOrder.begin(), m.blendOrder.end(),
+            [](const auto& a, const auto& b) { return a.first > b.first; });
+  glEnable(GL_BLEND);
+  glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+  glDepthMask(GL_FALSE);
+  for (const auto& [distance, d] : m.blendOrder) drawOne(*d);
 }
 
 core::Status Scene::drawBackground(float scale) {

@@ -14,7 +14,10 @@
 #include <penumbra/runtime/wavelet_relight.h>
 #include <penumbra/scene/scene.h>
 
+#include <penumbra/gl/surface.h>
+
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -24,7 +27,14 @@ namespace penumbra::scene {
 struct Drawable {
   const runtime::BakedObject* object = nullptr;
   const runtime::BakedPart* part = nullptr;
-  glm::vec3 albedo{0.8f};  // of the mesh pack object (irradiance path)
+  glm::vec3 albedo{0.8f};  // of the mesh pack object (irradiance path; the factor when textured)
+  // Its glTF material (runtime::PackMaterial): the surface every path draws with, culling of
+  // single-sided surfaces, BLEND drawn after the opaque ones, and the factor a textured hero's
+  // streamed colours (baked for ρ = 1) are multiplied by.
+  gl::Surface surface;
+  bool singleSided = false, blend = false;
+  glm::vec3 colorScale{1.0f};
+  const float* texcoords = nullptr;  // in the mesh pack, 2 per vertex, or null
 
   std::optional<gl::PrtMeshBuffers> sh;  // SH transfer on the GPU
   // Heroes: the transport read in place from the mapped pack, its relighter and colour stream.
@@ -107,6 +117,12 @@ struct Scene::Impl {
 
   Camera camera;
   int viewportWidth = 1, viewportHeight = 1;
+
+  // Base-colour textures by the pack bytes they come from (objects may share one image).
+  std::map<const std::uint8_t*, std::unique_ptr<gl::BaseColorTexture>> textures;
+  core::Status bindMaterial(Drawable& d, const runtime::PackView& v, std::size_t index);
+
+  std::vector<std::pair<double, Drawable*>> blendOrder;  // scratch of draw(), reused
 
   std::optional<gl::EnvironmentBackground> background;
   std::uint64_t backgroundId = 0;  // environmentId it shows (0: none)

@@ -16,6 +16,7 @@
 #include <penumbra/core/status.h>
 #include <penumbra/gl/mesh_buffers.h>
 #include <penumbra/gl/program.h>
+#include <penumbra/gl/surface.h>
 
 #include <glm/mat3x3.hpp>
 #include <glm/mat4x4.hpp>
@@ -41,6 +42,8 @@ class IrradianceShading {
   // size is not order². `rotation` R must be a rotation (environment rotated by R, see above).
   core::Status setLighting(int order, const std::vector<glm::dvec3>& irradiance,
                            const glm::dmat3& rotation = glm::dmat3(1.0));
+  // The surface of the next draws (base-colour texture, alpha; gl/surface.h). Default: none.
+  void setSurface(const Surface& surface) { surface_ = surface; }
   // World-to-view and view-to-clip (OpenGL clip conventions, z in [−w, w]).
   void setCamera(const glm::dmat4& view, const glm::dmat4& projection);
   // Draws `mesh` (object space) with world transform `model` and linear albedo ρ into the bound
@@ -57,6 +60,8 @@ class IrradianceShading {
   Program program_;
   int locModel_ = -1, locView_ = -1, locProjection_ = -1, locNormalMatrix_ = -1, locAlbedo_ = -1;
   int locOrder_ = -1, locCoeffs_ = -1, locRotation_ = -1;
+  detail::SurfaceUniforms surfaceUniforms_;
+  Surface surface_;
 };
 
 }  // namespace penumbra::gl

@@ -15,6 +15,7 @@ namespace penumbra::gl {
 // Attribute locations every Penumbra vertex program uses.
 constexpr unsigned kPositionAttribute = 0;
 constexpr unsigned kNormalAttribute = 1;
+constexpr unsigned kTexcoordAttribute = 3;  // the base-colour texture's (u, v); absent: (0, 0)
 
 class MeshBuffers {
  public:
@@ -24,10 +25,11 @@ class MeshBuffers {
                                             const std::vector<glm::vec3>& normals,
                                             const std::vector<std::uint32_t>& indices);
   // The same from arrays in place (e.g. a mapped pack): 3·vertices floats each, indexCount
-  // indices.
+  // indices, and optionally 2·vertices texture coordinates (attribute kTexcoordAttribute).
   static core::Expected<MeshBuffers> create(const float* positions, const float* normals,
                                             std::size_t vertices, const std::uint32_t* indices,
-                                            std::size_t indexCount);
+                                            std::size_t indexCount,
+                                            const float* texcoords = nullptr);
 
   MeshBuffers(MeshBuffers&& other) noexcept;
   MeshBuffers& operator=(MeshBuffers&& other) noexcept;
@@ -44,7 +46,7 @@ class MeshBuffers {
   MeshBuffers() = default;
   void release();
   unsigned vao_ = 0;
-  unsigned vbo_[2] = {0, 0};
+  unsigned vbo_[3] = {0, 0, 0};
   unsigned ibo_ = 0;
   std::size_t vertexCount_ = 0;
   std::size_t indexCount_ = 0;

@@ -38,6 +38,7 @@ struct PrtMeshSource {
   int channels = 0;
   const float* transfer = nullptr;
   glm::vec3 outputScale{1.0f};
+  const float* texcoords = nullptr;  // 2·vertices, the base-colour texture's; null: none
 };
 
 class PrtMeshBuffers {
@@ -71,6 +72,7 @@ class PrtMeshBuffers {
   void release();
   unsigned vao_ = 0;
   unsigned positions_ = 0;
+  unsigned texcoords_ = 0;
   unsigned indices_ = 0;
   unsigned transferBuffer_ = 0;
   unsigned texture_ = 0;

@@ -23,6 +23,7 @@
 #include <penumbra/gl/program.h>
 #include <penumbra/gl/prt_lighting_block.h>
 #include <penumbra/gl/prt_mesh_buffers.h>
+#include <penumbra/gl/surface.h>
 
 #include <glm/mat4x4.hpp>
 #include <glm/vec3.hpp>
@@ -41,9 +42,12 @@ class PrtShading {
   PrtShading& operator=(const PrtShading&) = delete;
   ~PrtShading();
 
-  // `radiance`: n² RGB coefficients, n in 1..core::kMaxShOrder, all finite; anything else is invalid
-  // input and leaves the previous lighting in place. Cheap: kept on the CPU until the next draw.
+  // `radiance`: n² RGB coefficients, n in 1..core::kMaxShOrder, all finite; anything else is
+  // invalid input and leaves the previous lighting in place. Cheap: kept on the CPU until the next
+  // draw.
   core::Status setLighting(const std::vector<glm::vec3>& radiance);
+  // The surface of the next draws (base-colour texture, alpha; gl/surface.h). Default: none.
+  void setSurface(const Surface& surface) { surface_ = surface; }
   // World-to-view and view-to-clip (OpenGL clip conventions).
   void setCamera(const glm::dmat4& view, const glm::dmat4& projection);
   // Draws the triangles of `mesh` with world transform `model` into the bound framebuffer in the
@@ -61,6 +65,8 @@ class PrtShading {
   void release();
   Program program_;
   int locModel_ = -1, locView_ = -1, locProjection_ = -1;
+  detail::SurfaceUniforms surfaceUniforms_;
+  Surface surface_;
   unsigned block_ = 0;  // uniform buffer of PrtLightingBlock
   PrtLightingBlock lighting_;
 };

@@ -38,11 +38,13 @@ class StreamedColorMesh {
   static core::Expected<StreamedColorMesh> create(const std::vector<glm::vec3>& positions,
                                                   const std::vector<std::uint32_t>& indices,
                                                   StreamMode mode = StreamMode::kAuto);
-  // The same from arrays in place (e.g. a mapped pack): 3·vertices floats, indexCount indices.
+  // The same from arrays in place (e.g. a mapped pack): 3·vertices floats, indexCount indices,
+  // optionally 2·vertices texture coordinates (attribute 3, kTexcoordAttribute).
   static core::Expected<StreamedColorMesh> create(const float* positions, std::size_t vertices,
                                                   const std::uint32_t* indices,
                                                   std::size_t indexCount,
-                                                  StreamMode mode = StreamMode::kAuto);
+                                                  StreamMode mode = StreamMode::kAuto,
+                                                  const float* texcoords = nullptr);
 
   StreamedColorMesh(StreamedColorMesh&& other) noexcept;
   StreamedColorMesh& operator=(StreamedColorMesh&& other) noexcept;
@@ -67,6 +69,7 @@ class StreamedColorMesh {
   static constexpr int kRegions = 3;
   unsigned vao_ = 0;
   unsigned positions_ = 0;
+  unsigned texcoords_ = 0;
   unsigned colors_ = 0;
   unsigned indices_ = 0;
   StreamMode mode_ = StreamMode::kOrphan;

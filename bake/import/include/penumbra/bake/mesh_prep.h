@@ -9,6 +9,9 @@
 #include <penumbra/core/status.h>
 
 #include <cstddef>
+#include <cstdint>
+#include <utility>
+#include <vector>
 
 namespace penumbra::bake {
 
@@ -49,5 +52,12 @@ core::Status prepareMesh(MeshObject& mesh, const PrepOptions& options, MeshPrepS
 // linear light, trilinear over the mip chain) over the texture-space area the vertex stands for —
 // a third of each adjacent face's, a footprint √area texels wide. Clears it for untextured meshes.
 void computeVertexAlbedo(MeshObject& mesh);
+
+// Splits every listed edge (vertex index pairs, either order, duplicates ignored) at its midpoint —
+// position and texture coordinate averaged, normal averaged and renormalised — and retriangulates
+// each face with one, two or three split edges into two, three or four (counter-clockwise kept,
+// no T-junctions). Returns the vertices added. vertexAlbedo is not updated (computeVertexAlbedo).
+std::size_t splitEdges(MeshObject& mesh,
+                       const std::vector<std::pair<std::uint32_t, std::uint32_t>>& edges);
 
 }  // namespace penumbra::bake

@@ -40,6 +40,9 @@ struct SceneBakeOutcome {
   std::vector<std::string> inputs;  // scene file, every mesh input file, every map (sorted, unique)
   std::size_t unitsBaked = 0;
   std::size_t unitsUpToDate = 0;
+  // What an artist should know, each naming the object (receivers whose refinement budget left
+  // shadow edges unresolved); also in the report's "warnings".
+  std::vector<std::string> warnings;
 };
 
 // Errors: the scene's objects/maps fail to import or load (Status of the importer, message

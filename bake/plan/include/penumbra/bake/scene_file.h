@@ -21,10 +21,25 @@
 
 namespace penumbra::bake {
 
+// Per-vertex shadows need vertices where visibility changes: a receiver's edges whose end
+// vertices' transfer differs by more than `tolerance` (relative L2 of the transfer vectors) are
+// split at their midpoints and the new vertices baked, round after round, until no edge longer
+// than minEdge × the receiver's bounding-box diagonal differs, or the object has `maxVertices`
+// (docs/SCENE.md "Receiver refinement"). A hard shadow edge differs at any resolution: minEdge is
+// the resolution it is resolved to. On by default for non-hero objects with ray-traced SH
+// transfer; heroes keep their own mesh (their wavelet rows need it).
+struct ReceiverRefinement {
+  bool enabled = true;
+  double tolerance = 0.15;     // (0, 1]
+  int maxVertices = 16384;     // 8..4,000,000
+  double minEdge = 1.0 / 128;  // (0, 1]
+};
+
 // Low-frequency SH PRT with visibility (Sloan et al. 2002, "shadowed").
 struct ShadowedEffect {
   int order = 3;   // SH bands, 2..8
   int rays = 256;  // directions per vertex over the sphere, 16..65536
+  ReceiverRefinement refine;
 };
 
 // Shadowed transfer plus up to `bounces` interreflection bounces; bouncing stops early once a
@@ -34,6 +49,7 @@ struct InterreflectedEffect {
   int rays = 256;
   int bounces = 3;             // 1..16, the most that are gathered
   double stopFraction = 0.01;  // (0, 1)
+  ReceiverRefinement refine;
 };
 
 // All-frequency Haar wavelet transport (Ng et al. 2003), hero objects only.
@@ -72,6 +88,10 @@ struct SceneEnvironment {
   std::string pathAsWritten;
   std::string layout = "auto";  // env_loader.h layout names
   bool clampNegative = false;   // DWA-compressed maps carry slightly negative texels
+  // "sh" instead of "map": `path` is SH lighting as Filament's cmgen writes it (sh.txt: radiance,
+  // irradiance or pre-scaled; core/sh_convert.h parseCmgenSh), in Filament's world = glTF's frame.
+  // layout and clamp_negative do not apply.
+  bool cmgenSh = false;
 };
 
 struct SceneDesc {

@@ -62,6 +62,7 @@ struct PlannedUnit {
   bool analytic = false;
   int maxBounces = 0;
   double stopFraction = 0;
+  ReceiverRefinement refine;   // kShadowed / kInterreflected; off for heroes and analytic units
   AllFrequencyEffect wavelet;  // kWavelet
 };
 

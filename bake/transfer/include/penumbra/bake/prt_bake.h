@@ -63,6 +63,9 @@ struct PrtSettings {
   // white-furnace configuration for validating the bounce operator inside closed geometry; real
   // bakes leave it false.
   bool unshadowedDirect = false;
+  // Objects whose vertices are baked (non-zero entries); empty: all. The others only occlude and
+  // their rows stay zero. Ignored by kInterreflected, whose bounces need every object's transfer.
+  std::vector<std::uint8_t> bakeObjects;
 };
 
 // Per object: vertexCount rows of order²·channels floats. Row v, coefficient i, channel c is
