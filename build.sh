@@ -9,7 +9,7 @@
 #                      it alone, and build the runtime alone with -fno-exceptions (EMBEDDING.md)
 #   ./build.sh fuzz [SECONDS]  build the libFuzzer targets with clang in build/fuzz and run each
 #                      SECONDS (default 15; docs/RELIABILITY.md)
-#   ./build.sh deps    only install the Debian packages
+#   ./build.sh deps    only install the Debian packages and the npm oracles (build/node)
 set -euo pipefail
 cd "$(dirname "$0")"
 root=$(pwd)
@@ -24,7 +24,12 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev clang libclang-rt-14-dev
   python3 python3-matplotlib python3-pil
   blender-data assimp-testmodels
+  libfilament-tools nodejs
 )
+
+# npm packages the export tests run as oracles (tests/cli/export_*_test.cpp, tools/oracles/), pinned,
+# installed into build/node only (never globally); third_party_notes/ says why each.
+npm_packages=(three@0.187.0 gltf-validator@2.0.0-dev.3.10)
 
 install_deps() {
   local missing=()
@@ -38,6 +43,24 @@ install_deps() {
     $sudo apt-get update -q
     DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -q --no-install-recommends "${missing[@]}"
   fi
+}
+
+install_node_oracles() {
+  local prefix="$root/build/node" missing=() p
+  for p in "${npm_packages[@]}"; do
+    grep -qs "\"version\": \"${p##*@}\"" "$prefix/node_modules/${p%@*}/package.json" || missing+=("$p")
+  done
+  [ ${#missing[@]} -gt 0 ] || return 0
+  if ! command -v npm >/dev/null; then
+    # Debian's nodejs comes without npm (NodeSource's provides it, and conflicts with Debian's npm).
+    local sudo=""
+    [ "$(id -u)" -eq 0 ] || sudo="sudo"
+    $sudo apt-get update -q
+    DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -q --no-install-recommends npm
+  fi
+  echo "build.sh: npm installing ${missing[*]} into $prefix" >&2
+  mkdir -p "$prefix"
+  npm install --prefix "$prefix" --save-exact --no-audit --no-fund "${missing[@]}"
 }
 
 jobs=$(nproc 2>/dev/null || echo 2)
@@ -57,7 +80,10 @@ run_tests() {  # $1 = build dir, then extra ctest arguments
 
 cmd=${1:-}
 case "$cmd" in
-  deps) install_deps ;;
+  deps)
+    install_deps
+    install_node_oracles
+    ;;
   demo)
     install_deps
     configure_and_build Release build/release
@@ -65,16 +91,19 @@ case "$cmd" in
     ;;
   test)
     install_deps
+    install_node_oracles
     configure_and_build Release build/release
     run_tests build/release
     ;;
   debug)
     install_deps
+    install_node_oracles
     configure_and_build Debug build/debug
     run_tests build/debug
     ;;
   asan)
     install_deps
+    install_node_oracles
     configure_and_build Asan build/asan
     export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
     # Everything but GL with leak checks; the GL tests with address and UB checks only: in a process

@@ -44,6 +44,10 @@ std::string oneLine(std::string s) {
 
 }  // namespace
 
+namespace penumbra::cli {
+Command registerExportGltf(CLI::App& root);  // cmd_export_gltf.cpp
+}
+
 int main(int argc, char** argv) {
   using namespace penumbra;
   std::set_terminate(onTerminate);
@@ -64,6 +68,7 @@ int main(int argc, char** argv) {
   commands.push_back(cli::registerRelight(app));
   commands.push_back(cli::registerScene(app));
   commands.push_back(cli::registerWavelet(app));
+  commands.push_back(cli::registerExportGltf(app));
 
   try {
     app.parse(argc, argv);
