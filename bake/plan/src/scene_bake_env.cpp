@@ -83,15 +83,14 @@ core::Status bakeEnvironments(BakeContext* c, int order, int cubeFaceSize,
       lighting->source = std::filesystem::path(env.path).filename().string();
       PackBuilder pack;
       if (core::Status s = pack.setEnvironment(std::move(*lighting)); !s) return s;
-      const json meta = {
-          {"tool", c->options.toolVersion},
-          {"kind", "environment"},
-          {"unit", r.id},
-          {"source", std::filesystem::path(env.path).filename().string()},
-          {"settings",
-           {{"order", lightingOrder},
-            {"cube", cubeFaceSize},
-            {"window", env.cmgenSh ? "none (cmgen sh.txt)" : "auto"}}}};
+      const json meta = {{"tool", c->options.toolVersion},
+                         {"kind", "environment"},
+                         {"unit", r.id},
+                         {"source", std::filesystem::path(env.path).filename().string()},
+                         {"settings",
+                          {{"order", lightingOrder},
+                           {"cube", cubeFaceSize},
+                           {"window", env.cmgenSh ? "none (cmgen sh.txt)" : "auto"}}}};
       if (core::Status s = pack.setMetadataJson(meta.dump()); !s) return s;
       if (core::Status s = pack.write(c->path(r.file)); !s) return s;
       status = "baked";
