@@ -39,3 +39,13 @@ if(PENUMBRA_GL_TESTS AND TARGET penumbra_gl AND TARGET penumbra_gl_headless)
     SOURCES ${PENUMBRA_TEST_DIR}/streamed_color_test.cpp
     LIBS penumbra_gl penumbra_gl_headless LABELS gl)
 endif()
+# glTF materials drawn by penumbra-render (texture, culling, MASK, BLEND) on files the test writes.
+if(PENUMBRA_GL_TESTS AND TARGET penumbra-render)
+  penumbra_add_gtest(gl_material_render_test
+    SOURCES ${PENUMBRA_TEST_DIR}/material_render_test.cpp
+    LIBS penumbra_env penumbra_core penumbra_stb_impl penumbra_stb nlohmann_json::nlohmann_json
+         OpenEXR::OpenEXR LABELS gl cli)
+  target_compile_definitions(gl_material_render_test PRIVATE
+    PENUMBRA_RENDER_EXE="$<TARGET_FILE:penumbra-render>")
+  add_dependencies(gl_material_render_test penumbra-render)
+endif()

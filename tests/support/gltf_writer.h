@@ -6,6 +6,7 @@
 #include <stb_image_write.h>
 #include <nlohmann/json.hpp>
 
+#include <glm/common.hpp>
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 #include <glm/vec4.hpp>
@@ -81,8 +82,6 @@ class GltfWriter {
 
   int mesh(const GltfPrimitive& p) {
     nlohmann::json attributes;
-    nlohmann::json& pos = doc["accessors"];
-    (void)pos;
     const int a =
         accessor(p.positions.data(), p.positions.size() * 12, p.positions.size(), 5126, "VEC3");
     glm::vec3 lo(1e30f), hi(-1e30f);

@@ -146,8 +146,8 @@ core::Status Scene::Impl::ensurePlain(Drawable& d) {
   const runtime::PackView& v = baked.meshPack(*d.object, *d.part, &i);
   const runtime::Span<float> pos = v.positions(i), nrm = v.normals(i);
   const runtime::Span<std::uint32_t> idx = v.indices(i);
-  auto mesh =
-      gl::MeshBuffers::create(pos.data(), nrm.data(), pos.size() / 3, idx.data(), idx.size());
+  auto mesh = gl::MeshBuffers::create(pos.data(), nrm.data(), pos.size() / 3, idx.data(),
+                                      idx.size(), d.texcoords);
   if (!mesh) return mesh.status();
   d.plain.emplace(std::move(*mesh));
   return core::Status::ok();

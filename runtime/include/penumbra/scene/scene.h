@@ -31,8 +31,12 @@
 // the GL context. draw() issues GL calls only.
 //
 // GL state: draw() and drawBackground() set what they need (depth test LESS with writes for the
-// scene, none for the background; no blending; back faces drawn) and restore the previous depth,
-// cull and blend state and the bound program and vertex array before returning.
+// scene, none for the background) and restore the previous depth, cull and blend state and the
+// bound program and vertex array before returning. Each part is drawn with its glTF material
+// (runtime::PackMaterial): single-sided parts with back faces culled, the base-colour texture
+// multiplied per fragment (a textured part's transfer is baked for ρ = 1 at the receiver), MASK
+// parts discarded below their cutoff, BLEND parts after all others, back to front, blended
+// (src alpha, one minus src alpha) without depth writes.
 //
 // Memory: the packs are mapped (not read) and the wavelet transport is read in place; per
 // drawable the GPU holds positions, indices and either the transfer (n²·channels floats per
