@@ -9,6 +9,7 @@
 #include <glm/matrix.hpp>
 
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <mutex>
 #include <string>
@@ -70,6 +71,29 @@ RayHit toHit(const RTCRayHit& rh) {
   return h;
 }
 
+// Embree rejects rays whose origin exceeds FLT_LARGE (1.8e18) on an assertion, not an error.
+constexpr double kMaxCoordinate = 1e18;
+
+// The tracer works in float: a transform that scales an axis below 1e-30 collapses positions to
+// zero (a scene object scaled by 1e-300 baked zero transfer, although transfer does not depend on
+// scale), one above 1e30 overflows them, and a singular one collapses the mesh.
+core::Status checkScale(const std::string& who, const glm::dmat3& linear) {
+  double length[3];
+  for (int c = 0; c < 3; ++c) {
+    length[c] = std::hypot(std::hypot(linear[c].x, linear[c].y), linear[c].z);  // no underflow
+    if (length[c] != 0 && !(length[c] >= 1e-30 && length[c] <= 1e30)) {
+      char scale[32];
+      std::snprintf(scale, sizeof scale, "%g", length[c]);
+      return core::Status::invalid(who + ": world transform scales by " + scale +
+                                   ", outside 1e-30..1e30 (float positions would collapse or "
+                                   "overflow)");
+    }
+  }
+  if (!(std::abs(glm::determinant(linear)) > 1e-12 * length[0] * length[1] * length[2]))
+    return core::Status::invalid(who + ": world transform is singular (it collapses the mesh)");
+  return core::Status::ok();
+}
+
 }  // namespace
 
 core::Expected<WorldMesh> toWorld(const MeshObject& object) {
@@ -85,6 +109,7 @@ core::Expected<WorldMesh> toWorld(const MeshObject& object) {
     for (int r = 0; r < 4; ++r)
       if (!std::isfinite(object.worldFromObject[c][r]))
         return core::Status::invalid(who + ": world transform is not finite");
+  if (core::Status s = checkScale(who, glm::dmat3(object.worldFromObject)); !s) return s;
   for (std::size_t i = 0; i < object.indices.size(); ++i)
     if (object.indices[i] >= object.positions.size())
       return core::Status::invalid(who + ": index " + std::to_string(i) + " = " +
@@ -101,6 +126,10 @@ core::Expected<WorldMesh> toWorld(const MeshObject& object) {
         !finite3(glm::dvec3(glm::vec3(p))))
       return core::Status::invalid(who + ": vertex " + std::to_string(v) +
                                    " has a non-finite position");
+    if (!(std::abs(p.x) <= kMaxCoordinate && std::abs(p.y) <= kMaxCoordinate &&
+          std::abs(p.z) <= kMaxCoordinate))
+      return core::Status::invalid(who + ": vertex " + std::to_string(v) +
+                                   " lies beyond 1e18 in world space (the tracer's float range)");
     out.positions[v] = glm::vec3(p);
     const glm::dvec3 n = normalMatrix * glm::dvec3(object.normals[v]);
     const double len = glm::length(n);

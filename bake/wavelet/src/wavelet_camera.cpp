@@ -18,12 +18,17 @@ bool parseDouble(const std::string& s, double* out) {
   return end == s.c_str() + s.size() && std::isfinite(*out);
 }
 
+// Eye and target become float ray origins: Embree asserts (no error) on origins beyond FLT_LARGE
+// (1.8e18), and 1e39 is finite as a double but infinite as a float.
+constexpr double kMaxCoordinate = 1e18;
+
 bool parseVec3(const std::string& s, glm::dvec3* out) {
   std::stringstream in(s);
   std::string part;
   int k = 0;
   while (std::getline(in, part, ',')) {
-    if (k >= 3 || !parseDouble(part, &(*out)[k])) return false;
+    if (k >= 3 || !parseDouble(part, &(*out)[k]) || !(std::abs((*out)[k]) <= kMaxCoordinate))
+      return false;
     ++k;
   }
   return k == 3;
@@ -47,10 +52,12 @@ core::Expected<WaveletCamera> parseWaveletCamera(const std::string& text) {
     if (eq == std::string::npos) return bad("'" + item + "' is not key=value");
     const std::string key = item.substr(0, eq), value = item.substr(eq + 1);
     if (key == "eye") {
-      if (!parseVec3(value, &cam.eye)) return bad("eye needs three finite numbers");
+      if (!parseVec3(value, &cam.eye))
+        return bad("eye needs three numbers of magnitude at most 1e18");
       haveEye = true;
     } else if (key == "target") {
-      if (!parseVec3(value, &cam.target)) return bad("target needs three finite numbers");
+      if (!parseVec3(value, &cam.target))
+        return bad("target needs three numbers of magnitude at most 1e18");
       haveTarget = true;
     } else if (key == "fov") {
       if (!parseDouble(value, &cam.fovDeg) || !(cam.fovDeg > 0 && cam.fovDeg < 180))
@@ -72,7 +79,8 @@ core::Expected<WaveletCamera> parseWaveletCamera(const std::string& text) {
   }
   if (!haveEye || !haveTarget || !haveFov || !haveSize)
     return bad("eye, target, fov and size are all required");
-  if (glm::length(cam.target - cam.eye) <= 0.0) return bad("eye and target coincide");
+  // Compared as the tracer sees them: distinct doubles may round to one float.
+  if (glm::vec3(cam.target) == glm::vec3(cam.eye)) return bad("eye and target coincide");
   return cam;
 }
 
