@@ -73,30 +73,32 @@ echo "  The scene drawn through the scene layer (what a game draws: samples/game
   --environment sunrise --width 640 --height 480 --frames 20 | sed -n '1,5p' | sed 's/^/  /'
 echo "  $out/scene_sunrise.png"
 
-echo "== 5. All-frequency wavelets (Ng, Ramamoorthi & Hanrahan 2003) vs SH on a hero under a small sun =="
-# Blender's sunrise world: a sun of 32,744:1 holding 61% of the energy in 0.1% of the texels.
+echo "== 5. All-frequency wavelets (Ng, Ramamoorthi & Hanrahan 2003) vs SH on a hero standing on a receiver under a small sun =="
+# Blender's sunrise world: a sun of 32,744:1 holding 61% of the energy in 0.1% of the texels. Both
+# the hero and its floor carry SH order 6 and 6x32x32 wavelet transport; the same scene is drawn
+# once on SH everywhere (--path sh) and once on wavelets (--path baked), through the scene layer.
 hero_dir="$out/hero"
-mkdir -p "$hero_dir"
-"$bake" wavelet "$mesh" --cube 32 --subdivide-to 8000 --quiet -o "$hero_dir/wuson_wavelet.pnb" \
-  --report "$hero_dir/wuson_wavelet.report.json"
-"$bake" prt "$mesh" --order 5 --mode shadowed --rays 1024 --subdivide-to 8000 --quiet \
-  -o "$hero_dir/wuson_sh5.pnb"
-for r in 0 180; do
-  "$render" --pack "$hero_dir/wuson_sh5.pnb" --env "$worlds/sunrise.exr" --rotate-y $r --exposure -3 \
-    --width 640 --height 480 -o "$hero_dir/sh5_$r.png" >/dev/null
-  "$render" --pack "$hero_dir/wuson_wavelet.pnb" --env "$worlds/sunrise.exr" --rotate-y $r --exposure -3 \
-    --terms 200 --select area --width 640 --height 480 -o "$hero_dir/wavelet_$r.png" >/dev/null
-  /usr/bin/python3 - "$hero_dir/sh5_$r.png" "$hero_dir/wavelet_$r.png" "$hero_dir/side_by_side_$r.png" <<'PY'
+"$bake" scene "$(dirname "$0")/../../samples/scenes/hero_on_floor.json" -o "$hero_dir/scene" --quiet
+cam="eye=0.5,4.5,5.5;target=0,0.3,0;fov=40"
+for p in sh baked; do
+  "$render" --scene "$hero_dir/scene" --path "$p" --camera "$cam" --exposure -2 --width 640 \
+    --height 480 -o "$hero_dir/$p.png" >/dev/null
+done
+/usr/bin/python3 - "$hero_dir/sh.png" "$hero_dir/baked.png" "$hero_dir/sh_vs_wavelet.png" <<'PY'
 import sys
-from PIL import Image
-left, right = Image.open(sys.argv[1]), Image.open(sys.argv[2])
+from PIL import Image, ImageDraw
+left, right = Image.open(sys.argv[1]).convert("RGB"), Image.open(sys.argv[2]).convert("RGB")
 both = Image.new("RGB", (left.width + right.width, left.height))
 both.paste(left, (0, 0))
 both.paste(right, (left.width, 0))
+draw = ImageDraw.Draw(both)
+for x, text in ((10, "SH order 6, shadowed PRT: the sun's shadows blur away"),
+                (left.width + 10, "Haar wavelets 6x32x32, 200 terms: sharp sun shadows")):
+    draw.rectangle((x - 4, 6, x + 7 * len(text) + 4, 24), fill=(0, 0, 0))
+    draw.text((x, 9), text, fill=(255, 255, 255))
 both.save(sys.argv[3])
 PY
-  echo "  $hero_dir/side_by_side_$r.png (left: SH order 5 shadowed; right: wavelets 6x32x32, 200 area-weighted terms)"
-done
+echo "  $hero_dir/sh_vs_wavelet.png (left: SH everywhere; right: wavelets; same scene, map and camera)"
 
 echo "== 6. What accuracy costs in time: penumbra-bench accuracy --quick =="
 "$build/tools/bench/penumbra-bench" accuracy --quick --out "$out/accuracy" >/dev/null

@@ -131,9 +131,10 @@ Status parseHeader(const std::string& path, const std::vector<unsigned char>& by
       }
       p.name = std::string(in.word().substr(0, 64));
       h.elements.back().properties.push_back(std::move(p));
-    } else if (key != "comment" && key != "obj_info" && !key.empty()) {
-      return bad("unknown keyword '" + std::string(key.substr(0, 40)) + "'");
     }
+    // Any other line (comment, obj_info, and free text some exporters write, e.g. Blender 2.47's
+    // "Created by Blender3D 247 ..." in assimp's Wuson.ply) says nothing about the data: skipped,
+    // as OpenMesh and rply skip it.
     in.nextLine();
   }
   if (!haveFormat) return Status::invalid(path + ": PLY header has no 'format' line");

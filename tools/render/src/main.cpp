@@ -126,13 +126,14 @@ int renderPixelPack(const Args& a, const runtime::PackView& view, const core::En
 
 // Which paths the drawables take: "baked" — SH objects at their baked order, heroes on wavelets
 // with --terms K, mesh-only objects irradiance (the default: every baked effect drawn in full);
-// "auto" — runtime::PathChooser, as a game does.
+// "sh" — every object with SH transfer on it at its baked order (heroes too: the low-frequency
+// picture of the same scene); "auto" — runtime::PathChooser, as a game does.
 core::Status applyPathPolicy(const Args& a, scene::Scene* s) {
   if (a.path == "auto") return core::Status::ok();
   for (std::size_t i = 0; i < s->drawableCount(); ++i) {
     const scene::DrawableInfo& d = s->drawable(i);
     scene::PathOverride o;
-    if (d.lights > 0) {
+    if (d.lights > 0 && (a.path != "sh" || d.bakedOrder == 0)) {
       o.mode = scene::PathOverride::Mode::kWavelet;
       o.terms = std::size_t(a.terms);
     } else if (d.bakedOrder > 0) {
@@ -372,8 +373,9 @@ int main(int argc, char** argv) {
   app.add_option("--environment", a.environment, "--scene: the baked map NAME (default: first)");
   app.add_option("--path", a.path,
                  "baked: every baked effect in full (SH at its order, heroes on wavelets with "
-                 "--terms); auto: the path chooser, as a game")
-      ->check(CLI::IsMember({"baked", "auto"}))
+                 "--terms); sh: SH transfer wherever baked (heroes too); auto: the path chooser, "
+                 "as a game")
+      ->check(CLI::IsMember({"baked", "sh", "auto"}))
       ->capture_default_str();
   app.add_option("--budget", a.budget,
                  "--path auto: the path chooser's error budget (relative L2 of exit radiance)")
