@@ -245,6 +245,7 @@ TEST(ExportGltfErrors, BadArgumentsGiveTheirExitClass) {
        1, "--color-scale"},
       {"export-gltf " + shellQuote(pack) + " -o " + shellQuote(dir.file("no/dir/x.glb")), 2,
        "x.glb"},
+      {"export-gltf " + shellQuote(pack) + " -o " + shellQuote(pack), 1, "names an input"},
   };
   for (const Bad& b : bad) {
     SCOPED_TRACE(b.args);
@@ -254,4 +255,18 @@ TEST(ExportGltfErrors, BadArgumentsGiveTheirExitClass) {
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
     EXPECT_FALSE(std::filesystem::exists(dir.file("x.glb")));
   }
+}
+
+TEST(ExportGltfErrors, DashWritesTheSameGlbToStdout) {
+  PENUMBRA_REQUIRE_DATA(teapot, "meshes/teapot.obj");
+  TempDir dir;
+  const std::string pack = dir.file("t.pnb"), glb = dir.file("t.glb");
+  ASSERT_EQ(bake("prt " + shellQuote(teapot) + " --mode unshadowed --quiet -o " + shellQuote(pack))
+                .exitCode,
+            0);
+  ASSERT_EQ(bake("export-gltf " + shellQuote(pack) + " -o " + shellQuote(glb)).exitCode, 0);
+  const ProcessResult r = bake("export-gltf " + shellQuote(pack) + " -o -");
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_EQ(r.out, readWholeFile(glb));
+  EXPECT_EQ(r.out.substr(0, 4), "glTF");
 }

@@ -242,6 +242,20 @@ TEST(ShConvert, FilamentShaderGivesIrradianceOverPiAtThePlacedDirection) {
   EXPECT_LT(worst, 1e-13);
 }
 
+TEST(ShConvert, FilamentQuarterTurnIsTheDocumentedCoefficientMap) {
+  // docs/CONVENTIONS.md: for a three.js-mapped equirect, cmgen's values are Penumbra's placement's
+  // f with bands 1 and 2 exchanged and signs flipped:
+  // f' = (f0, f1, f3, −f2, −f5, f4, (f8 − f6)/2, −f7, (3f6 + f8)/2).
+  std::mt19937_64 rng(27);
+  const auto E = irradiance(randomRadiance(rng));
+  const auto f = pc::toFilamentIrradiance(E, pc::MapReading::kOther);
+  const auto g = pc::toFilamentIrradiance(E, pc::MapReading::kEquirectThreeJs);
+  const glm::dvec3 want[9] = {
+      f[0], f[1], f[3], -f[2], -f[5], f[4], (f[8] - f[6]) / 2.0, -f[7], (3.0 * f[6] + f[8]) / 2.0};
+  for (int i = 0; i < 9; ++i)
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(g[i][c], want[i][c], 1e-14) << i;
+}
+
 TEST(ShConvert, FilamentMatchesIndirectLightTable) {
   // IndirectLight.h's last column, (1/π)·A_l^m·Ĉ_l, is f_i for radiance L_i = 1.
   const double table[9] = {0.282095,  -0.325735, 0.325735,  -0.325735, 0.273137,

@@ -4,7 +4,6 @@
 // Layout of the transfer attributes: docs/EXPORTS.md.
 #include "cli_common.h"
 
-#include <penumbra/bake/atomic_file.h>
 #include <penumbra/bake/env_loader.h>
 #include <penumbra/core/environment_lighting.h>
 #include <penumbra/core/rotation.h>
@@ -198,6 +197,8 @@ int runExportGltf(const ExportArgs& args) {
         return reportFailure(core::Status::usage(o->get_name() + " needs --env (COLOR_0 relit)"));
   if (!(args.colorScale >= 0) || !std::isfinite(args.colorScale))
     return reportFailure(core::Status::usage("--color-scale must be a finite number >= 0"));
+  if (core::Status s = checkOutputs({args.pack, args.env}, {{"-o", args.output}}); !s)
+    return reportFailure(s);
   core::Expected<runtime::PackFile> file = runtime::PackFile::open(args.pack);
   if (!file) return reportFailure(file.status());
   const runtime::PackView& view = file->view();
@@ -293,7 +294,8 @@ int runExportGltf(const ExportArgs& args) {
                         {"nodes", nodes},
                         {"meshes", meshes},
                         {"materials", materials}};
-  if (core::Status s = bake::writeFileAtomic(args.output, glb.finish(std::move(doc))); !s)
+  // "-": the GLB on stdout; a file goes through writeFileAtomic.
+  if (core::Status s = writeText(args.output, glb.finish(std::move(doc))); !s)
     return reportFailure(s);
   return 0;
 }
@@ -306,7 +308,8 @@ Command registerExportGltf(CLI::App& root) {
       "export-gltf",
       "Write a pack's meshes and SH transfer as binary glTF (_PRT_SH0... attributes)");
   app->add_option("PACK", args->pack, "a .pnb pack")->required();
-  app->add_option("-o,--output", args->output, "the .glb file to write")->required();
+  app->add_option("-o,--output", args->output, "the .glb file to write (\"-\": stdout)")
+      ->required();
   app->add_option("--env", args->env, "also write COLOR_0 relit under this map (EXR, .hdr, faces)");
   args->envOnly.push_back(
       app->add_option("--layout", args->layout, "--env: auto|equirect|hcross|vcross|probe|faces"));
