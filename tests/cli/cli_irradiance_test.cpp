@@ -153,6 +153,49 @@ void writeExr(const std::string& path, int w, int h, float value, int nanTexels)
   file.writePixels(h);
 }
 
+TEST(CliIrradiance, ExportsAreLabelledWithTheirEngineFrameAndQuantity) {
+  // docs/CONVENTIONS.md "Exports to other engines"; the values themselves are tested against the
+  // engines' tools in tests/cli/export_*_test.cpp.
+  struct Map {
+    const char* path;
+    const char* reading;
+  };
+  for (const Map m :
+       {Map{"envmaps/royal_esplanade_1k.hdr", "equirect-threejs"},
+        Map{"envmaps/StageEnvLatLong.exr", "equirect-latlong"}, Map{"envmaps/pisa_cube", "cube"}}) {
+    SCOPED_TRACE(m.path);
+    PENUMBRA_REQUIRE_DATA(path, m.path);
+    const nlohmann::json e = bakeJson(shellQuote(path))["exports"];
+    EXPECT_EQ(e["map_reading"], m.reading);
+    for (const char* key : {"filament_irradiance_sh", "unity", "threejs_light_probe"}) {
+      SCOPED_TRACE(key);
+      for (const char* label : {"api", "quantity", "frame", "placement"})
+        EXPECT_TRUE(e[key].contains(label)) << label;
+      // The placement is orthogonal: Q·Qᵀ = I.
+      const nlohmann::json& q = e[key]["placement"];
+      for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c) {
+          double dot = 0;
+          for (int k = 0; k < 3; ++k) dot += q[r][k].get<double>() * q[c][k].get<double>();
+          EXPECT_NEAR(dot, r == c ? 1.0 : 0.0, 1e-15);
+        }
+    }
+    EXPECT_TRUE(e["ramamoorthi_hanrahan_radiance_sh"].contains("frame"));
+    EXPECT_EQ(e["filament_irradiance_sh"]["values"].size(), 9u);
+    EXPECT_EQ(e["threejs_light_probe"]["values"].size(), 9u);
+    EXPECT_NE(e["unity"]["frame"].get<std::string>().find("left-handed"), std::string::npos);
+    EXPECT_TRUE(e["filament_irradiance_sh"].contains("cmgen_equivalent"));
+  }
+  // cmgen's own output is comparable only unwindowed and unrotated.
+  PENUMBRA_REQUIRE_DATA(royal, "envmaps/royal_esplanade_1k.hdr");
+  for (const char* extra : {" --window hann", " --rotate-y 30"}) {
+    const nlohmann::json e = bakeJson(shellQuote(royal) + extra)["exports"];
+    EXPECT_FALSE(e["filament_irradiance_sh"].contains("cmgen_equivalent")) << extra;
+  }
+  // Below order 3 there is nothing to export.
+  EXPECT_FALSE(bakeJson(shellQuote(royal) + " --order 2").contains("exports"));
+}
+
 struct BadCase {
   std::string name;
   std::string args;
