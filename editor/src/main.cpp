@@ -14,7 +14,10 @@
 
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
+#include <exception>
 #include <iostream>
+#include <new>
 #include <string>
 #include <vector>
 
@@ -171,7 +174,16 @@ int runWindow(const Args& a, const std::vector<penumbra::editor::ScriptCommand>*
 
 }  // namespace
 
+#ifndef PENUMBRA_REVISION
+#define PENUMBRA_REVISION "unknown"
+#endif
+
 int main(int argc, char** argv) {
+  // One line and exit class 4 for an exception escaping a worker thread or a noexcept frame.
+  std::set_terminate([] {
+    std::fprintf(stderr, "penumbra-editor: internal error: uncaught exception\n");
+    std::_Exit(4);
+  });
   Args a;
   CLI::App cli{"penumbra-editor: preview and tweak the lighting of a baked pack or a mesh"};
   cli.add_option(
@@ -185,20 +197,34 @@ int main(int argc, char** argv) {
                  "message on a bad command)");
   cli.add_option("--width", a.width, "window width")->check(CLI::Range(64, 8192));
   cli.add_option("--height", a.height, "window height")->check(CLI::Range(64, 8192));
+  cli.set_version_flag("--version", "penumbra-editor " PENUMBRA_VERSION " (" PENUMBRA_REVISION ")");
   try {
     cli.parse(argc, argv);
   } catch (const CLI::CallForHelp&) {
     std::cout << cli.help();
     return 0;
+  } catch (const CLI::CallForVersion& e) {
+    return cli.exit(e);
   } catch (const CLI::ParseError& e) {
     std::fprintf(stderr, "penumbra-editor: %s (see --help)\n", e.what());
     return 1;
   }
-  std::vector<penumbra::editor::ScriptCommand> commands;
-  if (!a.script.empty()) {
-    auto loaded = penumbra::editor::loadScript(a.script);
-    if (!loaded) return fail(loaded.status());  // checked before any window opens
-    commands = std::move(loaded.value());
+  try {
+    std::vector<penumbra::editor::ScriptCommand> commands;
+    if (!a.script.empty()) {
+      auto loaded = penumbra::editor::loadScript(a.script);
+      if (!loaded) return fail(loaded.status());  // checked before any window opens
+      commands = std::move(loaded.value());
+    }
+    return runWindow(a, a.script.empty() ? nullptr : &commands);
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "penumbra-editor: out of memory\n");
+    return 4;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "penumbra-editor: internal error: %s\n", e.what());
+    return 4;
+  } catch (...) {
+    std::fprintf(stderr, "penumbra-editor: internal error: unknown exception\n");
+    return 4;
   }
-  return runWindow(a, a.script.empty() ? nullptr : &commands);
 }

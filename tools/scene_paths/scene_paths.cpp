@@ -10,8 +10,10 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <exception>
 #include <filesystem>
 #include <fstream>
+#include <new>
 #include <string>
 
 namespace {
@@ -41,7 +43,7 @@ void printSkipped(const std::string& dir) {
 }
 }  // namespace
 
-int main(int argc, char** argv) {
+static int run(int argc, char** argv) {
   using namespace penumbra::runtime;
   PathChooserConfig config;
   config.errorBudget = 0.05;  // as samples/game_loop
@@ -126,4 +128,29 @@ int main(int argc, char** argv) {
     }
   }
   return 0;
+}
+
+#ifndef PENUMBRA_REVISION
+#define PENUMBRA_REVISION "unknown"
+#endif
+
+int main(int argc, char** argv) {
+  // One line and exit class 4 for an exception escaping a worker thread or a noexcept frame.
+  std::set_terminate([] {
+    std::fprintf(stderr, "penumbra-scene-paths: internal error: uncaught exception\n");
+    std::_Exit(4);
+  });
+  if (argc == 2 && std::string(argv[1]) == "--version") {
+    std::printf("penumbra-scene-paths " PENUMBRA_VERSION " (" PENUMBRA_REVISION ")\n");
+    return 0;
+  }
+  try {
+    return run(argc, argv);
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "penumbra-scene-paths: out of memory\n");
+    return 4;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "penumbra-scene-paths: internal error: %s\n", e.what());
+    return 4;
+  }
 }

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <penumbra/bake/import.h>
+#include <penumbra/bake/output_paths.h>
 #include <penumbra/bake/pack_writer.h>
 #include <penumbra/core/status.h>
 
@@ -44,18 +45,13 @@ core::Status writeJson(const nlohmann::json& doc, const std::string& path);
 core::Status writeText(const std::string& path, const std::string& text);
 inline bool isStdout(const std::string& path) { return path.empty() || path == "-"; }
 
-// What a subcommand reads and writes, checked before any work starts, so a bake never runs for
-// minutes to fail on its output. Outputs ("-o", "--report", "--depfile", ... with their option
-// names): Status::usage when one names an input (it would replace it) or the same file as another
-// output (one would silently win); Status::io when one cannot be written (a missing directory, a
-// directory, a parent that is not a directory or not writable). "-" (stdout) is never a clash.
-// Inputs ("" entries are skipped) are compared by resolved path and by device and inode.
-struct NamedPath {
-  std::string option;  // e.g. "-o", "--report"
-  std::string path;
-};
-core::Status checkOutputs(const std::vector<std::string>& inputs,
-                          const std::vector<NamedPath>& outputs);
+// What a subcommand writes, checked before any work starts (bake/io's output_paths.h): an output
+// naming an input or another output is a usage error, an unwritable one an I/O error.
+using bake::NamedPath;
+inline core::Status checkOutputs(const std::vector<std::string>& inputs,
+                                 const std::vector<NamedPath>& outputs) {
+  return bake::checkOutputPaths(inputs, outputs);
+}
 
 // A pack to `path`, or to stdout for "-" (binary, as written to a file).
 core::Status writePack(const bake::PackBuilder& pack, const std::string& path);

@@ -128,10 +128,14 @@ Status checkNodeForest(const std::string& path, const tinygltf::Model& model,
       return Status::invalid(path + ": node index " + std::to_string(node) + " does not exist");
     if (reached[node] != -1) {
       const auto from = [](int p) {
-        return p == -2 ? std::string("the scene's roots") : "node " + std::to_string(p);
+        return p == -2 ? std::string("the scene's roots")
+                       : "node " + std::to_string(p) + "'s children";
       };
-      return Status::invalid(path + ": node " + std::to_string(node) + " is reached twice (from " +
-                             from(reached[node]) + " and from " + from(parent) +
+      const std::string where = reached[node] == parent
+                                    ? "listed twice among " + from(parent)
+                                    : "in " + from(reached[node]) + " and in " + from(parent);
+      return Status::invalid(path + ": node " + std::to_string(node) + " is reached twice (" +
+                             where +
                              "); glTF node hierarchies must be trees (one parent per node, no "
                              "cycles)");
     }

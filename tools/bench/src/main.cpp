@@ -18,10 +18,12 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <exception>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <new>
 
 namespace fs = std::filesystem;
 using namespace penumbra;
@@ -357,9 +359,19 @@ int runAccuracyCommand(const std::string& scene, bool quick, const std::string& 
 
 }  // namespace
 
+#ifndef PENUMBRA_REVISION
+#define PENUMBRA_REVISION "unknown"
+#endif
+
 int main(int argc, char** argv) {
+  // One line and exit class 4 for an exception escaping a worker thread or a noexcept frame.
+  std::set_terminate([] {
+    std::fprintf(stderr, "penumbra-bench: internal error: uncaught exception\n");
+    std::_Exit(4);
+  });
   CLI::App app{"penumbra-bench: what accuracy costs in time"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", "penumbra-bench " PENUMBRA_VERSION " (" PENUMBRA_REVISION ")");
   auto* acc =
       app.add_subcommand("accuracy", "error against bake/frame time for every quality knob");
   std::string scene, out = "accuracy", data;
@@ -383,5 +395,22 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 1;
   }
-  return runAccuracyCommand(scene, quick, out, data, runs, threads, !noPlots, vertices);
+  // The output directory before minutes of measuring: it may exist only as a directory.
+  std::error_code ec;
+  if (std::filesystem::exists(out, ec) && !std::filesystem::is_directory(out, ec)) {
+    std::fprintf(stderr, "penumbra-bench: --out %s exists and is not a directory\n", out.c_str());
+    return 2;
+  }
+  try {
+    return runAccuracyCommand(scene, quick, out, data, runs, threads, !noPlots, vertices);
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "penumbra-bench: out of memory\n");
+    return 4;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "penumbra-bench: internal error: %s\n", e.what());
+    return 4;
+  } catch (...) {
+    std::fprintf(stderr, "penumbra-bench: internal error: unknown exception\n");
+    return 4;
+  }
 }

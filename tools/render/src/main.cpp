@@ -9,6 +9,7 @@
 #include <penumbra/bake/image_writer.h>
 #include <penumbra/bake/import.h>
 #include <penumbra/bake/mesh_pack.h>
+#include <penumbra/bake/output_paths.h>
 #include <penumbra/core/environment_lighting.h>
 #include <penumbra/core/rotation.h>
 #include <penumbra/gl/draw_state.h>
@@ -26,6 +27,8 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <exception>
 #include <filesystem>
 #include <iostream>
 #include <new>
@@ -353,8 +356,18 @@ int run(const Args& a) {
 }  // namespace
 }  // namespace penumbra::render
 
+#ifndef PENUMBRA_REVISION
+#define PENUMBRA_REVISION "unknown"
+#endif
+
 int main(int argc, char** argv) {
   using penumbra::render::Args;
+  // One line and exit class 4 for an exception escaping a worker thread or a noexcept frame
+  // (std::terminate would print two lines and abort).
+  std::set_terminate([] {
+    std::fprintf(stderr, "penumbra-render: internal error: uncaught exception\n");
+    std::_Exit(4);
+  });
   Args a;
   CLI::App app{
       "penumbra-render: render a baked scene, a pack or a mesh through Penumbra's scene layer "
@@ -431,17 +444,27 @@ int main(int argc, char** argv) {
   app.add_option("-o,--output", a.out, "tone-mapped sRGB PNG");
   app.add_option("--exr", a.exr, "linear exit radiance as float RGB OpenEXR");
   app.add_option("--albedo", a.albedo, "linear albedo r,g,b in [0,1] for every object (--mesh)");
+  app.set_version_flag("--version", "penumbra-render " PENUMBRA_VERSION " (" PENUMBRA_REVISION ")");
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp&) {
     std::cout << app.help();
     return 0;
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
   } catch (const CLI::ParseError& e) {
     std::string what = e.what();
     for (char& c : what)
       if (c == '\n') c = ' ';
     std::fprintf(stderr, "penumbra-render: %s (see --help)\n", what.c_str());
     return 1;
+  }
+  // Outputs before any work: none may replace an input or the other output, both must be writable.
+  if (penumbra::core::Status s = penumbra::bake::checkOutputPaths(
+          {a.mesh, a.pack, a.env, a.sceneDir}, {{"-o", a.out}, {"--exr", a.exr}});
+      !s) {
+    std::fprintf(stderr, "penumbra-render: %s\n", s.message().c_str());
+    return s.exitCode();
   }
   try {
     return penumbra::render::run(a);
@@ -450,6 +473,9 @@ int main(int argc, char** argv) {
     return 4;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "penumbra-render: internal error: %s\n", e.what());
+    return 4;
+  } catch (...) {
+    std::fprintf(stderr, "penumbra-render: internal error: unknown exception\n");
     return 4;
   }
 }
