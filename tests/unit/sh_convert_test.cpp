@@ -431,3 +431,41 @@ TEST(ShConvert, CmgenTextErrorsNameTheLine) {
     EXPECT_NE(sh.status().message().find(c.message), std::string::npos) << sh.status().message();
   }
 }
+
+TEST(ShConvert, CmgenTextMutationsParseOrFailCleanly) {
+  // The reader takes files from anywhere (scene environments): every mutation of a valid file
+  // either parses into a consistent set or fails as invalid input naming the file. (Run under
+  // ASan by ./build.sh asan.)
+  std::mt19937_64 rng(28);
+  const std::string valid = cmgenText(randomRadiance(rng), ", irradiance");
+  std::uniform_int_distribution<int> byte(0, 255);
+  int parsed = 0;
+  for (int trial = 0; trial < 3000; ++trial) {
+    std::string t = valid;
+    const int edits = 1 + trial % 4;
+    for (int e = 0; e < edits; ++e) {
+      const std::size_t at = std::size_t(rng() % (t.size() + 1));
+      switch (rng() % 3) {
+        case 0:
+          if (at < t.size()) t[at] = char(byte(rng));
+          break;
+        case 1:
+          t.insert(at, 1, "(),;/-.e0123456789 \nL"[rng() % 22]);
+          break;
+        default:
+          t.erase(at, std::size_t(rng() % 40));
+      }
+    }
+    pc::Expected<pc::CmgenSh> sh = pc::parseCmgenSh(t, "m.txt");
+    if (sh) {
+      ++parsed;
+      ASSERT_EQ(sh->values.size(), std::size_t(sh->order * sh->order));
+      for (const glm::dvec3& v : sh->values) ASSERT_TRUE(std::isfinite(v.x + v.y + v.z));
+      ASSERT_EQ(pc::cmgenShRadiance(*sh).size(), sh->values.size());
+    } else {
+      ASSERT_EQ(sh.status().errorClass(), pc::ErrorClass::kInvalidInput);
+      ASSERT_EQ(sh.status().message().rfind("m.txt: ", 0), 0u) << sh.status().message();
+    }
+  }
+  std::printf("[measured] %d of 3000 mutated files still parsed\n", parsed);
+}
