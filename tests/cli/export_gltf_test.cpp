@@ -1,5 +1,6 @@
 // `penumbra-bake export-gltf`, end to end: real packs (a mono SH teapot, an RGB order-4
-// interreflected Suzanne, the 115-object 2CylinderEngine with its node transforms) written as GLB,
+// interreflected Suzanne, the 115-object 2CylinderEngine with its node transforms, an order-5
+// float16 teapot) written as GLB,
 // then
 //  - the Khronos glTF validator (npm gltf-validator) reports no error and no warning;
 //  - three.js's GLTFLoader (npm three) reads each file back, and every position, normal, index,
@@ -103,6 +104,7 @@ class ExportGltf : public ::testing::Test {
          data + "/envmaps/pisa_cube"},
         {"engine", data + "/meshes/2CylinderEngine_draco/2CylinderEngine.gltf",
          "--mode unshadowed --order 3", ""},
+        {"teapot_half", data + "/meshes/teapot.obj", "--mode unshadowed --order 5 --half", ""},
     };
   }
 };
