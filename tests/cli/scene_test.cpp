@@ -177,7 +177,10 @@ TEST(SceneCli, BadScenesFailWithThePointerAndExitCode) {
   EXPECT_NE(r.err.find("s.json: /objects/0/effects/shadowed/rays: must be an integer in 16..65536"),
             std::string::npos)
       << r.err;
-  std::ofstream(dir / "s2.json") << R"({"version": 1, "environments": [{"map": "/nonexistent.exr"}],
+  // The map exists (the files a scene names are checked before anything is read) but is never
+  // decoded: the node is resolved first.
+  std::ofstream(dir / "x.exr") << "not read";
+  std::ofstream(dir / "s2.json") << R"({"version": 1, "environments": [{"map": "x.exr"}],
       "objects": [{"name": "a", "mesh": "/usr/share/assimp/models/OFF/Cube.off", "node": "nope"}]})";
   r = bake(dir / "s2.json", dir / "out");
   EXPECT_EQ(r.exitCode, 3);
