@@ -31,6 +31,7 @@ Command registerInfo(CLI::App& root);
 Command registerRelight(CLI::App& root);
 Command registerScene(CLI::App& root);
 Command registerWavelet(CLI::App& root);
+Command registerExportGltf(CLI::App& root);
 
 // Prints "penumbra-bake: <message>" on stderr and returns the status's exit code.
 int reportFailure(const core::Status& status);

@@ -44,10 +44,6 @@ std::string oneLine(std::string s) {
 
 }  // namespace
 
-namespace penumbra::cli {
-Command registerExportGltf(CLI::App& root);  // cmd_export_gltf.cpp
-}
-
 int main(int argc, char** argv) {
   using namespace penumbra;
   std::set_terminate(onTerminate);
