@@ -17,6 +17,8 @@
 #include <mutex>
 #include <string>
 
+#include "prt_gather.h"
+
 namespace penumbra::bake {
 namespace {
 
@@ -68,6 +70,8 @@ class Baker {
       : objects_(objects), s_(s), progress_(progress), n2_(core::shCount(s.order)) {}
 
   core::Expected<PrtResult> run(PrtStats* stats);
+  // Stop after the visibility pass and hand its rows and hits to `out` (tracePrtGather).
+  void gatherInto(PrtGather* out) { gatherOut_ = out; }
 
  private:
   void report(const char* phase, std::atomic<std::size_t>& done, std::size_t total) {
@@ -114,6 +118,7 @@ class Baker {
   std::vector<std::vector<glm::vec3>> offsetNormals_;
   std::vector<std::size_t> objectBase_;  // first global row of each object
   std::vector<Block> blocks_;
+  PrtGather* gatherOut_ = nullptr;
 };
 
 void Baker::unshadowedBlock(std::size_t b, std::vector<double>& out) const {
@@ -351,6 +356,30 @@ core::Expected<PrtResult> Baker::run(PrtStats* stats) {
     if (s_.mode == PrtMode::kInterreflected && s_.unshadowedDirect) {
       forBlocks("unshadowed", [&](std::size_t b) { unshadowedBlock(b, transfer); });
     }
+    if (gatherOut_) {
+      PrtGather& g = *gatherOut_;
+      g.order = s_.order;
+      g.rays = s_.rays;
+      g.objectBase = objectBase_;
+      g.vertices = total;
+      g.direct.assign(total * std::size_t(n2_), 0.0);
+      for (std::size_t r = 0; r < total; ++r)
+        for (int i = 0; i < n2_; ++i)
+          g.direct[r * n2_ + i] = transfer[r * rowSize_ + std::size_t(i) * channels_];
+      g.hitBegin.assign(total + 1, 0);
+      for (std::size_t b = 0; b < blocks_.size(); ++b)
+        for (std::uint32_t v = blocks_[b].begin; v < blocks_[b].end; ++v)
+          g.hitBegin[blocks_[b].globalBegin + (v - blocks_[b].begin) + 1] =
+              hits[b].first[v - blocks_[b].begin + 1] - hits[b].first[v - blocks_[b].begin];
+      for (std::size_t r = 0; r < total; ++r) g.hitBegin[r + 1] += g.hitBegin[r];
+      g.hits.reserve(g.hitBegin.back());
+      for (const BlockHits& h : hits)  // blocks are in global row order
+        for (const StoredHit& sh : h.hits)
+          g.hits.push_back({sh.object, sh.primitive, sh.u, sh.v, sh.weight});
+      g.world = std::move(world_);
+      if (stats) *stats = std::move(st);
+      return PrtResult{};
+    }
     if (s_.mode == PrtMode::kInterreflected && s_.bounces > 0) {
       std::vector<double> prev = transfer;
       std::vector<double> next(transfer.size());
@@ -416,6 +445,33 @@ const char* prtModeName(PrtMode mode) {
       return "interreflected";
   }
   return "?";
+}
+
+core::Expected<PrtGather> tracePrtGather(const std::vector<MeshObject>& objects,
+                                         const PrtSettings& settings, PrtStats* stats,
+                                         const PrtProgress& progress) {
+  PrtSettings s = settings;
+  s.mode = PrtMode::kInterreflected;
+  s.bakeObjects.clear();
+  if (core::Status st = checkSettings(s); !st) return st;
+  try {
+    PrtGather gather;
+    Baker baker(objects, s, progress);
+    baker.gatherInto(&gather);
+    core::Expected<PrtResult> out = core::Status::internal("PRT gather did not run");
+    if (s.threads > 0) {
+      tbb::task_arena arena(s.threads);
+      arena.execute([&] { out = baker.run(stats); });
+    } else {
+      out = baker.run(stats);
+    }
+    if (!out) return out.status();
+    return gather;
+  } catch (const std::bad_alloc&) {
+    return core::Status::internal("PRT bake ran out of memory");
+  } catch (const std::exception& e) {
+    return core::Status::internal(std::string("PRT bake failed: ") + e.what());
+  }
 }
 
 core::Expected<PrtResult> bakePrt(const std::vector<MeshObject>& objects,
