@@ -1,5 +1,7 @@
-// SH projection of environment maps (Ramamoorthi & Hanrahan 2001, eq. 10, as a texel sum with exact
-// texel solid angles), in double, over fixed row blocks reduced in order.
+// The reference SH projection of environment maps (Ramamoorthi & Hanrahan 2001, eq. 10, as a texel
+// sum with exact texel solid angles): the basis by the double recurrence at every texel, over fixed
+// row blocks reduced in order. Slow and plain on purpose: what the structured path is tested
+// against.
 #include <penumbra/core/sh_projection.h>
 
 #include <penumbra/core/sh.h>
@@ -124,15 +126,15 @@ std::vector<Accumulator> projectCube(const EnvironmentMap& env, int order, int t
 
 }  // namespace
 
-std::vector<glm::dvec3> projectEnvironment(const EnvironmentMap& env, int order,
-                                           ShProjectionStats* stats, int threads) {
-  assert(order >= 1 && "projectEnvironment(): order must be >= 1");
+std::vector<glm::dvec3> projectEnvironmentReference(const EnvironmentMap& env, int order,
+                                                    ShProjectionStats* stats, int threads) {
+  assert(order >= 1 && "projectEnvironmentReference(): order must be >= 1");
   std::vector<Accumulator> parts;
   if (env.kind == EnvironmentMap::Kind::kEquirect) {
-    assert(!env.equirect.empty() && "projectEnvironment(): empty map");
+    assert(!env.equirect.empty() && "projectEnvironmentReference(): empty map");
     parts = projectEquirect(env, order, threads);
   } else {
-    assert(env.cubeSize() > 0 && "projectEnvironment(): empty cube");
+    assert(env.cubeSize() > 0 && "projectEnvironmentReference(): empty cube");
     parts = projectCube(env, order, threads);
   }
   const int count = shCount(order);
