@@ -91,4 +91,16 @@ struct MaterialStorage {
 nlohmann::json appendMaterial(const PackObject& o, MaterialStorage& storage,
                               std::vector<ChunkSpec>& chunks);
 
+// ---- 1.4: the parameterized re-shading expression (pack_reshade.cpp) ---------------------------
+
+// What the reader checks of it: runtime::validateReshade, one row per vertex of every object
+// (`vertices` per object), at least one editable object, each in range and once, 32-bit counts.
+core::Status checkReshade(const runtime::ReshadeData& data,
+                          const std::vector<std::uint64_t>& vertices);
+
+// Appends RSHH (its bytes kept in `header`) and its nine arrays (pointing into `data`). Returns
+// the expression's META summary.
+nlohmann::json appendReshade(const runtime::ReshadeData& data, std::string& header,
+                             std::vector<ChunkSpec>& chunks);
+
 }  // namespace penumbra::bake::pack_chunks

@@ -216,6 +216,12 @@ core::Status PackBuilder::addObject(PackObject o) {
   return core::Status::ok();
 }
 
+core::Status PackBuilder::setReshade(runtime::ReshadeData reshade) {
+  if (core::Status s = runtime::validateReshade(runtime::viewOf(reshade)); !s) return s;
+  reshade_ = std::move(reshade);
+  return core::Status::ok();
+}
+
 core::Status PackBuilder::setMetadataJson(const std::string& json) {
   const nlohmann::json doc = nlohmann::json::parse(json, nullptr, /*allow_exceptions=*/false);
   if (doc.is_discarded() || !doc.is_object()) {
@@ -445,7 +451,17 @@ core::Status PackBuilder::stream(
                                                      stringTable, environmentHeader, chunks);
   }
   if (scene_) sceneJson = pack_chunks::appendScene(*scene_, stringTable, sceneStorage, chunks);
-  const std::uint32_t minor = anyMaterial              ? pk::kVersionMinorMaterial
+  // 1.4: the re-shading expression, last.
+  std::string reshadeHeader;
+  nlohmann::json reshadeJson;
+  if (reshade_) {
+    std::vector<std::uint64_t> vertices;
+    for (const Stored& s : objects_) vertices.push_back(s.object.positions.size());
+    if (core::Status s = pack_chunks::checkReshade(*reshade_, vertices); !s) return s;
+    reshadeJson = pack_chunks::appendReshade(*reshade_, reshadeHeader, chunks);
+  }
+  const std::uint32_t minor = reshade_                 ? pk::kVersionMinorReshade
+                              : anyMaterial            ? pk::kVersionMinorMaterial
                               : environment_ || scene_ ? pk::kVersionMinorScene
                               : anyWavelet             ? pk::kVersionMinorWavelet
                                                        : pk::kVersionMinorBase;
@@ -469,6 +485,7 @@ core::Status PackBuilder::stream(
   }
   if (environment_) meta["pack"]["environment"] = environmentJson;
   if (scene_) meta["pack"]["scene"] = sceneJson;
+  if (reshade_) meta["pack"]["reshade"] = reshadeJson;
   std::string metaText;
   try {
     metaText = meta.dump(2);

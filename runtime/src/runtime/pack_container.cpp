@@ -279,6 +279,9 @@ core::Status PackParser::parseChunkTable() {
     } else if (c.type == pack::kChunkScene) {
       ++sceneCount;
       sceneChunk_ = i;
+    } else if (c.type == pack::kChunkReshade) {
+      if (reshadeChunk_ != SIZE_MAX) return fail("has two RSHH chunks; expected at most one");
+      reshadeChunk_ = i;
     }
   }
   if (objsCount != 1 || strsCount != 1 || metaCount > 1) {
@@ -408,6 +411,7 @@ core::Expected<PackView> PackParser::run() {
   }
   if (core::Status s = checkContents(view); !s) return s;
   if (core::Status s = checkEnvironmentContents(view); !s) return s;
+  if (core::Status s = parseReshade(view); !s) return s;
   if (metaChunk_ != SIZE_MAX) {
     const Chunk& m = chunks_[metaChunk_];
     view.metadata_ = std::string_view(reinterpret_cast<const char*>(d_ + m.offset),

@@ -25,12 +25,14 @@ inline constexpr std::uint32_t kVersionMajor = 1;
 // The newest minor this code reads and writes. A writer stamps the oldest minor that holds what it
 // writes, so a pack without the newer chunks is exactly an older file: 1.0 (mesh and SH transfer),
 // 1.1 (adds the wavelet chunks), 1.2 (adds environment lighting and the scene manifest), 1.3 (adds
-// surface materials, texture coordinates and base-colour images).
-inline constexpr std::uint32_t kVersionMinor = 3;
+// surface materials, texture coordinates and base-colour images), 1.4 (adds the parameterized
+// re-shading expression).
+inline constexpr std::uint32_t kVersionMinor = 4;
 inline constexpr std::uint32_t kVersionMinorBase = 0;
 inline constexpr std::uint32_t kVersionMinorWavelet = 1;
 inline constexpr std::uint32_t kVersionMinorScene = 2;
 inline constexpr std::uint32_t kVersionMinorMaterial = 3;
+inline constexpr std::uint32_t kVersionMinorReshade = 4;
 
 inline constexpr std::size_t kAlignment = 64;  // of every chunk and of the chunk table
 inline constexpr std::uint32_t kNoChunk = 0xFFFFFFFFu;
@@ -297,6 +299,40 @@ static_assert(kImgeReserved + 4 == kImgeTexels && kImgeTexels == kImgeHeaderSize
 // RGBA8: r g b sRGB-encoded, a linear (glTF's base-colour texture as its PNG or JPEG holds it).
 inline constexpr std::uint32_t kImageFormatSrgba8 = 0;
 inline constexpr std::size_t kImageTexelBytes = 4;
+
+// ---- Parameterized re-shading (RSHH, 1.4): runtime/reshade.h's expression, one per pack -------
+inline constexpr std::uint32_t kChunkReshade = fourcc("RSHH");                 // kRshhSize bytes
+inline constexpr std::uint32_t kChunkReshadeVariableObjects = fourcc("RSVO");  // u32 per variable
+inline constexpr std::uint32_t kChunkReshadeVariableAlbedo = fourcc("RSVA");   // f32 RGB per var.
+inline constexpr std::uint32_t kChunkReshadeParents = fourcc("RSMP");          // u32 per monomial
+inline constexpr std::uint32_t kChunkReshadeVariables = fourcc("RSMV");        // u32 per monomial
+inline constexpr std::uint32_t kChunkReshadeSignatures = fourcc("RSSB");  // u32, signatures + 1
+inline constexpr std::uint32_t kChunkReshadeSignatureMonomials = fourcc("RSSM");  // u32
+inline constexpr std::uint32_t kChunkReshadeObjectRows = fourcc("RSOB");     // u32, objects + 1
+inline constexpr std::uint32_t kChunkReshadeRowSignatures = fourcc("RSRS");  // u32 per row
+inline constexpr std::uint32_t kChunkReshadeCoefficients = fourcc("RSCF");   // f32
+inline constexpr std::size_t kRshhSize = 96;
+inline constexpr std::uint32_t kRshhLayoutVersion = 1;
+inline constexpr std::size_t kRshhLayout = 0;         // u32
+inline constexpr std::size_t kRshhOrder = 4;          // u32 SH order, 1..8
+inline constexpr std::size_t kRshhChannels = 8;       // u32 coefficient channels, 1 or 3
+inline constexpr std::size_t kRshhBounces = 12;       // u32
+inline constexpr std::size_t kRshhVariables = 16;     // u32, >= 1
+inline constexpr std::size_t kRshhMonomials = 20;     // u32, >= 1
+inline constexpr std::size_t kRshhSignatures = 24;    // u32, >= 1
+inline constexpr std::size_t kRshhObjects = 28;       // u32: the pack's object count
+inline constexpr std::size_t kRshhRows = 32;          // u32: Σ vertex counts, >= 1
+inline constexpr std::size_t kRshhPad = 36;           // u32: 0
+inline constexpr std::size_t kRshhCoefficients = 40;  // u64 (below 2^32: the chunk count)
+inline constexpr std::size_t kRshhChunks = 48;        // u32[kRshhArrayCount] chunk indices
+inline constexpr std::size_t kRshhReserved = 84;      // u8[12]: 0
+inline constexpr std::size_t kRshhArrayCount = 9;
+static_assert(kRshhCoefficients % 8 == 0 && kRshhChunks + 4 * kRshhArrayCount == kRshhReserved &&
+              kRshhReserved + 12 == kRshhSize);
+inline constexpr std::uint32_t kRshhArrayTypes[kRshhArrayCount] = {
+    kChunkReshadeVariableObjects, kChunkReshadeVariableAlbedo, kChunkReshadeParents,
+    kChunkReshadeVariables,       kChunkReshadeSignatures,     kChunkReshadeSignatureMonomials,
+    kChunkReshadeObjectRows,      kChunkReshadeRowSignatures,  kChunkReshadeCoefficients};
 
 // A string field: u32 offset into STRS, then u32 length.
 inline constexpr std::size_t kStringOffset = 0;

@@ -99,6 +99,8 @@ class PackParser {
   core::Status checkEnvironmentContents(const PackView& view);
   // pack_scene.cpp
   core::Status parseScene(PackView& view);
+  // pack_reshade.cpp (after every CRC is verified)
+  core::Status parseReshade(PackView& view);
 
   const unsigned char* d_;
   std::size_t n_;
@@ -116,6 +118,7 @@ class PackParser {
   std::vector<std::array<std::size_t, 3>> materialChunkOf_;
   std::size_t objsChunk_ = 0, strsChunk_ = 0, metaChunk_ = SIZE_MAX;
   std::size_t envChunk_ = SIZE_MAX, sceneChunk_ = SIZE_MAX;  // ENVH, SCNH (at most one each)
+  std::size_t reshadeChunk_ = SIZE_MAX;                      // RSHH (at most one)
 };
 
 }  // namespace penumbra::runtime

@@ -70,8 +70,8 @@ core::Status validateReshade(const ReshadeView& v) {
     const std::uint32_t s = v.rowSignature[r];
     if (s >= v.signatures) return bad("row " + std::to_string(r) + " has a bad signature");
     terms += v.signatureBegin[s + 1] - v.signatureBegin[s];
+    if (terms > v.coefficientCount) break;  // keeps terms · rowSize below 2^64
   }
-  // terms < 2^32 · 2^32 and rowSize <= 192: no overflow in 64 bits.
   if (terms * v.rowSize() != v.coefficientCount)
     return bad("has " + std::to_string(v.coefficientCount) + " coefficients, its signatures need " +
                std::to_string(terms * v.rowSize()));

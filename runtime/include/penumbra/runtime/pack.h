@@ -31,6 +31,7 @@
 #include <penumbra/core/environment_lighting.h>
 #include <penumbra/core/status.h>
 #include <penumbra/core/wavelet_sparse.h>
+#include <penumbra/runtime/reshade.h>
 
 #include <cassert>
 #include <cstddef>
@@ -283,6 +284,11 @@ class PackView {
   // 1.2: the scene manifest (SCNH chunks), or null when the pack has none.
   const SceneManifestView* scene() const { return scene_ ? &*scene_ : nullptr; }
 
+  // 1.4: the parameterized re-shading expression (RSHH chunks; runtime/reshade.h) read in place,
+  // or null when the pack has none. Validated on parse: validateReshade, one row per vertex of
+  // every object in order, each editable object in range and at most once.
+  const ReshadeView* reshade() const { return reshade_ ? &*reshade_ : nullptr; }
+
  private:
   struct Object {
     PackObjectInfo info;
@@ -317,6 +323,7 @@ class PackView {
   std::string_view metadata_;
   std::optional<Environment> environment_;
   std::optional<SceneManifestView> scene_;
+  std::optional<ReshadeView> reshade_;
   std::uint32_t headerCrc_ = 0;
   std::uint32_t versionMajor_ = 0;
   std::uint32_t versionMinor_ = 0;

@@ -16,6 +16,7 @@
 #include <penumbra/core/status.h>
 #include <penumbra/core/wavelet_sparse.h>
 #include <penumbra/runtime/pack.h>
+#include <penumbra/runtime/reshade.h>
 
 #include <glm/mat3x3.hpp>
 #include <glm/mat4x4.hpp>
@@ -161,6 +162,11 @@ class PackBuilder {
   // Status::invalid naming the record otherwise. A second call replaces the first.
   core::Status setScene(PackSceneDesc scene);
 
+  // Format 1.4: the pack's parameterized re-shading expression (runtime/reshade.h, bake/
+  // reshade_bake.h), one row per vertex of every object in the order they are added. Checked by
+  // runtime::validateReshade here and against the objects when the pack is written.
+  core::Status setReshade(runtime::ReshadeData reshade);
+
   std::size_t objectCount() const { return objects_.size(); }
 
   // The whole pack in memory (for tests and tools that embed packs).
@@ -183,6 +189,7 @@ class PackBuilder {
   std::vector<Stored> objects_;
   std::optional<StoredEnvironment> environment_;
   std::optional<PackSceneDesc> scene_;
+  std::optional<runtime::ReshadeData> reshade_;
   std::string metadataSource_ = "{}";
 };
 
