@@ -49,3 +49,9 @@ if(PENUMBRA_GL_TESTS AND TARGET penumbra-render)
     PENUMBRA_RENDER_EXE="$<TARGET_FILE:penumbra-render>")
   add_dependencies(gl_material_render_test penumbra-render)
 endif()
+
+# Material edits without a re-bake (Scene::setEditableAlbedo) against a full re-bake, drawn.
+if(PENUMBRA_GL_TESTS AND TARGET penumbra_scene AND TARGET penumbra_transfer)
+  penumbra_add_gtest(gl_reshade_scene_test SOURCES ${PENUMBRA_TEST_DIR}/reshade_scene_test.cpp
+    LIBS penumbra_scene penumbra_gl_headless penumbra_transfer penumbra_pack_writer LABELS gl)
+endif()

@@ -24,6 +24,8 @@
 
 namespace penumbra::scene {
 
+struct ReshadeState;  // scene_reshade.cpp
+
 struct Drawable {
   const runtime::BakedObject* object = nullptr;
   const runtime::BakedPart* part = nullptr;
@@ -126,6 +128,9 @@ struct Scene::Impl {
 
   std::optional<gl::EnvironmentBackground> background;
   std::uint64_t backgroundId = 0;  // environmentId it shows (0: none)
+
+  // Re-shading evaluators of the SH packs that hold an expression, built on first use.
+  std::shared_ptr<ReshadeState> reshade;
 };
 
 }  // namespace penumbra::scene

@@ -63,6 +63,12 @@ class PrtMeshBuffers {
   std::size_t vertexCount() const { return vertexCount_; }
   std::size_t indexCount() const { return indexCount_; }
 
+  // Replaces the transfer of vertices [first, first + count) with `transfer` (count·order²·
+  // channels floats in the pack layout, finite): how an albedo edit (runtime/reshade.h) reaches the
+  // GPU without a new upload. Invalid input for a range outside the mesh or a non-finite value.
+  // Leaves GL_TEXTURE_BUFFER unbound.
+  core::Status updateTransfer(std::size_t first, std::size_t count, const float* transfer);
+
   // GL names for PrtShading (and engines that bind them into their own passes).
   unsigned vertexArray() const { return vao_; }
   unsigned transferTexture() const { return texture_; }

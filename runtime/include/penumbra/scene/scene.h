@@ -50,6 +50,7 @@
 #include <penumbra/core/status.h>
 #include <penumbra/runtime/baked_scene.h>
 #include <penumbra/runtime/path_choice.h>
+#include <penumbra/runtime/reshade.h>
 #include <penumbra/runtime/wavelet_relight.h>
 #include <penumbra/scene/camera.h>
 
@@ -110,6 +111,16 @@ struct DrawableInfo {
   double estimatedError = 0;  // of the drawn path (the chooser's model)
   double estimatedCostMs = 0;
   runtime::WaveletFrameStats relight;  // the last CPU relighting (kWavelet)
+  // With setDrawTiming(true): the GPU time of its latest timed draw (gl/gpu_timer.h: a few
+  // frames late), −1 until one came back.
+  double gpuMs = -1;
+};
+
+// An editable albedo (Scene::editableAlbedos).
+struct EditableAlbedo {
+  std::size_t drawable = 0;
+  std::string name;  // the drawable's
+  glm::vec3 albedo{0.0f};
 };
 
 class Scene {
@@ -161,6 +172,16 @@ class Scene {
   // `scale` multiplies the radiance.
   core::Status drawBackground(float scale = 1.0f);
 
+  // ---- material edits without a re-bake (runtime/reshade.h) ----------------------------------
+  // Drawables whose albedo their SH pack's re-shading expression keeps editable, with the albedo
+  // drawn now. A new albedo re-evaluates the rows whose expression involves it (in every
+  // drawable of that pack, interreflected light included) and re-uploads only those; invalid
+  // input when the drawable is not editable, rho is outside [0, 1], or the pack's transfer is not
+  // the expression's (RGB, same order).
+  std::vector<EditableAlbedo> editableAlbedos();
+  core::Status setEditableAlbedo(std::size_t drawable, const glm::vec3& rho,
+                                 runtime::ReshadeUpdateStats* stats = nullptr);
+
   // ---- tools ----------------------------------------------------------------------------------
   std::size_t drawableCount() const;
   const DrawableInfo& drawable(std::size_t i) const;
@@ -168,6 +189,9 @@ class Scene {
   // Invalid input for an order outside 1..baked, terms 0, or a path the drawable has no data for.
   core::Status setPathOverride(std::size_t drawable, const PathOverride& override);
   void setEffects(const SceneEffects& effects);
+  // Times every drawable's draw on the GPU (DrawableInfo::gpuMs), for tools that show what each
+  // path costs; off by default (a query per drawable per frame).
+  void setDrawTiming(bool on);
   const SceneEffects& effects() const;
   // Error budget and the other chooser knobs; invalid input when PathChooser refuses them.
   core::Status setChooserConfig(const runtime::PathChooserConfig& config);
