@@ -7,3 +7,5 @@ penumbra_add_gtest(sh_irradiance_test SOURCES ${PENUMBRA_TEST_DIR}/sh_irradiance
                    LIBS penumbra_core LABELS unit)
 penumbra_add_gtest(sh_convert_test SOURCES ${PENUMBRA_TEST_DIR}/sh_convert_test.cpp
                    LIBS penumbra_core LABELS unit)
+penumbra_add_gtest(sh_lobe_test SOURCES ${PENUMBRA_TEST_DIR}/sh_lobe_test.cpp
+                   LIBS penumbra_core LABELS unit)

@@ -5,6 +5,8 @@
 #include <penumbra/bake/sample_directions.h>
 #include <penumbra/core/sh.h>
 
+#include "test_meshes.h"
+
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
 #include <glm/geometric.hpp>
@@ -20,47 +22,12 @@
 namespace penumbra::bake {
 namespace {
 
+using test::icosphere;
+using test::plane;
+
 constexpr long double kPiL = 3.141592653589793238462643383279502884L;
 
 // ---- procedural meshes -------------------------------------------------------------------------
-
-// Icosphere (watertight: shared vertices), radius r, normals outward (or inward).
-MeshObject icosphere(int subdivisions, float r, bool inward, const std::string& name) {
-  const double t = (1.0 + std::sqrt(5.0)) / 2.0;
-  std::vector<glm::dvec3> v = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0},
-                               {0, -1, t}, {0, 1, t}, {0, -1, -t}, {0, 1, -t},
-                               {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
-  for (auto& p : v) p = glm::normalize(p);
-  std::vector<std::uint32_t> f = {0, 11, 5, 0, 5,  1,  0,  1,  7,  0,  7, 10, 0, 10, 11,
-                                  1, 5,  9, 5, 11, 4,  11, 10, 2,  10, 7, 6,  7, 1,  8,
-                                  3, 9,  4, 3, 4,  2,  3,  2,  6,  3,  6, 8,  3, 8,  9,
-                                  4, 9,  5, 2, 4,  11, 6,  2,  10, 8,  6, 7,  9, 8,  1};
-  for (int s = 0; s < subdivisions; ++s) {
-    std::map<std::pair<std::uint32_t, std::uint32_t>, std::uint32_t> mid;
-    auto midpoint = [&](std::uint32_t a, std::uint32_t b) {
-      const auto key = std::minmax(a, b);
-      auto it = mid.find(key);
-      if (it != mid.end()) return it->second;
-      v.push_back(glm::normalize(v[a] + v[b]));
-      return mid[key] = static_cast<std::uint32_t>(v.size() - 1);
-    };
-    std::vector<std::uint32_t> g;
-    for (std::size_t i = 0; i < f.size(); i += 3) {
-      const std::uint32_t a = f[i], b = f[i + 1], c = f[i + 2];
-      const std::uint32_t ab = midpoint(a, b), bc = midpoint(b, c), ca = midpoint(c, a);
-      g.insert(g.end(), {a, ab, ca, b, bc, ab, c, ca, bc, ab, bc, ca});
-    }
-    f.swap(g);
-  }
-  MeshObject m;
-  m.name = name;
-  for (const auto& p : v) {
-    m.positions.push_back(glm::vec3(p * double(r)));
-    m.normals.push_back(glm::vec3(inward ? -p : p));
-  }
-  m.indices = f;
-  return m;
-}
 
 // Axis-aligned cube [-h, h]³, each face an n×n grid, vertices shared along edges (watertight),
 // normals = normalized sum of the adjacent faces' inward normals.
@@ -106,23 +73,6 @@ MeshObject closedBox(int n, float h, const std::string& name) {
         s[axis] = m.positions[i][axis] > 0 ? -1.0 : 1.0;
     m.normals[i] = glm::vec3(glm::normalize(s));
   }
-  return m;
-}
-
-// Square grid in the XY plane at height z, side 2·half, normal ±Z.
-MeshObject plane(int n, float half, float z, float normalZ, const std::string& name) {
-  MeshObject m;
-  m.name = name;
-  for (int j = 0; j <= n; ++j)
-    for (int i = 0; i <= n; ++i) {
-      m.positions.push_back({half * (2.0f * i / n - 1), half * (2.0f * j / n - 1), z});
-      m.normals.push_back({0, 0, normalZ});
-    }
-  for (int j = 0; j < n; ++j)
-    for (int i = 0; i < n; ++i) {
-      const std::uint32_t a = j * (n + 1) + i, b = a + 1, c = a + n + 2, d = a + n + 1;
-      m.indices.insert(m.indices.end(), {a, b, c, a, c, d});
-    }
   return m;
 }
 
@@ -470,6 +420,56 @@ TEST(PrtBake, ByteIdenticalAtAnyThreadCount) {
   EXPECT_GT(first.hitsStored, 1000u);
   double total = 0;
   for (float t : runs[0]) total += std::fabs(t);
+  EXPECT_GT(total, 1.0);
+}
+
+TEST(PrtBake, VertexRangesBakeTheSameRowsAsAWholeBake) {
+  // A sharded bake's vertex blocks: the rows inside each range are the whole bake's bytes, the
+  // rows outside are zero, and ranges that tile the object reassemble the whole bake exactly.
+  const auto scene = determinismScene();
+  PrtSettings s;
+  s.order = 3;
+  s.rays = 64;
+  s.mode = PrtMode::kShadowed;
+  s.rgb = true;
+  auto whole = bakePrt(scene, s);
+  ASSERT_TRUE(whole) << whole.status().message();
+  const std::size_t row = 9 * 3;
+  const auto nv = std::uint32_t(scene[0].positions.size());
+  ASSERT_GT(nv, 200u);
+  std::vector<float> tiled(whole->objects[0].transfer.size(), 0.0f);
+  std::size_t rays = 0;
+  for (std::uint32_t begin = 0; begin < nv; begin += 77) {
+    const std::uint32_t end = std::min(nv, begin + 77);
+    PrtSettings part = s;
+    part.bakeObjects = {1, 0};
+    part.bakeVertexRanges = {{begin, end}};
+    PrtStats st;
+    auto r = bakePrt(scene, part, &st);
+    ASSERT_TRUE(r) << r.status().message();
+    rays += st.raysCast;
+    const std::vector<float>& t = r->objects[0].transfer;
+    for (std::size_t v = 0; v < nv; ++v)
+      for (std::size_t j = 0; j < row; ++j) {
+        if (v >= begin && v < end)
+          tiled[v * row + j] = t[v * row + j];
+        else
+          ASSERT_EQ(t[v * row + j], 0.0f)
+              << "vertex " << v << " outside [" << begin << ", " << end << ")";
+      }
+    for (float x : r->objects[1].transfer) ASSERT_EQ(x, 0.0f);
+  }
+  EXPECT_EQ(
+      std::memcmp(tiled.data(), whole->objects[0].transfer.data(), tiled.size() * sizeof(float)),
+      0);
+  // The ranges traced the room's rays once, and the room's rows are not all zero.
+  PrtSettings roomOnly = s;
+  roomOnly.bakeObjects = {1, 0};
+  PrtStats st;
+  ASSERT_TRUE(bakePrt(scene, roomOnly, &st));
+  EXPECT_EQ(rays, st.raysCast);
+  double total = 0;
+  for (float x : tiled) total += std::fabs(x);
   EXPECT_GT(total, 1.0);
 }
 
