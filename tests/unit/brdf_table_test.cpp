@@ -304,7 +304,9 @@ TEST(HaarRows, TopTermsAndThreshold) {
     EXPECT_EQ(dense[j], row[j]);
     nines += std::abs(dense[j]) == 9.0f;
     eights += std::abs(dense[j]) == 8.0f;
-    if (std::abs(dense[j]) == 8.0f) EXPECT_LE(j, 28u);
+    if (std::abs(dense[j]) == 8.0f) {
+      EXPECT_LE(j, 28u);
+    }
   }
   EXPECT_EQ(nines, 9);
   EXPECT_EQ(eights, 3);
