@@ -4,8 +4,8 @@ penumbra_add_gtest(haar_triple_test
   SOURCES ${PENUMBRA_TEST_DIR}/haar_triple_test.cpp
   LIBS penumbra_core
   LABELS unit)
-penumbra_add_gtest(glossy_relight_test
-  SOURCES ${PENUMBRA_TEST_DIR}/glossy_relight_test.cpp
+penumbra_add_gtest(triple_relight_test
+  SOURCES ${PENUMBRA_TEST_DIR}/triple_relight_test.cpp
   LIBS penumbra_runtime penumbra_core
   LABELS unit)
 penumbra_add_gtest(brdf_table_test

@@ -8,7 +8,7 @@
 #include <penumbra/core/haar_rows.h>
 #include <penumbra/core/job_system.h>
 #include <penumbra/core/wavelet_cube.h>
-#include <penumbra/runtime/glossy_relight.h>
+#include <penumbra/runtime/triple_relight.h>
 
 #include <gtest/gtest.h>
 
@@ -189,15 +189,15 @@ double relativeL2(const std::vector<float>& a, const std::vector<double>& ref) {
   return std::sqrt(num / den);
 }
 
-TEST(GlossyRelight, AllTermsEqualTheBruteForceTexelSum) {
+TEST(TripleRelight, AllTermsEqualTheBruteForceTexelSum) {
   for (int n : {4, 8, 16}) {
     Fixture fx(n, 120, /*quantize=*/false);
-    runtime::GlossyRelighter r(core::viewOf(fx.visibility), runtime::glossyMaterialOf(fx.tables),
+    runtime::TripleRelighter r(core::viewOf(fx.visibility), runtime::tripleMaterialOf(fx.tables),
                                fx.positions, fx.normals);
     ASSERT_TRUE(r.setLighting(fx.sky));
     for (const glm::vec3 eye : {glm::vec3(0.0f, 0.5f, 4.0f), glm::vec3(-3.0f, -2.0f, 1.0f)}) {
       std::vector<float> out(3 * fx.positions.size());
-      const runtime::GlossyFrameStats s = r.relightTerms(allTerms(n), eye, out.data());
+      const runtime::TripleFrameStats s = r.relightTerms(allTerms(n), eye, out.data());
       EXPECT_EQ(s.terms, core::cubeWaveletCount(n));
       const std::vector<double> ref = fx.bruteForce(eye);
       double worst = 0;
@@ -217,10 +217,10 @@ TEST(GlossyRelight, AllTermsEqualTheBruteForceTexelSum) {
   }
 }
 
-TEST(GlossyRelight, ErrorDoesNotIncreaseWithLightingTerms) {
+TEST(TripleRelight, ErrorDoesNotIncreaseWithLightingTerms) {
   const int n = 16;
   Fixture fx(n, 300, /*quantize=*/false);
-  runtime::GlossyRelighter r(core::viewOf(fx.visibility), runtime::glossyMaterialOf(fx.tables),
+  runtime::TripleRelighter r(core::viewOf(fx.visibility), runtime::tripleMaterialOf(fx.tables),
                              fx.positions, fx.normals);
   ASSERT_TRUE(r.setLighting(fx.sky));
   const glm::vec3 eye(0.0f, 1.0f, 5.0f);
@@ -229,7 +229,7 @@ TEST(GlossyRelight, ErrorDoesNotIncreaseWithLightingTerms) {
   std::vector<double> ref(exact.begin(), exact.end());
   double previous = 1e30;
   for (std::size_t k : {1, 3, 10, 30, 100, 300, 1000, 1536}) {
-    runtime::GlossyRelightOptions o;
+    runtime::TripleRelightOptions o;
     o.terms = k;
     r.relight(o, eye, out.data());
     const double e = relativeL2(out, ref);
@@ -239,13 +239,13 @@ TEST(GlossyRelight, ErrorDoesNotIncreaseWithLightingTerms) {
   EXPECT_LT(previous, 1e-6);
 }
 
-TEST(GlossyRelight, ErrorDoesNotIncreaseWithVisibilityAndBrdfTerms) {
+TEST(TripleRelight, ErrorDoesNotIncreaseWithVisibilityAndBrdfTerms) {
   const int n = 16;
   Fixture fx(n, 120, false);
   const glm::vec3 eye(1.0f, 2.0f, 3.0f);
   std::vector<float> exact(3 * fx.positions.size()), out(exact.size());
   {
-    runtime::GlossyRelighter r(core::viewOf(fx.visibility), runtime::glossyMaterialOf(fx.tables),
+    runtime::TripleRelighter r(core::viewOf(fx.visibility), runtime::tripleMaterialOf(fx.tables),
                                fx.positions, fx.normals);
     ASSERT_TRUE(r.setLighting(fx.sky));
     r.relightTerms(allTerms(n), eye, exact.data());
@@ -255,7 +255,7 @@ TEST(GlossyRelight, ErrorDoesNotIncreaseWithVisibilityAndBrdfTerms) {
     double previous = 1e30;
     for (std::size_t m : {8, 64, 512, 1536}) {
       fx.restore(which == 0 ? m : 0, which == 1 ? m : 0);
-      runtime::GlossyRelighter r(core::viewOf(fx.visibility), runtime::glossyMaterialOf(fx.tables),
+      runtime::TripleRelighter r(core::viewOf(fx.visibility), runtime::tripleMaterialOf(fx.tables),
                                  fx.positions, fx.normals);
       ASSERT_TRUE(r.setLighting(fx.sky));
       r.relightTerms(allTerms(n), eye, out.data());
@@ -267,15 +267,15 @@ TEST(GlossyRelight, ErrorDoesNotIncreaseWithVisibilityAndBrdfTerms) {
   }
 }
 
-TEST(GlossyRelight, QuantizedStorageStaysClose) {
+TEST(TripleRelight, QuantizedStorageStaysClose) {
   const int n = 16;
   Fixture exact(n, 200, false), q8(n, 200, true);
   const glm::vec3 eye(0.0f, 0.0f, 4.0f);
   std::vector<float> a(3 * 200), b(3 * 200);
-  runtime::GlossyRelighter ra(core::viewOf(exact.visibility),
-                              runtime::glossyMaterialOf(exact.tables), exact.positions,
+  runtime::TripleRelighter ra(core::viewOf(exact.visibility),
+                              runtime::tripleMaterialOf(exact.tables), exact.positions,
                               exact.normals);
-  runtime::GlossyRelighter rb(core::viewOf(q8.visibility), runtime::glossyMaterialOf(q8.tables),
+  runtime::TripleRelighter rb(core::viewOf(q8.visibility), runtime::tripleMaterialOf(q8.tables),
                               q8.positions, q8.normals);
   ASSERT_TRUE(ra.setLighting(exact.sky));
   ASSERT_TRUE(rb.setLighting(q8.sky));
@@ -287,14 +287,14 @@ TEST(GlossyRelight, QuantizedStorageStaysClose) {
   std::cout << "8-bit visibility and tables: relative L2 error " << e << "\n";
 }
 
-TEST(GlossyRelight, HighlightFollowsTheView) {
+TEST(TripleRelight, HighlightFollowsTheView) {
   // A GGX-only material: moving the eye moves the highlight; a Lambert-only one does not change.
   const int n = 16;
   Fixture fx(n, 150, false);
   for (int lobe : {0, 2}) {
     std::vector<core::BrdfTable> one;
     one.push_back(fx.tables[std::size_t(lobe)]);
-    runtime::GlossyRelighter r(core::viewOf(fx.visibility), runtime::glossyMaterialOf(one),
+    runtime::TripleRelighter r(core::viewOf(fx.visibility), runtime::tripleMaterialOf(one),
                                fx.positions, fx.normals);
     ASSERT_TRUE(r.setLighting(fx.sky));
     std::vector<float> a(3 * 150), b(3 * 150);
@@ -312,16 +312,16 @@ TEST(GlossyRelight, HighlightFollowsTheView) {
   }
 }
 
-TEST(GlossyRelight, ByteIdenticalAtAnyThreadCount) {
+TEST(TripleRelight, ByteIdenticalAtAnyThreadCount) {
   const int n = 16;
   Fixture fx(n, 700, true);
   std::vector<std::vector<float>> outs;
   for (int parts : {1, 2, 3, 8}) {
-    runtime::GlossyRelighter r(core::viewOf(fx.visibility), runtime::glossyMaterialOf(fx.tables),
+    runtime::TripleRelighter r(core::viewOf(fx.visibility), runtime::tripleMaterialOf(fx.tables),
                                fx.positions, fx.normals, nullptr, parts);
     ASSERT_TRUE(r.setLighting(fx.sky));
     std::vector<float> out(3 * 700);
-    runtime::GlossyRelightOptions o;
+    runtime::TripleRelightOptions o;
     o.terms = 100;
     r.relight(o, glm::vec3(0.5f, 1.0f, 3.0f), out.data());
     outs.push_back(out);
@@ -330,19 +330,19 @@ TEST(GlossyRelight, ByteIdenticalAtAnyThreadCount) {
     EXPECT_EQ(std::memcmp(outs[0].data(), outs[k].data(), outs[0].size() * sizeof(float)), 0) << k;
 }
 
-TEST(GlossyRelight, InconsistentInputsAreNamed) {
+TEST(TripleRelight, InconsistentInputsAreNamed) {
   Fixture fx(8, 10, false);
-  runtime::GlossyMaterialView m = runtime::glossyMaterialOf(fx.tables);
-  EXPECT_TRUE(runtime::checkGlossyInputs(core::viewOf(fx.visibility), m, 10, 10));
-  const core::Status s = runtime::checkGlossyInputs(core::viewOf(fx.visibility), m, 9, 10);
+  runtime::TripleMaterialView m = runtime::tripleMaterialOf(fx.tables);
+  EXPECT_TRUE(runtime::checkTripleInputs(core::viewOf(fx.visibility), m, 10, 10));
+  const core::Status s = runtime::checkTripleInputs(core::viewOf(fx.visibility), m, 9, 10);
   EXPECT_FALSE(s);
   EXPECT_NE(s.message().find("9 positions"), std::string::npos) << s.message();
   m.tables[1].rows -= 1;
-  const core::Status t = runtime::checkGlossyInputs(core::viewOf(fx.visibility), m, 10, 10);
+  const core::Status t = runtime::checkTripleInputs(core::viewOf(fx.visibility), m, 10, 10);
   EXPECT_NE(t.message().find("blinn-phong"), std::string::npos) << t.message();
   Fixture other(4, 10, false);
-  const core::Status u = runtime::checkGlossyInputs(core::viewOf(other.visibility),
-                                                    runtime::glossyMaterialOf(fx.tables), 10, 10);
+  const core::Status u = runtime::checkTripleInputs(core::viewOf(other.visibility),
+                                                    runtime::tripleMaterialOf(fx.tables), 10, 10);
   EXPECT_NE(u.message().find("8-texel cube"), std::string::npos) << u.message();
 }
 

@@ -2,7 +2,7 @@
 // visibility and BRDF Haar coefficients (Ng, Ramamoorthi & Hanrahan, "Triple Product Wavelet
 // Integrals for All-Frequency Relighting", SIGGRAPH 2004, sections 5–6).
 #include <penumbra/core/haar_triple.h>
-#include <penumbra/runtime/glossy_relight.h>
+#include <penumbra/runtime/triple_relight.h>
 
 #if defined(__SSE2__)
 #include <emmintrin.h>
@@ -108,8 +108,8 @@ void gatherRow(const core::HaarRowsView& v, std::uint32_t r, const float* __rest
 
 }  // namespace
 
-GlossyMaterialView glossyMaterialOf(const std::vector<core::BrdfTable>& tables) {
-  GlossyMaterialView m;
+TripleMaterialView tripleMaterialOf(const std::vector<core::BrdfTable>& tables) {
+  TripleMaterialView m;
   if (!tables.empty()) m.layout = tables[0].layout;
   for (const core::BrdfTable& t : tables) {
     m.lobes.push_back(t.lobe);
@@ -118,8 +118,8 @@ GlossyMaterialView glossyMaterialOf(const std::vector<core::BrdfTable>& tables) 
   return m;
 }
 
-core::Status checkGlossyInputs(const core::HaarRowsView& visibility,
-                               const GlossyMaterialView& material, std::size_t positions,
+core::Status checkTripleInputs(const core::HaarRowsView& visibility,
+                               const TripleMaterialView& material, std::size_t positions,
                                std::size_t normals) {
   if (material.lobes.empty() || material.lobes.size() != material.tables.size())
     return core::Status::invalid("glossy material has " + std::to_string(material.lobes.size()) +
@@ -149,9 +149,9 @@ core::Status checkGlossyInputs(const core::HaarRowsView& visibility,
   return core::Status::ok();
 }
 
-struct GlossyRelighter::Impl {
+struct TripleRelighter::Impl {
   core::HaarRowsView vis;
-  GlossyMaterialView mat;
+  TripleMaterialView mat;
   std::vector<glm::vec3> positions;
   std::vector<std::uint32_t> normalSlot;
   core::JobSystem* jobs = nullptr;
@@ -206,13 +206,13 @@ struct GlossyRelighter::Impl {
   }
 };
 
-GlossyRelighter::GlossyRelighter(const core::HaarRowsView& visibility, GlossyMaterialView material,
+TripleRelighter::TripleRelighter(const core::HaarRowsView& visibility, TripleMaterialView material,
                                  const std::vector<glm::vec3>& worldPositions,
                                  const std::vector<glm::vec3>& worldNormals, core::JobSystem* jobs,
                                  int parts)
     : impl_(std::make_unique<Impl>(visibility.faceSize)) {
-  assert(checkGlossyInputs(visibility, material, worldPositions.size(), worldNormals.size()) &&
-         "GlossyRelighter: inconsistent inputs (checkGlossyInputs)");
+  assert(checkTripleInputs(visibility, material, worldPositions.size(), worldNormals.size()) &&
+         "TripleRelighter: inconsistent inputs (checkTripleInputs)");
   Impl& m = *impl_;
   m.vis = visibility;
   m.mat = std::move(material);
@@ -241,15 +241,15 @@ GlossyRelighter::GlossyRelighter(const core::HaarRowsView& visibility, GlossyMat
   m.lighting.b.assign(lights, 0.0f);
 }
 
-GlossyRelighter::~GlossyRelighter() = default;
+TripleRelighter::~TripleRelighter() = default;
 
-core::Status GlossyRelighter::setLighting(const core::EnvironmentMap& cube) {
+core::Status TripleRelighter::setLighting(const core::EnvironmentMap& cube) {
   core::Expected<core::CubeWaveletsRgb> w = core::cubeHaarForwardRgb(cube);
   if (!w) return w.status();
   return setLightingWavelets(std::move(w.value()));
 }
 
-core::Status GlossyRelighter::setLightingWavelets(core::CubeWaveletsRgb wavelets) {
+core::Status TripleRelighter::setLightingWavelets(core::CubeWaveletsRgb wavelets) {
   const std::size_t lights = core::cubeWaveletCount(impl_->vis.faceSize);
   if (wavelets.n != impl_->vis.faceSize || wavelets.r.size() != lights ||
       wavelets.g.size() != lights || wavelets.b.size() != lights)
@@ -260,9 +260,9 @@ core::Status GlossyRelighter::setLightingWavelets(core::CubeWaveletsRgb wavelets
   return core::Status::ok();
 }
 
-const core::CubeWaveletsRgb& GlossyRelighter::lightingWavelets() const { return impl_->lighting; }
+const core::CubeWaveletsRgb& TripleRelighter::lightingWavelets() const { return impl_->lighting; }
 
-GlossyFrameStats GlossyRelighter::relight(const GlossyRelightOptions& options, const glm::vec3& eye,
+TripleFrameStats TripleRelighter::relight(const TripleRelightOptions& options, const glm::vec3& eye,
                                           float* rgbOut) {
   const auto t0 = std::chrono::steady_clock::now();
   Impl& m = *impl_;
@@ -272,13 +272,13 @@ GlossyFrameStats GlossyRelighter::relight(const GlossyRelightOptions& options, c
   m.selection =
       core::selectWaveletTerms(m.priority, options.terms, m.selection, options.hysteresis);
   const double selectMs = msSince(t0);
-  GlossyFrameStats s = relightTerms(m.selection, eye, rgbOut);
+  TripleFrameStats s = relightTerms(m.selection, eye, rgbOut);
   s.selectMilliseconds += selectMs;
   s.milliseconds = s.selectMilliseconds + s.productMilliseconds;
   return s;
 }
 
-GlossyFrameStats GlossyRelighter::relightTerms(const std::vector<std::uint32_t>& terms,
+TripleFrameStats TripleRelighter::relightTerms(const std::vector<std::uint32_t>& terms,
                                                const glm::vec3& eye, float* rgbOut) {
   Impl& m = *impl_;
   assert(std::is_sorted(terms.begin(), terms.end()) && "relightTerms(): terms must be increasing");
@@ -291,7 +291,7 @@ GlossyFrameStats GlossyRelighter::relightTerms(const std::vector<std::uint32_t>&
     rgb[3 * i + 2] = m.lighting.b[terms[i]];
   }
   m.product.setFirst(terms.data(), rgb.data(), terms.size());
-  GlossyFrameStats s;
+  TripleFrameStats s;
   s.terms = terms.size();
   s.closure = m.product.closureSize();
   s.selectMilliseconds = msSince(t0);
@@ -359,8 +359,8 @@ GlossyFrameStats GlossyRelighter::relightTerms(const std::vector<std::uint32_t>&
   return s;
 }
 
-const std::vector<std::uint32_t>& GlossyRelighter::selection() const { return impl_->selection; }
-int GlossyRelighter::threads() const { return impl_->parts; }
-std::uint32_t GlossyRelighter::rows() const { return impl_->vis.rows; }
+const std::vector<std::uint32_t>& TripleRelighter::selection() const { return impl_->selection; }
+int TripleRelighter::threads() const { return impl_->parts; }
+std::uint32_t TripleRelighter::rows() const { return impl_->vis.rows; }
 
 }  // namespace penumbra::runtime

@@ -44,27 +44,27 @@ namespace penumbra::runtime {
 
 // One material's lobes, each with its table (all on one layout; Lambert lobes have one view
 // slot). The tables' arrays must outlive whoever reads them.
-struct GlossyMaterialView {
+struct TripleMaterialView {
   core::BrdfTableLayout layout;
   std::vector<core::BrdfLobe> lobes;
   std::vector<core::HaarRowsView> tables;
 };
 // A view of tables owned by the caller (which must outlive it), all on tables[0]'s layout.
-GlossyMaterialView glossyMaterialOf(const std::vector<core::BrdfTable>& tables);
+TripleMaterialView tripleMaterialOf(const std::vector<core::BrdfTable>& tables);
 
 // Invalid input naming what disagrees: tables on another face size than the visibility, a table
 // whose entry count is not its layout's, positions or normals not one per visibility row.
-core::Status checkGlossyInputs(const core::HaarRowsView& visibility,
-                               const GlossyMaterialView& material, std::size_t positions,
+core::Status checkTripleInputs(const core::HaarRowsView& visibility,
+                               const TripleMaterialView& material, std::size_t positions,
                                std::size_t normals);
 
-struct GlossyRelightOptions {
+struct TripleRelightOptions {
   core::WaveletPriority priority = core::WaveletPriority::kArea;  // kTransport acts as kArea
   std::size_t terms = 200;                                        // K lighting terms
   float hysteresis = 0.0f;  // core::selectWaveletTerms margin; 0 = off
 };
 
-struct GlossyFrameStats {
+struct TripleFrameStats {
   std::size_t terms = 0;                 // lighting terms used
   std::size_t entries = 0;               // distinct BRDF entries used this frame
   std::size_t closure = 0;               // nodes of the lighting's closure (per-entry cost)
@@ -75,20 +75,20 @@ struct GlossyFrameStats {
   double milliseconds = 0.0;
 };
 
-class GlossyRelighter {
+class TripleRelighter {
  public:
   // visibility: rows = vertices (core/haar_rows.h); positions and normals in world space, one per
   // row (normals unit; a zero normal takes normal slot 0, its visibility is empty anyway).
   // Reads visibility and the material's tables in place. jobs: null = core::defaultJobSystem();
   // parts 0 = its concurrency (results are byte-identical for any value). Asserts
-  // checkGlossyInputs.
-  GlossyRelighter(const core::HaarRowsView& visibility, GlossyMaterialView material,
+  // checkTripleInputs.
+  TripleRelighter(const core::HaarRowsView& visibility, TripleMaterialView material,
                   const std::vector<glm::vec3>& worldPositions,
                   const std::vector<glm::vec3>& worldNormals, core::JobSystem* jobs = nullptr,
                   int parts = 0);
-  ~GlossyRelighter();
-  GlossyRelighter(const GlossyRelighter&) = delete;
-  GlossyRelighter& operator=(const GlossyRelighter&) = delete;
+  ~TripleRelighter();
+  TripleRelighter(const TripleRelighter&) = delete;
+  TripleRelighter& operator=(const TripleRelighter&) = delete;
 
   // A kCube map with the visibility's face size, or its coefficients (invalid input otherwise).
   core::Status setLighting(const core::EnvironmentMap& cube);
@@ -96,10 +96,10 @@ class GlossyRelighter {
   const core::CubeWaveletsRgb& lightingWavelets() const;
 
   // Select terms and write B (rows · 3 floats, RGB per vertex) for the eye at `eye` (world).
-  GlossyFrameStats relight(const GlossyRelightOptions& options, const glm::vec3& eye,
+  TripleFrameStats relight(const TripleRelightOptions& options, const glm::vec3& eye,
                            float* rgbOut);
   // The product for a given term set (cube indices, increasing, unique); no selection.
-  GlossyFrameStats relightTerms(const std::vector<std::uint32_t>& terms, const glm::vec3& eye,
+  TripleFrameStats relightTerms(const std::vector<std::uint32_t>& terms, const glm::vec3& eye,
                                 float* rgbOut);
 
   const std::vector<std::uint32_t>& selection() const;
