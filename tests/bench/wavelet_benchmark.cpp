@@ -262,30 +262,46 @@ void BM_StreamRead(benchmark::State& state) {
 
 struct Row {
   double ms = 0, selectMs = 0, mb = 0, nnz = 0, boundMs = 0, eigenMs = 0, oneThreadMs = 0;
+  double sse2Ms = 0, oneThreadSse2Ms = 0, boundOneMs = 0;
 };
+
+double medianOf(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n == 0 ? 0.0 : n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
 std::map<std::pair<int, int>, Row> gTable;
 
+// range(2): 0 = the instruction set the relighter chose (AVX2 + FMA where the CPU has it), 1 =
+// SSE2.
 void BM_Relight(benchmark::State& state) {
   const int n = int(state.range(0));
   const std::size_t terms = std::size_t(state.range(1));
+  const bool sse2 = state.range(2) == 1;
   Fixture& f = fixture(n);
+  const runtime::WaveletProductIsa chosen = f.relighter->productIsa();
+  if (sse2) f.relighter->setProductIsa(runtime::WaveletProductIsa::kSse2);
   std::vector<float> out(std::size_t(f.transport.rows) * 3);
   runtime::WaveletRelightOptions o;
   o.priority = core::WaveletPriority::kArea;
   o.terms = terms;
   runtime::WaveletFrameStats s;
-  double ms = 0, sel = 0;
-  std::size_t it = 0;
+  std::vector<double> ms, sel;
   for (auto _ : state) {
     s = f.relighter->relight(o, out.data());
-    ms += s.milliseconds;
-    sel += s.selectMilliseconds;
-    ++it;
+    ms.push_back(s.milliseconds);
+    sel.push_back(s.selectMilliseconds);
     benchmark::DoNotOptimize(out.data());
   }
+  f.relighter->setProductIsa(chosen);
+  state.SetLabel(sse2 ? "sse2" : chosen == runtime::WaveletProductIsa::kSse2 ? "sse2" : "avx2+fma");
   Row& r = gTable[{n, int(terms)}];
-  r.ms = ms / double(it);
-  r.selectMs = sel / double(it);
+  if (sse2) {
+    r.sse2Ms = medianOf(ms);
+    return;
+  }
+  r.ms = medianOf(ms);
+  r.selectMs = medianOf(sel);
   r.mb = s.bytesRead / 1e6;
   r.nnz = double(s.nonZerosTouched);
   r.boundMs = gBandwidth > 0 ? 1e3 * double(s.bytesRead + s.bytesWritten) / gBandwidth : 0;
@@ -298,19 +314,24 @@ void BM_Relight(benchmark::State& state) {
 void BM_RelightOneThread(benchmark::State& state) {
   const int n = int(state.range(0));
   const std::size_t terms = std::size_t(state.range(1));
+  const bool sse2 = state.range(2) == 1;
   Fixture& f = fixture(n);
   runtime::WaveletRelighter one(f.transport, 1);
+  if (sse2) one.setProductIsa(runtime::WaveletProductIsa::kSse2);
+  state.SetLabel(one.productIsa() == runtime::WaveletProductIsa::kSse2 ? "sse2" : "avx2+fma");
   one.setLightingWavelets(f.relighter->lightingWavelets());
   std::vector<float> out(std::size_t(f.transport.rows) * 3);
   runtime::WaveletRelightOptions o;
   o.terms = terms;
-  double ms = 0;
-  std::size_t it = 0;
+  std::vector<double> ms;
+  runtime::WaveletFrameStats s;
   for (auto _ : state) {
-    ms += one.relight(o, out.data()).milliseconds;
-    ++it;
+    s = one.relight(o, out.data());
+    ms.push_back(s.milliseconds);
   }
-  gTable[{n, int(terms)}].oneThreadMs = ms / double(it);
+  Row& r = gTable[{n, int(terms)}];
+  (sse2 ? r.oneThreadSse2Ms : r.oneThreadMs) = medianOf(ms);
+  if (gBandwidth1 > 0) r.boundOneMs = 1e3 * double(s.bytesRead + s.bytesWritten) / gBandwidth1;
 }
 
 // The same selection, the product through Eigen: for each selected column, an InnerIterator
@@ -328,8 +349,7 @@ void BM_EigenProduct(benchmark::State& state) {
   Eigen::Matrix<float, Eigen::Dynamic, 3, Eigen::RowMajor> y(f.transport.rows, 3);
   Eigen::Map<const Eigen::Matrix<float, Eigen::Dynamic, 3, Eigen::RowMajor>> albedo(
       f.transport.albedo.data(), f.transport.rows, 3);
-  double ms = 0;
-  std::size_t it = 0;
+  std::vector<double> ms;
   for (auto _ : state) {
     const auto t0 = std::chrono::steady_clock::now();
     y.setZero();
@@ -341,10 +361,10 @@ void BM_EigenProduct(benchmark::State& state) {
     }
     y.array() *= albedo.array();
     benchmark::DoNotOptimize(y.data());
-    ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    ++it;
+    ms.push_back(
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
   }
-  gTable[{n, int(terms)}].eigenMs = ms / double(it);
+  gTable[{n, int(terms)}].eigenMs = medianOf(ms);
 }
 
 const int kTerms[] = {10, 30, 100, 200, 300, 1000};
@@ -362,13 +382,19 @@ void registerAll() {
   for (int n : {32, 64}) {
     for (int k : kTerms)
       benchmark::RegisterBenchmark("Relight", BM_Relight)
-          ->Args({n, k})
+          ->Args({n, k, 0})
           ->Unit(benchmark::kMillisecond)
           ->UseRealTime();
-    benchmark::RegisterBenchmark("RelightOneThread", BM_RelightOneThread)
-        ->Args({n, 200})
+    benchmark::RegisterBenchmark("RelightSse2", BM_Relight)
+        ->Args({n, 200, 1})
         ->Unit(benchmark::kMillisecond)
         ->UseRealTime();
+    for (int isa : {0, 1})
+      benchmark::RegisterBenchmark(isa ? "RelightOneThreadSse2" : "RelightOneThread",
+                                   BM_RelightOneThread)
+          ->Args({n, 200, isa})
+          ->Unit(benchmark::kMillisecond)
+          ->UseRealTime();
     for (int k : kTerms)
       benchmark::RegisterBenchmark("EigenProduct", BM_EigenProduct)
           ->Args({n, k})
@@ -395,6 +421,21 @@ void printTable() {
     std::printf("| 6x%dx%d | %d | %.3gM | %.1f | %.2f | %.0f | %.2f | %.2f | %s | %.2f |\n",
                 key.first, key.first, key.second, r.nnz / 1e6, r.mb, r.ms, 1e3 / r.ms, r.boundMs,
                 r.boundMs > 0 ? r.ms / r.boundMs : 0.0, one, r.eigenMs);
+  }
+  std::printf(
+      "\nSame-run instruction sets and ratios at 200 terms (medians; bound = bytes read and "
+      "written "
+      "/ streaming bandwidth of the same thread count):\n");
+  std::printf(
+      "| cube | 2 thr chosen ms | 2 thr SSE2 ms | ms / bound | 1 thr chosen ms | 1 thr SSE2 ms | "
+      "1 thr / bound | Eigen ms | Eigen / 1 thr "
+      "|\n|---|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+  for (const auto& [key, r] : gTable) {
+    if (key.second != 200 || r.ms == 0) continue;
+    std::printf("| 6x%dx%d | %.2f | %.2f | %.1f | %.2f | %.2f | %.1f | %.2f | %.2f |\n", key.first,
+                key.first, r.ms, r.sse2Ms, r.boundMs > 0 ? r.ms / r.boundMs : 0.0, r.oneThreadMs,
+                r.oneThreadSse2Ms, r.boundOneMs > 0 ? r.oneThreadMs / r.boundOneMs : 0.0, r.eigenMs,
+                r.oneThreadMs > 0 ? r.eigenMs / r.oneThreadMs : 0.0);
   }
   std::printf(
       "\nNg, Ramamoorthi & Hanrahan 2003 (published): 200 terms, colour, 80k-vertex Buddha, "

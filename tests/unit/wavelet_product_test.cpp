@@ -371,3 +371,52 @@ TEST(WaveletProduct, BadInput) {
 }
 
 }  // namespace
+
+// The AVX2 + FMA kernels and the SSE2 ones give the same bytes (wavelet_relight.h: same order per
+// row, exact quantized products), on quantized transports with full and partial runs, a dropped
+// threshold, float transport, top-k selections and all terms, at one and three parts.
+TEST(WaveletProduct, InstructionSetsGiveIdenticalBytes) {
+  if (!runtime::waveletProductIsaAvailable(runtime::WaveletProductIsa::kAvx2Fma))
+    GTEST_SKIP() << "this CPU has no AVX2 + FMA: only the SSE2 kernels can run here";
+  const Problem shadowed = cosineRows(16, 700, 11, 3);
+  const Problem sparse = randomSparse(8, 600, 12);
+  struct Case {
+    const Problem* p;
+    bool quantize;
+    float threshold;
+  };
+  const Case cases[] = {{&shadowed, true, 0.0f},
+                        {&shadowed, true, 1e-6f},
+                        {&shadowed, false, 0.0f},
+                        {&sparse, true, 0.0f},
+                        {&sparse, false, 0.0f}};
+  for (const Case& c : cases) {
+    const WaveletTransport t = build(*c.p, c.quantize, c.threshold);
+    for (int parts : {1, 3}) {
+      runtime::WaveletRelighter a(t, parts), b(t, parts);
+      ASSERT_TRUE(a.setProductIsa(runtime::WaveletProductIsa::kSse2));
+      ASSERT_TRUE(b.setProductIsa(runtime::WaveletProductIsa::kAvx2Fma));
+      ASSERT_TRUE(a.setLighting(c.p->light));
+      ASSERT_TRUE(b.setLighting(c.p->light));
+      for (std::size_t k : {std::size_t(10), std::size_t(200), std::size_t(0)}) {
+        std::vector<float> outA(std::size_t(t.rows) * 3, -1.0f), outB(outA.size(), -2.0f);
+        if (k == 0) {
+          a.relightTerms(allTerms(t.faceSize), outA.data());
+          b.relightTerms(allTerms(t.faceSize), outB.data());
+        } else {
+          runtime::WaveletRelightOptions o;
+          o.terms = k;
+          a.relight(o, outA.data());
+          b.relight(o, outB.data());
+          ASSERT_EQ(a.selection(), b.selection());
+        }
+        EXPECT_EQ(std::memcmp(outA.data(), outB.data(), outA.size() * sizeof(float)), 0)
+            << "quantized " << c.quantize << " threshold " << c.threshold << " parts " << parts
+            << " terms " << k;
+        double sum = 0;
+        for (float v : outA) sum += std::fabs(v);
+        EXPECT_GT(sum, 0.0);  // a product that ran, not two untouched buffers
+      }
+    }
+  }
+}

@@ -3,6 +3,8 @@
 // Approximation", SIGGRAPH 2003, sections 5–6).
 #include <penumbra/runtime/wavelet_relight.h>
 
+#include "wavelet_kernels.h"
+
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #include <xmmintrin.h>
@@ -18,6 +20,7 @@ namespace penumbra::runtime {
 
 namespace {
 constexpr std::size_t kRows = core::kWaveletBlockRows;
+static_assert(detail::kProductRows == kRows, "the kernels assume 256-row blocks");
 constexpr std::size_t kRunHeaderBytes =
     sizeof(std::uint32_t) + sizeof(float) + sizeof(std::uint64_t);
 
@@ -25,85 +28,6 @@ double msSince(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
-// Sparse runs: acc (RGBx per row) += value · c. The values are first widened to float in a pass
-// over the run's bytes that GCC vectorises at SSE2 (cvtdq2ps); then each non-zero is one broadcast
-// and a 4-wide multiply-add on its row (the fourth lane is padding). Intrinsics because GCC's SLP
-// pass otherwise packs four scalar products.
-template <typename V>
-inline void accumulateSparse(float* __restrict acc, const std::uint8_t* __restrict rows,
-                             const V* __restrict values, std::size_t count, const float c[4]) {
-  float f[kRows];
-  for (std::size_t e = 0; e < count; ++e) f[e] = float(values[e]);
-#if defined(__SSE2__)
-  const __m128 cv = _mm_loadu_ps(c);
-  for (std::size_t e = 0; e < count; ++e) {
-    float* o = acc + std::size_t(rows[e]) * 4;
-    _mm_storeu_ps(o, _mm_add_ps(_mm_loadu_ps(o), _mm_mul_ps(_mm_set1_ps(f[e]), cv)));
-  }
-#else
-  for (std::size_t e = 0; e < count; ++e) {
-    float* o = acc + std::size_t(rows[e]) * 4;
-    for (int k = 0; k < 4; ++k) o[k] += f[e] * c[k];
-  }
-#endif
-}
-
-// A full run (all 256 rows of a block non-zero, the common case for the coarse wavelets that
-// area-weighting picks): its row indices are 0..255 and are not read. All full runs of a block are
-// summed together, 8 rows at a time with the 8×3 partial sums in registers, terms in index order.
-struct FullRun {
-  const void* values;
-  float c[3];
-};
-
-#if defined(__SSE2__)
-inline void load8(const std::int8_t* q, __m128* lo, __m128* hi) {
-  // Sign-extend 8 bytes to int32 by unpacking each byte into the top of a lane and shifting.
-  const __m128i b = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(q));
-  const __m128i w = _mm_unpacklo_epi8(b, b);
-  *lo = _mm_cvtepi32_ps(_mm_srai_epi32(_mm_unpacklo_epi16(w, w), 24));
-  *hi = _mm_cvtepi32_ps(_mm_srai_epi32(_mm_unpackhi_epi16(w, w), 24));
-}
-inline void load8(const float* f, __m128* lo, __m128* hi) {
-  *lo = _mm_loadu_ps(f);
-  *hi = _mm_loadu_ps(f + 4);
-}
-#endif
-
-// dense[c·256 + r] = Σ_runs c_c · value[r], channel-planar.
-template <typename V>
-void accumulateFull(const std::vector<FullRun>& runs, float* __restrict dense) {
-#if defined(__SSE2__)
-  for (std::size_t e = 0; e < kRows; e += 8) {
-    __m128 r0 = _mm_setzero_ps(), r1 = r0, g0 = r0, g1 = r0, b0 = r0, b1 = r0;
-    for (const FullRun& run : runs) {
-      __m128 lo, hi;
-      load8(static_cast<const V*>(run.values) + e, &lo, &hi);
-      const __m128 cr = _mm_set1_ps(run.c[0]), cg = _mm_set1_ps(run.c[1]),
-                   cb = _mm_set1_ps(run.c[2]);
-      r0 = _mm_add_ps(r0, _mm_mul_ps(lo, cr));
-      r1 = _mm_add_ps(r1, _mm_mul_ps(hi, cr));
-      g0 = _mm_add_ps(g0, _mm_mul_ps(lo, cg));
-      g1 = _mm_add_ps(g1, _mm_mul_ps(hi, cg));
-      b0 = _mm_add_ps(b0, _mm_mul_ps(lo, cb));
-      b1 = _mm_add_ps(b1, _mm_mul_ps(hi, cb));
-    }
-    _mm_storeu_ps(dense + e, r0);
-    _mm_storeu_ps(dense + e + 4, r1);
-    _mm_storeu_ps(dense + kRows + e, g0);
-    _mm_storeu_ps(dense + kRows + e + 4, g1);
-    _mm_storeu_ps(dense + 2 * kRows + e, b0);
-    _mm_storeu_ps(dense + 2 * kRows + e + 4, b1);
-  }
-#else
-  std::fill(dense, dense + 3 * kRows, 0.0f);
-  for (const FullRun& run : runs) {
-    const V* v = static_cast<const V*>(run.values);
-    for (std::size_t r = 0; r < kRows; ++r)
-      for (int c = 0; c < 3; ++c) dense[c * kRows + r] += run.c[c] * float(v[r]);
-  }
-#endif
-}
 }  // namespace
 
 struct WaveletRelighter::Impl {
@@ -111,13 +35,14 @@ struct WaveletRelighter::Impl {
   core::JobSystem* jobs;  // null: the default pool
   int parts;
   core::CubeWaveletsRgb lighting;
+  const detail::ProductKernels* kernels = &detail::sse2Kernels();
   std::vector<float> supportTexels;
   std::vector<float> priority;
   std::vector<std::uint32_t> selection;
   struct Scratch {
     std::vector<float> sparse = std::vector<float>(kRows * 4);  // RGBx per row
     std::vector<float> dense = std::vector<float>(kRows * 3);   // channel-planar
-    std::vector<FullRun> full;
+    std::vector<detail::FullRun> full;
     std::vector<std::uint64_t> cursor, end;
     std::vector<float> coef;
     std::uint64_t nnz = 0, runs = 0, fullNnz = 0;
@@ -169,9 +94,16 @@ struct WaveletRelighter::Impl {
         s.cursor[i] = h + 1;
         ++s.runs;
         const std::uint64_t e0 = t.runNnzBegin[h], e1 = t.runNnzBegin[h + 1];
-        const float scale = t.quantized ? t.runScale[h] : 1.0f;
-        const float c[4] = {s.coef[3 * i] * scale, s.coef[3 * i + 1] * scale,
-                            s.coef[3 * i + 2] * scale, 0.0f};
+        // Quantized runs take c with 17 significant bits: every int8 product is then exact and
+        // each instruction set's kernels give the same bytes (wavelet_kernels.h).
+        float c[4] = {0.0f, 0.0f, 0.0f, 0.0f};
+        if (t.quantized) {
+          const float scale = t.runScale[h];
+          for (int ch = 0; ch < 3; ++ch)
+            c[ch] = detail::exactProductScale(s.coef[3 * i + ch] * scale);
+        } else {
+          for (int ch = 0; ch < 3; ++ch) c[ch] = s.coef[3 * i + ch];
+        }
         s.nnz += e1 - e0;
 #if defined(__SSE2__)
         // The term's next run follows this one in memory; with a couple of hundred terms there
@@ -195,18 +127,18 @@ struct WaveletRelighter::Impl {
                             {c[0], c[1], c[2]}});
         } else {
           if (t.quantized)
-            accumulateSparse(sparse, rows + e0, t.qvalue + e0, e1 - e0, c);
+            kernels->sparseQuantized(sparse, rows + e0, t.qvalue + e0, e1 - e0, c);
           else
-            accumulateSparse(sparse, rows + e0, t.fvalue + e0, e1 - e0, c);
+            kernels->sparseFloat(sparse, rows + e0, t.fvalue + e0, e1 - e0, c);
         }
       }
       const std::size_t row0 = std::size_t(block) * kRows;
       const std::size_t count = std::min<std::size_t>(kRows, t.rows - row0);
       if (!s.full.empty()) {
         if (t.quantized)
-          accumulateFull<std::int8_t>(s.full, dense);
+          kernels->fullQuantized(s.full, dense);
         else
-          accumulateFull<float>(s.full, dense);
+          kernels->fullFloat(s.full, dense);
       } else {
         std::fill(dense, dense + 3 * kRows, 0.0f);
       }
@@ -230,6 +162,7 @@ WaveletRelighter::WaveletRelighter(const core::WaveletTransportView& transport,
   // Each part owns at least one block.
   n = std::max(1, std::min<int>(n, int(std::max<std::uint32_t>(1, transport.blocks()))));
   impl_ = std::make_unique<Impl>(transport, jobs, n);
+  if (const detail::ProductKernels* k = detail::avx2FmaKernels()) impl_->kernels = k;
   impl_->lighting.n = transport.faceSize;
   const std::size_t lights = core::cubeWaveletCount(transport.faceSize);
   impl_->lighting.r.assign(lights, 0.0f);
@@ -299,6 +232,23 @@ WaveletFrameStats WaveletRelighter::relightTerms(const std::vector<std::uint32_t
 }
 
 const std::vector<std::uint32_t>& WaveletRelighter::selection() const { return impl_->selection; }
+
+bool waveletProductIsaAvailable(WaveletProductIsa isa) {
+  return isa == WaveletProductIsa::kSse2 || detail::avx2FmaKernels() != nullptr;
+}
+
+core::Status WaveletRelighter::setProductIsa(WaveletProductIsa isa) {
+  if (!waveletProductIsaAvailable(isa))
+    return core::Status::invalid("setProductIsa(): this CPU or build has no AVX2 + FMA");
+  impl_->kernels =
+      isa == WaveletProductIsa::kSse2 ? &detail::sse2Kernels() : detail::avx2FmaKernels();
+  return core::Status::ok();
+}
+
+WaveletProductIsa WaveletRelighter::productIsa() const {
+  return impl_->kernels == &detail::sse2Kernels() ? WaveletProductIsa::kSse2
+                                                  : WaveletProductIsa::kAvx2Fma;
+}
 int WaveletRelighter::threads() const { return impl_->parts; }
 
 }  // namespace penumbra::runtime

@@ -49,6 +49,16 @@ struct WaveletFrameStats {
   double milliseconds = 0.0;          // both
 };
 
+// The instruction set the product's inner loops use. A relighter picks the best the CPU has when
+// it is made (cpuid: AVX2 + FMA where the processor and OS support them, else SSE2, the x86-64
+// baseline this library is built for). Every choice gives byte-identical colours: each row sums
+// the same products in the same order, and quantized products are exact (the per-run factor
+// L̃_j·scale is rounded to 17 significant bits, so value·factor fits a float and a fused
+// multiply-add rounds as a multiply and an add do; tests/unit/wavelet_product_test.cpp
+// InstructionSetsGiveIdenticalBytes).
+enum class WaveletProductIsa { kSse2, kAvx2Fma };
+bool waveletProductIsaAvailable(WaveletProductIsa isa);
+
 class WaveletRelighter {
  public:
   // Reads `transport` in place (e.g. a mapped pack: waveletTransportView); the arrays must outlive
@@ -75,6 +85,9 @@ class WaveletRelighter {
 
   // The terms used by the last relight() (increasing light index).
   const std::vector<std::uint32_t>& selection() const;
+  // Another instruction set (tests, benchmarks); invalid input when it is not available.
+  core::Status setProductIsa(WaveletProductIsa isa);
+  WaveletProductIsa productIsa() const;
   int threads() const;  // parts the product is cut into
 
  private:
