@@ -4,6 +4,7 @@
 #include <penumbra/bake/wavelet_bake.h>
 #include <penumbra/core/environment.h>
 #include <penumbra/core/haar2d.h>
+#include <penumbra/core/haar_rows.h>
 #include <penumbra/core/wavelet_cube.h>
 
 #include <tbb/blocked_range.h>
@@ -59,9 +60,11 @@ struct CubeTable {
 // Weight of texel t for a row, without visibility: cos·ΔΩ/π (vertex) or f·cos·ΔΩ (pixel).
 struct RowShading {
   bool specular = false;
+  bool visibility = false;  // triple product visibility rows: V̄ alone (the BRDF table holds cos·ΔΩ)
   WaveletMaterial material;
   glm::dvec3 toEye{0.0};
   double weight(const glm::dvec3& n, const glm::dvec3& w, double cosine, double dOmega) const {
+    if (visibility) return 1.0;
     if (!specular) return cosine * dOmega / kPi;
     const glm::dvec3 h = glm::normalize(w + toEye);
     const double nh = std::max(0.0, glm::dot(n, h));
@@ -220,18 +223,17 @@ class Progress {
 };
 
 // Rows [0, rows) computed by rowFn(row, texels, scratch, counts) -> bool (false: skipped row), in
-// parallel batches, fed to the builder in row order.
-template <typename RowFn>
-core::Status buildRows(std::size_t rows, const CubeTable& cube, const WaveletBakeSettings& s,
-                       const std::function<glm::vec3(std::size_t)>& albedo, RowFn&& rowFn,
-                       Progress& progress, WaveletObjectTransport& out, RowCounts& counts,
-                       double& traceSeconds, double& compressSeconds) {
+// parallel batches, handed to feed(row, sparse Haar row) in row order.
+template <typename RowFn, typename Feed>
+void traceRows(std::size_t rows, const CubeTable& cube, const WaveletBakeSettings& s, RowFn&& rowFn,
+               Feed&& feed, Progress& progress, std::vector<std::uint32_t>& skippedRows,
+               std::vector<float>& texelRows, RowCounts& counts, double& traceSeconds,
+               double& compressSeconds) {
   const std::size_t lights = core::cubeWaveletCount(cube.n);
-  core::WaveletTransportBuilder builder(cube.n, buildOptions(s));
   std::vector<SparseRow> sparse(kBatchRows);
   std::vector<RowCounts> rowCounts(kBatchRows);
   std::vector<std::uint8_t> skipped(kBatchRows);
-  if (s.keepTexelRows) out.texelRows.assign(rows * lights, 0.0f);
+  if (s.keepTexelRows) texelRows.assign(rows * lights, 0.0f);
   for (std::size_t b0 = 0; b0 < rows; b0 += kBatchRows) {
     const std::size_t b1 = std::min(rows, b0 + kBatchRows);
     const auto t0 = std::chrono::steady_clock::now();
@@ -248,7 +250,7 @@ core::Status buildRows(std::size_t rows, const CubeTable& cube, const WaveletBak
             skipped[k] = traced ? 0 : 1;
             if (!traced) std::fill(texels.begin(), texels.end(), 0.0f);
             if (s.keepTexelRows)
-              std::copy(texels.begin(), texels.end(), out.texelRows.begin() + row * lights);
+              std::copy(texels.begin(), texels.end(), texelRows.begin() + row * lights);
             toSparseHaar(texels.data(), cube.n, sc, sparse[k]);
           }
         },
@@ -257,14 +259,28 @@ core::Status buildRows(std::size_t rows, const CubeTable& cube, const WaveletBak
     traceSeconds += std::chrono::duration<double>(t1 - t0).count();
     for (std::size_t row = b0; row < b1; ++row) {
       const std::size_t k = row - b0;
-      builder.addSparseHaarRow(sparse[k].light.data(), sparse[k].value.data(),
-                               sparse[k].light.size(), albedo(row));
+      feed(row, sparse[k]);
       counts.add(rowCounts[k]);
-      if (skipped[k]) out.skippedRows.push_back(std::uint32_t(row));
+      if (skipped[k]) skippedRows.push_back(std::uint32_t(row));
     }
     compressSeconds += secondsSince(t1);
     progress.step(b1 - b0);
   }
+}
+
+// The same rows into the light-major transport (with each row's albedo).
+template <typename RowFn>
+core::Status buildRows(std::size_t rows, const CubeTable& cube, const WaveletBakeSettings& s,
+                       const std::function<glm::vec3(std::size_t)>& albedo, RowFn&& rowFn,
+                       Progress& progress, WaveletObjectTransport& out, RowCounts& counts,
+                       double& traceSeconds, double& compressSeconds) {
+  core::WaveletTransportBuilder builder(cube.n, buildOptions(s));
+  traceRows(
+      rows, cube, s, rowFn,
+      [&](std::size_t row, const SparseRow& r) {
+        builder.addSparseHaarRow(r.light.data(), r.value.data(), r.light.size(), albedo(row));
+      },
+      progress, out.skippedRows, out.texelRows, counts, traceSeconds, compressSeconds);
   const auto t2 = std::chrono::steady_clock::now();
   core::Expected<core::WaveletTransport> t = builder.build();
   compressSeconds += secondsSince(t2);
@@ -306,12 +322,9 @@ auto inArena(int threads, F&& f) -> decltype(f()) {
   return f();
 }
 
-core::Expected<std::vector<WaveletObjectTransport>> runVertexBake(
-    const std::vector<MeshObject>& objects, const WaveletBakeSettings& s, WaveletBakeStats* stats,
-    const WaveletProgress& progress) {
-  const auto tStart = std::chrono::steady_clock::now();
-  WaveletBakeStats st;
-  std::vector<std::uint32_t> heroes;
+// The objects that get rows: the named heroes (usage error for an unknown name), or all.
+core::Status heroIndices(const std::vector<MeshObject>& objects, const WaveletBakeSettings& s,
+                         std::vector<std::uint32_t>& heroes) {
   if (s.heroObjects.empty()) {
     for (std::size_t i = 0; i < objects.size(); ++i) heroes.push_back(std::uint32_t(i));
   } else {
@@ -328,6 +341,16 @@ core::Expected<std::vector<WaveletObjectTransport>> runVertexBake(
       if (std::find(heroes.begin(), heroes.end(), found) == heroes.end()) heroes.push_back(found);
     }
   }
+  return core::Status::ok();
+}
+
+core::Expected<std::vector<WaveletObjectTransport>> runVertexBake(
+    const std::vector<MeshObject>& objects, const WaveletBakeSettings& s, WaveletBakeStats* stats,
+    const WaveletProgress& progress) {
+  const auto tStart = std::chrono::steady_clock::now();
+  WaveletBakeStats st;
+  std::vector<std::uint32_t> heroes;
+  if (core::Status h = heroIndices(objects, s, heroes); !h) return h;
   std::vector<WorldMesh> world;
   if (core::Status c = checkObjects(objects, world); !c) return c;
   core::Expected<RayScene> scene = RayScene::build(world);
@@ -369,6 +392,70 @@ core::Expected<std::vector<WaveletObjectTransport>> runVertexBake(
     st.skippedRows += out.skippedRows.size();
     st.nonZeros += out.transport.nonZeros();
     st.matrixBytes += out.transport.matrixBytes();
+    result.push_back(std::move(out));
+  }
+  finishStats(st, counts);
+  st.secondsTotal = secondsSince(tStart);
+  if (stats) *stats = st;
+  return result;
+}
+
+core::Expected<std::vector<TripleVisibility>> runVisibilityBake(
+    const std::vector<MeshObject>& objects, const WaveletBakeSettings& s, WaveletBakeStats* stats,
+    const WaveletProgress& progress) {
+  const auto tStart = std::chrono::steady_clock::now();
+  WaveletBakeStats st;
+  std::vector<std::uint32_t> heroes;
+  if (core::Status h = heroIndices(objects, s, heroes); !h) return h;
+  std::vector<WorldMesh> world;
+  if (core::Status c = checkObjects(objects, world); !c) return c;
+  core::Expected<RayScene> scene = RayScene::build(world);
+  if (!scene) return scene.status();
+  const CubeTable cube(s.cubeSize);
+  st.secondsSetup = secondsSince(tStart);
+  std::size_t totalRows = 0;
+  for (std::uint32_t h : heroes) totalRows += world[h].positions.size();
+  Progress prog(progress, totalRows);
+  RowCounts counts;
+  core::HaarRowsOptions o;
+  o.quantize = s.bits != 0;
+  o.quantization.bits = s.bits == 0 ? 8 : s.bits;
+  o.quantization.dither = s.dither;
+  o.quantization.seed = static_cast<std::uint32_t>(s.seed);
+  o.dropThreshold = s.dropThreshold;
+  o.maxTerms = s.maxTermsPerRow;
+  std::vector<TripleVisibility> result;
+  for (std::uint32_t h : heroes) {
+    const WorldMesh& mesh = world[h];
+    const std::vector<glm::vec3> offN = rayOffsetNormals(mesh);
+    TripleVisibility out;
+    out.name = objects[h].name;
+    out.objectIndex = h;
+    RowShading shading;
+    shading.visibility = true;
+    auto rowFn = [&](std::size_t v, float* texels, Scratch& sc, RowCounts& c) {
+      const glm::vec3 nf = mesh.normals[v];
+      if (nf == glm::vec3(0.0f)) return false;
+      const glm::vec3 origin = offsetRayOrigin(mesh.positions[v], offN[v]);
+      traceRow(*scene, cube, s, shading, origin, glm::normalize(glm::dvec3(nf)), h, v, texels, sc,
+               c);
+      return true;
+    };
+    core::HaarRowsBuilder builder(cube.n, o);
+    traceRows(
+        mesh.positions.size(), cube, s, rowFn,
+        [&](std::size_t, const SparseRow& r) {
+          builder.addSparseHaarRow(r.light.data(), r.value.data(), r.light.size());
+        },
+        prog, out.skippedRows, out.texelRows, counts, st.secondsTrace, st.secondsCompress);
+    core::Expected<core::HaarRows> rows = builder.build();
+    if (!rows)
+      return core::Status::invalid("object '" + out.name + "': " + rows.status().message());
+    out.visibility = std::move(*rows);
+    st.rows += mesh.positions.size();
+    st.skippedRows += out.skippedRows.size();
+    st.nonZeros += out.visibility.nonZeros();
+    st.matrixBytes += out.visibility.bytes();
     result.push_back(std::move(out));
   }
   finishStats(st, counts);
@@ -451,6 +538,21 @@ core::Expected<std::vector<WaveletObjectTransport>> bakeWaveletTransport(
     return core::Status::internal("wavelet bake ran out of memory");
   } catch (const std::exception& e) {
     return core::Status::internal(std::string("wavelet bake failed: ") + e.what());
+  }
+}
+
+core::Expected<std::vector<TripleVisibility>> bakeTripleVisibility(
+    const std::vector<MeshObject>& objects, const WaveletBakeSettings& settings,
+    WaveletBakeStats* stats, const WaveletProgress& progress) {
+  if (core::Status st = checkSettings(settings); !st) return st;
+  try {
+    return inArena(settings.threads,
+                   [&] { return runVisibilityBake(objects, settings, stats, progress); });
+  } catch (const std::bad_alloc&) {
+    return core::Status::internal("triple product visibility bake ran out of memory");
+  } catch (const std::exception& e) {
+    return core::Status::internal(std::string("triple product visibility bake failed: ") +
+                                  e.what());
   }
 }
 

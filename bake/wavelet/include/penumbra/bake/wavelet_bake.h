@@ -23,6 +23,7 @@
 
 #include <penumbra/bake/ray_scene.h>
 #include <penumbra/bake/scene_mesh.h>
+#include <penumbra/core/haar_rows.h>
 #include <penumbra/core/status.h>
 #include <penumbra/core/wavelet_sparse.h>
 
@@ -50,6 +51,7 @@ struct WaveletBakeSettings {
   std::vector<std::string> heroObjects;  // names; empty: every object gets rows
   RayQuery query = RayQuery::kStream;
   bool keepTexelRows = false;  // also return the unquantized texel-domain rows (tests, small bakes)
+  std::size_t maxTermsPerRow = 0;  // triple product visibility: keep each row's largest (0: all)
 };
 
 // Blinn–Phong material of image relighting (grey: one scalar kd and ks).
@@ -104,6 +106,25 @@ using WaveletProgress = std::function<void(const char* phase, double fraction)>;
 // range or an unknown hero name; invalid input (naming the object) for bad meshes or an albedo
 // outside [0, 1]; internal error when Embree fails.
 core::Expected<std::vector<WaveletObjectTransport>> bakeWaveletTransport(
+    const std::vector<MeshObject>& objects, const WaveletBakeSettings& settings,
+    WaveletBakeStats* stats = nullptr, const WaveletProgress& progress = {});
+
+// Triple product (glossy) visibility of a hero (Ng, Ramamoorthi & Hanrahan 2004): per vertex the
+// fraction V̄_t of each cube texel's rays that escape, with no cosine and no solid angle (the
+// BRDF table, core/brdf_table.h, holds max(n·ω,0)·ΔΩ), 0 below the vertex's horizon (never
+// traced: the surface itself hides it), in the global frame; Haar per face, sparsified
+// (dropThreshold, maxTermsPerRow) and quantized per (vertex, face) (core/haar_rows.h).
+struct TripleVisibility {
+  std::string name;
+  std::uint32_t objectIndex = 0;
+  core::HaarRows visibility;
+  std::vector<std::uint32_t> skippedRows;  // zero-normal vertices (empty rows)
+  std::vector<float> texelRows;            // keepTexelRows only
+};
+
+// Rows for every vertex of every hero, with the jitter, thread and error rules of
+// bakeWaveletTransport.
+core::Expected<std::vector<TripleVisibility>> bakeTripleVisibility(
     const std::vector<MeshObject>& objects, const WaveletBakeSettings& settings,
     WaveletBakeStats* stats = nullptr, const WaveletProgress& progress = {});
 
