@@ -5,5 +5,6 @@ find_package(ZLIB REQUIRED)
 penumbra_bake_library(penumbra_pack_writer pack)
 target_include_directories(penumbra_pack_writer PRIVATE "${PROJECT_SOURCE_DIR}/runtime/src")
 target_link_libraries(penumbra_pack_writer
-  PUBLIC penumbra_core penumbra_runtime penumbra_io penumbra_import glm::glm
+  PUBLIC penumbra_core penumbra_runtime penumbra_io penumbra_import penumbra_transfer penumbra_cpca
+         glm::glm
   PRIVATE ZLIB::ZLIB Imath::Imath nlohmann_json::nlohmann_json)

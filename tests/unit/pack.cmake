@@ -16,3 +16,9 @@ penumbra_add_gtest(atomic_file_test SOURCES ${PENUMBRA_TEST_DIR}/atomic_file_tes
 # Format 1.3: surface materials, texture coordinates and base-colour images.
 penumbra_add_gtest(pack_material_test SOURCES ${PENUMBRA_TEST_DIR}/pack_material_test.cpp
   LIBS penumbra_pack_writer penumbra_runtime ZLIB::ZLIB LABELS unit)
+# Format 1.5: glossy transfer matrices and their clustered PCA.
+if(TARGET penumbra_cpca)
+  penumbra_add_gtest(pack_glossy_test SOURCES ${PENUMBRA_TEST_DIR}/pack_glossy_test.cpp
+    LIBS penumbra_pack_writer penumbra_cpca penumbra_transfer penumbra_runtime ZLIB::ZLIB
+    LABELS unit)
+endif()

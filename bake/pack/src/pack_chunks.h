@@ -103,4 +103,15 @@ core::Status checkReshade(const runtime::ReshadeData& data,
 nlohmann::json appendReshade(const runtime::ReshadeData& data, std::string& header,
                              std::vector<ChunkSpec>& chunks);
 
+// ---- 1.5: glossy transfer (pack_glossy.cpp) ----------------------------------------------------
+
+// The glossy part of PackBuilder::addObject (nothing when o.glossy is empty): sizes against the
+// object's vertices, finite values, cluster indices, then runtime::pack::validateGlossy.
+core::Status checkGlossy(const PackObject& o, const std::string& who);
+
+// Appends GLSH for object `index` (its bytes kept in `headers`) and its arrays (pointing into
+// o.glossy). Returns the glossy transfer's META summary.
+nlohmann::json appendGlossy(const PackObject& o, std::size_t index,
+                            std::deque<std::string>& headers, std::vector<ChunkSpec>& chunks);
+
 }  // namespace penumbra::bake::pack_chunks

@@ -211,6 +211,7 @@ core::Status PackBuilder::addObject(PackObject o) {
     if (core::Status s = checkWavelet(o, who); !s) return s;
   }
   if (core::Status s = pack_chunks::checkMaterial(o, who); !s) return s;
+  if (core::Status s = pack_chunks::checkGlossy(o, who); !s) return s;
   stored.object = std::move(o);
   objects_.push_back(std::move(stored));
   return core::Status::ok();
@@ -302,6 +303,7 @@ core::Status PackBuilder::stream(
   std::vector<std::string> waveletHeaders;
   waveletHeaders.reserve(objects_.size());
   pack_chunks::MaterialStorage materials;
+  std::deque<std::string> glossyHeaders;  // 1.5: GLSH payloads
   bool anyWavelet = false, anyMaterial = false;
   // Fixed first three chunks; object chunks follow in object order.
   chunks.push_back({pk::kChunkMeta, pk::ElementType::kBytes, 0, nullptr, 0});
@@ -440,6 +442,7 @@ core::Status PackBuilder::stream(
                     {"albedoInTransfer", o.albedoInTransfer}});
     if (o.hasWavelet) list.back()["wavelet"] = waveletJson;
     if (material) list.back()["material"] = materialJson;
+    if (o.glossy) list.back()["glossy"] = pack_chunks::appendGlossy(o, i, glossyHeaders, chunks);
   }
   // 1.2: the environment and the scene manifest, after every object's chunks.
   pack_chunks::StringTable stringTable(strings);
@@ -465,6 +468,10 @@ core::Status PackBuilder::stream(
                               : environment_ || scene_ ? pk::kVersionMinorScene
                               : anyWavelet             ? pk::kVersionMinorWavelet
                                                        : pk::kVersionMinorBase;
+  // 1.5: glossy transfer, whatever else the pack holds.
+  bool anyGlossy = false;
+  for (const Stored& st : objects_) anyGlossy = anyGlossy || st.object.glossy.has_value();
+  const std::uint32_t stamped = anyGlossy ? pk::kVersionMinorGlossy : minor;
 
   if (chunks.size() > std::numeric_limits<std::uint32_t>::max() ||
       strings.size() > std::numeric_limits<std::uint32_t>::max()) {
@@ -472,7 +479,7 @@ core::Status PackBuilder::stream(
         "pack has too many objects or names for the format's 32-bit counts");
   }
   meta["pack"] = {{"format", "penumbra-pnb"},
-                  {"version", std::to_string(pk::kVersionMajor) + "." + std::to_string(minor)},
+                  {"version", std::to_string(pk::kVersionMajor) + "." + std::to_string(stamped)},
                   {"transferLayout", "(vertex*order^2 + k)*channels + c, k = l(l+1)+m"},
                   {"shBasis", "real orthonormal, Condon-Shortley phase included"},
                   {"transferQuantity", "exit radiance B = sum_k L_k T_k, T includes rho/pi"},
@@ -503,7 +510,7 @@ core::Status PackBuilder::stream(
   chunks[1].size = strings.size();
   chunks[1].count = static_cast<std::uint32_t>(strings.size());
   chunks[2].data = records.data();
-  return emitPack(chunks, minor, emit);
+  return emitPack(chunks, stamped, emit);
 }
 
 core::Expected<std::string> PackBuilder::serialize() const {

@@ -26,13 +26,14 @@ inline constexpr std::uint32_t kVersionMajor = 1;
 // writes, so a pack without the newer chunks is exactly an older file: 1.0 (mesh and SH transfer),
 // 1.1 (adds the wavelet chunks), 1.2 (adds environment lighting and the scene manifest), 1.3 (adds
 // surface materials, texture coordinates and base-colour images), 1.4 (adds the parameterized
-// re-shading expression).
-inline constexpr std::uint32_t kVersionMinor = 4;
+// re-shading expression), 1.5 (adds glossy transfer matrices and their clustered PCA).
+inline constexpr std::uint32_t kVersionMinor = 5;
 inline constexpr std::uint32_t kVersionMinorBase = 0;
 inline constexpr std::uint32_t kVersionMinorWavelet = 1;
 inline constexpr std::uint32_t kVersionMinorScene = 2;
 inline constexpr std::uint32_t kVersionMinorMaterial = 3;
 inline constexpr std::uint32_t kVersionMinorReshade = 4;
+inline constexpr std::uint32_t kVersionMinorGlossy = 5;
 
 inline constexpr std::size_t kAlignment = 64;  // of every chunk and of the chunk table
 inline constexpr std::uint32_t kNoChunk = 0xFFFFFFFFu;
@@ -333,6 +334,43 @@ inline constexpr std::uint32_t kRshhArrayTypes[kRshhArrayCount] = {
     kChunkReshadeVariableObjects, kChunkReshadeVariableAlbedo, kChunkReshadeParents,
     kChunkReshadeVariables,       kChunkReshadeSignatures,     kChunkReshadeSignatureMonomials,
     kChunkReshadeObjectRows,      kChunkReshadeRowSignatures,  kChunkReshadeCoefficients};
+
+// ---- Glossy transfer (GLSH, 1.5): one object's runtime/glossy_transfer.h data -----------------
+// The header names its object by index (no field of the object record points to it); at most one
+// GLSH per object. Its arrays: GMTX (whole matrices) or GCLU GBAS GWGT (+ GWSC for int16 weights).
+inline constexpr std::uint32_t kChunkGlossy = fourcc("GLSH");              // kGlshSize bytes
+inline constexpr std::uint32_t kChunkGlossyMatrices = fourcc("GMTX");      // f32 V × D
+inline constexpr std::uint32_t kChunkGlossyClusters = fourcc("GCLU");      // u32 per vertex
+inline constexpr std::uint32_t kChunkGlossyBasis = fourcc("GBAS");         // f32 K·(N+1) × D
+inline constexpr std::uint32_t kChunkGlossyWeights = fourcc("GWGT");       // f32, or i16 as bytes
+inline constexpr std::uint32_t kChunkGlossyWeightScales = fourcc("GWSC");  // f32 K × N
+inline constexpr std::size_t kGlshSize = 128;
+inline constexpr std::uint32_t kGlshLayoutVersion = 1;
+inline constexpr std::size_t kGlshLayout = 0;          // u32
+inline constexpr std::size_t kGlshObject = 4;          // u32 index into OBJS
+inline constexpr std::size_t kGlshOrder = 8;           // u32 n, 2..kMaxGlossyOrder
+inline constexpr std::size_t kGlshChannels = 12;       // u32 1 or 3
+inline constexpr std::size_t kGlshStorage = 16;        // u32 runtime::GlossyStorage
+inline constexpr std::size_t kGlshVertices = 20;       // u32 = the object's vertex count
+inline constexpr std::size_t kGlshClusters = 24;       // u32 K (CPCA, >= 1), 0 for matrices
+inline constexpr std::size_t kGlshVectors = 28;        // u32 N (CPCA, <= kMaxGlossyVectors)
+inline constexpr std::size_t kGlshWeightType = 32;     // u32 runtime::GlossyWeightType (CPCA)
+inline constexpr std::size_t kGlshMode = 36;           // u32 runtime::GlossyTransferMode
+inline constexpr std::size_t kGlshLobe = 40;           // u32 core::LobeKind
+inline constexpr std::size_t kGlshLobeParameter = 44;  // f32 Phong exponent or GGX α
+inline constexpr std::size_t kGlshSpecular = 48;       // f32[3] in [0, 1]
+inline constexpr std::size_t kGlshError = 60;          // f32 relative CPCA error, >= 0
+inline constexpr std::size_t kGlshChunks = 64;         // u32[kGlshArrayCount] chunk indices
+inline constexpr std::size_t kGlshReserved = 84;       // u8[44]: 0
+inline constexpr std::size_t kGlshArrayCount = 5;
+static_assert(kGlshChunks + 4 * kGlshArrayCount == kGlshReserved && kGlshReserved + 44 == kGlshSize);
+// Slots of kGlshChunks; unused slots hold kNoChunk.
+inline constexpr std::uint32_t kGlshArrayTypes[kGlshArrayCount] = {
+    kChunkGlossyMatrices, kChunkGlossyClusters, kChunkGlossyBasis, kChunkGlossyWeights,
+    kChunkGlossyWeightScales};
+inline constexpr std::uint32_t kMaxGlossyOrder = 6;
+inline constexpr std::uint32_t kMaxGlossyVectors = 64;
+inline constexpr std::uint32_t kMaxGlossyLobeKind = 1;  // kPhong 0, kGgx 1
 
 // A string field: u32 offset into STRS, then u32 length.
 inline constexpr std::size_t kStringOffset = 0;

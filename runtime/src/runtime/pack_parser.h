@@ -101,6 +101,8 @@ class PackParser {
   core::Status parseScene(PackView& view);
   // pack_reshade.cpp (after every CRC is verified)
   core::Status parseReshade(PackView& view);
+  // pack_glossy.cpp (after every CRC is verified)
+  core::Status parseGlossy(PackView& view);
 
   const unsigned char* d_;
   std::size_t n_;

@@ -32,4 +32,9 @@ core::Status validateScene(const SceneManifestView& scene);
 // ("has transmission 1.500000, outside [0, 1]"): callers put "<object>'s material " before it.
 core::Status validateMaterial(const PackMaterial& material);
 
+// 1.5: a glossy transfer's values: lobe parameter in range (Phong exponent 0..1e5, GGX α
+// 0.02..1), specular in [0, 1], compression error finite and >= 0, weight scales >= 0. The
+// structure (orders, counts, sizes, finite arrays) is the reader's and the writer's own check.
+core::Status validateGlossy(const GlossyTransferView& glossy);
+
 }  // namespace penumbra::runtime::pack

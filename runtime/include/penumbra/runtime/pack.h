@@ -31,6 +31,7 @@
 #include <penumbra/core/environment_lighting.h>
 #include <penumbra/core/status.h>
 #include <penumbra/core/wavelet_sparse.h>
+#include <penumbra/runtime/glossy_transfer.h>
 #include <penumbra/runtime/reshade.h>
 
 #include <cassert>
@@ -289,6 +290,13 @@ class PackView {
   // every object in order, each editable object in range and at most once.
   const ReshadeView* reshade() const { return reshade_ ? &*reshade_ : nullptr; }
 
+  // 1.5: object i's glossy transfer (GLSH chunks; runtime/glossy_transfer.h) read in place, or
+  // null when it has none. Validated on parse: sizes against the header, finite values, cluster
+  // indices in range, pack::validateGlossy.
+  const GlossyTransferView* glossy(std::size_t i) const {
+    return i < glossy_.size() && glossy_[i] ? &glossy_[i] : nullptr;
+  }
+
  private:
   struct Object {
     PackObjectInfo info;
@@ -324,6 +332,7 @@ class PackView {
   std::optional<Environment> environment_;
   std::optional<SceneManifestView> scene_;
   std::optional<ReshadeView> reshade_;
+  std::vector<GlossyTransferView> glossy_;  // one per object; order 0 where none
   std::uint32_t headerCrc_ = 0;
   std::uint32_t versionMajor_ = 0;
   std::uint32_t versionMinor_ = 0;

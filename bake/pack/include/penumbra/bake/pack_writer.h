@@ -11,6 +11,7 @@
 // through writeFileAtomic: a failed write leaves the old pack in place.
 #pragma once
 
+#include <penumbra/bake/pack_glossy.h>
 #include <penumbra/bake/scene_mesh.h>
 #include <penumbra/core/environment_lighting.h>
 #include <penumbra/core/status.h>
@@ -71,6 +72,10 @@ struct PackObject {
   SurfaceMaterial material;
   std::vector<glm::vec2> texcoords;  // one per position when material.baseColorTexture is set
                                      // (finite, glTF's uv: v = 0 the image's top row), else empty
+
+  // 1.5: glossy transfer matrices, whole or as clustered PCA (pack_glossy.h): GLSH + its arrays
+  // after the object's other chunks.
+  std::optional<PackGlossy> glossy;
 };
 
 // A pack object holding `mesh`'s name, world transform, albedo, geometry, material and texture
