@@ -18,9 +18,10 @@ target_link_libraries(penumbra_core PUBLIC glm::glm Threads::Threads)
 
 penumbra_glob_library(penumbra_runtime runtime runtime)
 target_link_libraries(penumbra_runtime PUBLIC penumbra_core)
-# The wavelet product's kernels give the same bytes on every instruction set only if the compiler
-# never fuses a multiply and an add on its own (wavelet_kernels.h).
+# The wavelet and triple products' kernels give the same bytes on every instruction set only if
+# the compiler never fuses a multiply and an add on its own (wavelet_kernels.h, triple_kernels.h).
 set_source_files_properties(src/runtime/wavelet_kernels_sse2.cpp src/runtime/wavelet_kernels_avx2.cpp
+                            src/runtime/triple_kernels_sse2.cpp src/runtime/triple_kernels_avx2.cpp
                             PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 
 penumbra_glob_library(penumbra_gl gl gl)

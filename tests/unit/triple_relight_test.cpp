@@ -330,6 +330,31 @@ TEST(TripleRelight, ByteIdenticalAtAnyThreadCount) {
     EXPECT_EQ(std::memcmp(outs[0].data(), outs[k].data(), outs[0].size() * sizeof(float)), 0) << k;
 }
 
+TEST(TripleRelight, InstructionSetsGiveIdenticalBytes) {
+  const int n = 16;
+  for (bool quantize : {true, false}) {
+    Fixture fx(n, 300, quantize);
+    runtime::TripleRelighter r(core::viewOf(fx.visibility), runtime::tripleMaterialOf(fx.tables),
+                               fx.positions, fx.normals);
+    ASSERT_TRUE(r.setLighting(fx.sky));
+    if (!r.setProductIsa(runtime::WaveletProductIsa::kAvx2Fma)) {
+      GTEST_SKIP() << "no AVX2 on this CPU";
+    }
+    runtime::TripleRelightOptions o;
+    o.terms = 150;
+    const glm::vec3 eye(0.3f, 2.0f, 3.0f);
+    std::vector<float> a(3 * 300), b(3 * 300);
+    r.relight(o, eye, a.data());
+    ASSERT_TRUE(r.setProductIsa(runtime::WaveletProductIsa::kSse2));
+    EXPECT_EQ(r.productIsa(), runtime::WaveletProductIsa::kSse2);
+    r.relight(o, eye, b.data());
+    EXPECT_EQ(std::memcmp(a.data(), b.data(), a.size() * sizeof(float)), 0) << quantize;
+    double sum = 0;
+    for (float x : a) sum += std::abs(x);
+    EXPECT_GT(sum, 0.0);
+  }
+}
+
 TEST(TripleRelight, InconsistentInputsAreNamed) {
   Fixture fx(8, 10, false);
   runtime::TripleMaterialView m = runtime::tripleMaterialOf(fx.tables);

@@ -47,19 +47,41 @@ glm::dvec3 cubeSlotDirection(std::uint32_t s, int m) {
   return cubeTexelDirection(static_cast<CubeFace>(face), m, k % m, k / m);
 }
 
+namespace {
+// Texel centres and exact solid angles of one cube resolution, shared by every entry.
+struct CubeTexels {
+  std::vector<glm::dvec3> direction;  // 6N², face-major
+  std::vector<double> solidAngle;     // N² (the same on every face)
+  explicit CubeTexels(int n) {
+    const std::size_t faceN = std::size_t(n) * std::size_t(n);
+    direction.resize(6 * faceN);
+    solidAngle.resize(faceN);
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) solidAngle[std::size_t(j) * n + i] = cubeTexelSolidAngle(n, i, j);
+    for (int f = 0; f < 6; ++f)
+      for (int j = 0; j < n; ++j)
+        for (int i = 0; i < n; ++i)
+          direction[f * faceN + std::size_t(j) * n + i] =
+              cubeTexelDirection(static_cast<CubeFace>(f), n, i, j);
+  }
+};
+
+void entryTexels(const BrdfLobe& lobe, const CubeTexels& cube, const glm::dvec3& normal,
+                 const glm::dvec3& view, double* texels) {
+  const std::size_t faceN = cube.solidAngle.size();
+  for (std::size_t t = 0; t < cube.direction.size(); ++t) {
+    const glm::dvec3& w = cube.direction[t];
+    const double cosine = glm::dot(normal, w);
+    texels[t] = cosine > 0.0
+                    ? evaluateBrdf(lobe, normal, w, view) * cosine * cube.solidAngle[t % faceN]
+                    : 0.0;
+  }
+}
+}  // namespace
+
 void brdfEntryTexels(const BrdfLobe& lobe, int n, const glm::dvec3& normal, const glm::dvec3& view,
                      double* texels) {
-  const std::size_t faceN = std::size_t(n) * std::size_t(n);
-  for (int f = 0; f < 6; ++f)
-    for (int j = 0; j < n; ++j)
-      for (int i = 0; i < n; ++i) {
-        const glm::dvec3 w = cubeTexelDirection(static_cast<CubeFace>(f), n, i, j);
-        const double cosine = glm::dot(normal, w);
-        double value = 0.0;
-        if (cosine > 0.0)
-          value = evaluateBrdf(lobe, normal, w, view) * cosine * cubeTexelSolidAngle(n, i, j);
-        texels[f * faceN + std::size_t(j) * n + i] = value;
-      }
+  entryTexels(lobe, CubeTexels(n), normal, view, texels);
 }
 
 Expected<BrdfTable> buildBrdfTable(const BrdfLobe& lobe, const BrdfTableLayout& layout,
@@ -71,6 +93,7 @@ Expected<BrdfTable> buildBrdfTable(const BrdfLobe& lobe, const BrdfTableLayout& 
   const std::size_t views = brdfViewSlots(layout, lobe);
   const std::size_t entries = brdfNormalSlots(layout) * views;
   HaarRowsBuilder builder(n, options);
+  const CubeTexels cube(n);
   struct Row {
     std::vector<std::uint32_t> index;
     std::vector<float> value;
@@ -89,7 +112,7 @@ Expected<BrdfTable> buildBrdfTable(const BrdfLobe& lobe, const BrdfTableLayout& 
         const glm::dvec3 view =
             lobe.viewDependent() ? cubeSlotDirection(std::uint32_t(e % views), layout.viewFaceSize)
                                  : normal;
-        brdfEntryTexels(lobe, n, normal, view, texels.data());
+        entryTexels(lobe, cube, normal, view, texels.data());
         cubeHaarForward(texels.data(), n);
         Row& r = rows[e - b0];
         r.index.clear();

@@ -4,16 +4,13 @@
 #include <penumbra/core/haar_triple.h>
 #include <penumbra/runtime/triple_relight.h>
 
-#if defined(__SSE2__)
-#include <emmintrin.h>
-#include <xmmintrin.h>
-#endif
-
 #include <algorithm>
 #include <cassert>
 #include <chrono>
 #include <cmath>
 #include <string>
+
+#include "triple_kernels.h"
 
 namespace penumbra::runtime {
 
@@ -48,62 +45,6 @@ std::uint32_t slotOf(const glm::vec3& d, int m) {
   const int i = std::clamp(int(std::floor((sc / ma + 1.0f) * 0.5f * float(m))), 0, m - 1);
   const int j = std::clamp(int(std::floor((tc / ma + 1.0f) * 0.5f * float(m))), 0, m - 1);
   return std::uint32_t((face * m + j) * m + i);
-}
-
-// Σ over row r's visibility non-zeros of value · P[j] (RGBx), into rgb.
-void gatherRow(const core::HaarRowsView& v, std::uint32_t r, const float* __restrict p,
-               std::size_t faceN, float* rgb) {
-#if defined(__SSE2__)
-  __m128 acc = _mm_setzero_ps();
-  for (int f = 0; f < 6; ++f) {
-    const std::size_t k = 6 * std::size_t(r) + std::size_t(f);
-    std::uint64_t e = v.faceBegin[k];
-    const std::uint64_t end = v.faceBegin[k + 1];
-    if (e == end) continue;
-    const float* pf = p + 4 * f * faceN;
-    const std::uint16_t* idx = v.index;
-    __m128 a0 = _mm_setzero_ps(), a1 = _mm_setzero_ps();
-    if (v.quantized) {
-      const std::int8_t* q = v.qvalue;
-      for (; e + 1 < end; e += 2) {
-        a0 = _mm_add_ps(a0, _mm_mul_ps(_mm_set1_ps(float(q[e])), _mm_loadu_ps(pf + 4 * idx[e])));
-        a1 = _mm_add_ps(
-            a1, _mm_mul_ps(_mm_set1_ps(float(q[e + 1])), _mm_loadu_ps(pf + 4 * idx[e + 1])));
-      }
-      if (e < end)
-        a0 = _mm_add_ps(a0, _mm_mul_ps(_mm_set1_ps(float(q[e])), _mm_loadu_ps(pf + 4 * idx[e])));
-      acc = _mm_add_ps(acc, _mm_mul_ps(_mm_set1_ps(v.faceScale[k]), _mm_add_ps(a0, a1)));
-    } else {
-      const float* fv = v.fvalue;
-      for (; e + 1 < end; e += 2) {
-        a0 = _mm_add_ps(a0, _mm_mul_ps(_mm_set1_ps(fv[e]), _mm_loadu_ps(pf + 4 * idx[e])));
-        a1 = _mm_add_ps(a1, _mm_mul_ps(_mm_set1_ps(fv[e + 1]), _mm_loadu_ps(pf + 4 * idx[e + 1])));
-      }
-      if (e < end)
-        a0 = _mm_add_ps(a0, _mm_mul_ps(_mm_set1_ps(fv[e]), _mm_loadu_ps(pf + 4 * idx[e])));
-      acc = _mm_add_ps(acc, _mm_add_ps(a0, a1));
-    }
-  }
-  float out[4];
-  _mm_storeu_ps(out, acc);
-  rgb[0] = out[0];
-  rgb[1] = out[1];
-  rgb[2] = out[2];
-#else
-  float acc[3] = {0, 0, 0};
-  for (int f = 0; f < 6; ++f) {
-    const std::size_t k = 6 * std::size_t(r) + std::size_t(f);
-    const float* pf = p + 4 * f * faceN;
-    float a[3] = {0, 0, 0};
-    for (std::uint64_t e = v.faceBegin[k]; e < v.faceBegin[k + 1]; ++e) {
-      const float x = v.quantized ? float(v.qvalue[e]) : v.fvalue[e];
-      for (int c = 0; c < 3; ++c) a[c] += x * pf[4 * v.index[e] + c];
-    }
-    const float s = v.quantized ? v.faceScale[k] : 1.0f;
-    for (int c = 0; c < 3; ++c) acc[c] += s * a[c];
-  }
-  for (int c = 0; c < 3; ++c) rgb[c] = acc[c];
-#endif
 }
 
 }  // namespace
@@ -162,6 +103,7 @@ struct TripleRelighter::Impl {
   std::vector<float> supportTexels, priority;
   std::vector<std::uint32_t> selection;
   core::HaarProduct product;
+  const detail::TripleKernels* kernels = &detail::tripleSse2Kernels();
   // Per frame.
   std::vector<std::uint32_t> key, order, bucket;
   std::vector<std::uint64_t> sortable;
@@ -198,7 +140,13 @@ struct TripleRelighter::Impl {
       }
       for (std::uint32_t i = gr.begin; i < gr.end; ++i) {
         const std::uint32_t v = order[i];
-        gatherRow(vis, v, pt.p.data(), faceN, out + 3 * std::size_t(v));
+        const std::size_t k0 = 6 * std::size_t(v);
+        if (vis.quantized)
+          kernels->gatherQuantized(vis.faceBegin + k0, vis.index, vis.qvalue, vis.faceScale + k0,
+                                   pt.p.data(), faceN, out + 3 * std::size_t(v));
+        else
+          kernels->gatherFloat(vis.faceBegin + k0, vis.index, vis.fvalue, pt.p.data(), faceN,
+                               out + 3 * std::size_t(v));
         pt.visNnz += vis.rowNonZeros(v);
       }
       product.clear(pt.p.data(), pt.scratch);
@@ -233,6 +181,7 @@ TripleRelighter::TripleRelighter(const core::HaarRowsView& visibility, TripleMat
     const glm::vec3 nv = worldNormals[v];
     m.normalSlot[v] = nv == glm::vec3(0.0f) ? 0u : slotOf(nv, lay.normalFaceSize);
   }
+  if (const detail::TripleKernels* k = detail::tripleAvx2Kernels()) m.kernels = k;
   m.supportTexels = core::cubeSupportTexels(visibility.faceSize);
   const std::size_t lights = core::cubeWaveletCount(visibility.faceSize);
   m.lighting.n = visibility.faceSize;
@@ -357,6 +306,19 @@ TripleFrameStats TripleRelighter::relightTerms(const std::vector<std::uint32_t>&
   s.productMilliseconds = msSince(t1);
   s.milliseconds = s.selectMilliseconds + s.productMilliseconds;
   return s;
+}
+
+core::Status TripleRelighter::setProductIsa(WaveletProductIsa isa) {
+  if (isa != WaveletProductIsa::kSse2 && !detail::tripleAvx2Kernels())
+    return core::Status::invalid("setProductIsa(): this CPU or build has no AVX2");
+  impl_->kernels =
+      isa == WaveletProductIsa::kSse2 ? &detail::tripleSse2Kernels() : detail::tripleAvx2Kernels();
+  return core::Status::ok();
+}
+
+WaveletProductIsa TripleRelighter::productIsa() const {
+  return impl_->kernels == &detail::tripleSse2Kernels() ? WaveletProductIsa::kSse2
+                                                        : WaveletProductIsa::kAvx2Fma;
 }
 
 const std::vector<std::uint32_t>& TripleRelighter::selection() const { return impl_->selection; }

@@ -266,7 +266,11 @@ core::Status Scene::setEnvironmentCube(const core::EnvironmentMap& cube) {
                                  std::to_string(impl_->maxFaceSize));
   core::EnvironmentLightingSettings s;
   s.order = impl_->lightingOrder;
+  // A capture is lit at the scene's order and may change every frame: only those bands are
+  // projected, on as many threads as the scene's job system offers.
+  s.radianceOrder = s.order;
   s.cubeFaceSize = cube.cubeSize();
+  s.threads = impl_->options.jobs ? impl_->options.jobs->concurrency() : 0;
   auto l = core::computeEnvironmentLighting(cube, s);
   if (!l) return l.status();
   l->name = "(cube set by the game)";
@@ -324,7 +328,11 @@ core::Status Scene::setPathOverride(std::size_t i, const PathOverride& o) {
   return core::Status::ok();
 }
 
-void Scene::setEffects(const SceneEffects& effects) { impl_->effects = effects; }
+void Scene::setEffects(const SceneEffects& effects) {
+  // The spectra prepared depend on which drawables take a wavelet path.
+  if (effects.allFrequency != impl_->effects.allFrequency) impl_->dirty = true;
+  impl_->effects = effects;
+}
 const SceneEffects& Scene::effects() const { return impl_->effects; }
 
 core::Status Scene::setChooserConfig(const runtime::PathChooserConfig& config) {

@@ -11,6 +11,7 @@
 #include <glm/geometric.hpp>
 
 #include <algorithm>
+#include <chrono>
 
 namespace penumbra::scene {
 
@@ -40,12 +41,18 @@ core::Status Scene::Impl::prepareLighting() {
       irradianceOrder, head, std::vector<double>(std::size_t(irradianceOrder), 1.0));
   if (core::Status st = irradiance.setLighting(irradianceOrder, e, rotation); !st) return st;
 
-  // Face sizes wanted: every hero's, and 0 (SH only: the smallest cube there is, 8 or less).
+  // Face sizes wanted: every hero's, and 0 (SH only: the smallest cube there is, 8 or less) when
+  // a drawable takes no wavelet path (choosePath reads slot 0 for those).
   spectra.clear();
-  spectra.push_back({0, std::nullopt});
-  for (const auto& d : drawables)
-    if (d->relighter && !slotFor(d->transport.faceSize))
-      spectra.push_back({d->transport.faceSize, std::nullopt});
+  bool shOnly = false;
+  for (const auto& d : drawables) {
+    if (d->relighter && effects.allFrequency) {
+      if (!slotFor(d->transport.faceSize)) spectra.push_back({d->transport.faceSize, std::nullopt});
+    } else {
+      shOnly = true;
+    }
+  }
+  if (shOnly || spectra.empty()) spectra.insert(spectra.begin(), {0, std::nullopt});
   for (SpectrumSlot& slot : spectra) {
     runtime::LightingSpectrumOptions so;
     so.maxShOrder = core::kMaxShOrder;
@@ -58,7 +65,7 @@ core::Status Scene::Impl::prepareLighting() {
     slot.spectrum.emplace(std::move(*s));
   }
   for (auto& d : drawables)
-    if (d->relighter)
+    if (d->relighter && slotFor(d->transport.faceSize))
       if (core::Status st = d->relighter->setLightingWavelets(
               slotFor(d->transport.faceSize)->spectrum->wavelets());
           !st)
@@ -142,10 +149,27 @@ core::Status Scene::Impl::prepare(Drawable& d, DrawableInfo& info) {
       return core::Status::ok();
     case DrawnPath::kWavelet:
       if (d.waveletLitGeneration != generation || d.waveletLitTerms != info.terms) {
-        runtime::WaveletRelightOptions o;
-        o.priority = options.waveletPriority;
-        o.terms = info.terms;
-        info.relight = d.relighter->relight(o, d.rgb.data());
+        const SpectrumSlot* slot = slotFor(d.transport.faceSize);
+        if (slot && slot->spectrum->priority() == options.waveletPriority) {
+          // The spectrum ordered every term by this very priority (ties toward the lower index):
+          // its first K are the relighter's own K-set, so the selection is a copy and a sort.
+          const auto t0 = std::chrono::steady_clock::now();
+          const std::vector<std::uint32_t>& order = slot->spectrum->termOrder();
+          const std::size_t k = std::min(info.terms, slot->spectrum->nonZeroTerms());
+          d.terms.assign(order.begin(), order.begin() + std::ptrdiff_t(k));
+          std::sort(d.terms.begin(), d.terms.end());
+          const double selectMs =
+              std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
+                  .count();
+          info.relight = d.relighter->relightTerms(d.terms, d.rgb.data());
+          info.relight.selectMilliseconds = selectMs;
+          info.relight.milliseconds = selectMs + info.relight.productMilliseconds;
+        } else {
+          runtime::WaveletRelightOptions o;
+          o.priority = options.waveletPriority;
+          o.terms = info.terms;
+          info.relight = d.relighter->relight(o, d.rgb.data());
+        }
         if (core::Status st = d.stream->updateColors(d.rgb.data(), d.rgb.size()); !st) return st;
         d.waveletLitGeneration = generation;
         d.waveletLitTerms = info.terms;

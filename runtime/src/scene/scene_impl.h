@@ -58,6 +58,7 @@ struct Drawable {
   int shLitOrder = 0;
   std::uint64_t waveletLitGeneration = 0;
   std::size_t waveletLitTerms = 0;
+  std::vector<std::uint32_t> terms;  // the K lights relit (increasing), reused every frame
 };
 
 // Spectrum of the current lighting for drawables of one wavelet face size (0: SH only).

@@ -16,7 +16,7 @@
 // Per frame: select K terms and take the lighting's parent sums (O(6N²)); bucket the vertices by
 // BRDF entry (counting sort); per entry used, P̃(e) by the linear-time Haar product
 // (O(closure(L_K) + nnz(ρ_e)) per lobe) into a dense RGBx cube, then per vertex of the entry one
-// pass over its visibility non-zeros: acc += q · P̃[j] (4-wide SSE2 multiply-add). So the
+// pass over its visibility non-zeros: acc += q · P̃[j] (4-wide SSE2 or two-at-a-time AVX2). So the
 // per-vertex cost is its visibility non-zeros, the per-entry cost is amortised over the vertices
 // sharing it, and nothing is O(n³).
 //
@@ -33,6 +33,7 @@
 #include <penumbra/core/status.h>
 #include <penumbra/core/wavelet_cube.h>
 #include <penumbra/core/wavelet_select.h>
+#include <penumbra/runtime/wavelet_relight.h>
 
 #include <glm/vec3.hpp>
 
@@ -101,6 +102,12 @@ class TripleRelighter {
   // The product for a given term set (cube indices, increasing, unique); no selection.
   TripleFrameStats relightTerms(const std::vector<std::uint32_t>& terms, const glm::vec3& eye,
                                 float* rgbOut);
+
+  // The per-vertex pass's instruction set, chosen as the wavelet product's is (wavelet_relight.h:
+  // AVX2 where the CPU has it, else SSE2; kAvx2Fma names the AVX2 set, which needs no FMA). Every
+  // choice gives byte-identical colours (runtime/src/runtime/triple_kernels.h).
+  core::Status setProductIsa(WaveletProductIsa isa);
+  WaveletProductIsa productIsa() const;
 
   const std::vector<std::uint32_t>& selection() const;
   int threads() const;
