@@ -154,3 +154,16 @@ TEST(CubeGeometry, AxisDirectionsHitFaceCentres) {
   EXPECT_LT(cubeDirection(CubeFace::kPosX, 0, 1).y, 0);  // row 0 at t = 0 is the top (+Y) side
   EXPECT_GT(cubeDirection(CubeFace::kPosY, 0, 1).z, 0);
 }
+
+// The shared per-size table is the formula texel by texel, bit for bit, at powers of two (cached)
+// and other sizes (made per call), and the same table object is handed out twice.
+TEST(CubeGeometry, FaceSolidAngleTableIsTheFormula) {
+  for (int n : {1, 3, 16, 64, 100}) {
+    const auto t = cubeFaceSolidAngles(n);
+    ASSERT_EQ(t->size(), std::size_t(n) * n);
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i)
+        ASSERT_EQ((*t)[std::size_t(j) * n + i], cubeTexelSolidAngle(n, i, j)) << n;
+  }
+  EXPECT_EQ(cubeFaceSolidAngles(64).get(), cubeFaceSolidAngles(64).get());
+}

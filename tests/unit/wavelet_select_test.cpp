@@ -89,3 +89,31 @@ TEST(WaveletSelect, TiesAreDeterministic) {
 }
 
 }  // namespace
+
+// The radix order against std::stable_sort by decreasing priority (ties keep the increasing
+// index): many ties, zeros, denormals and a wide range of magnitudes; its first k are
+// selectWaveletTerms' k-set.
+TEST(WaveletSelect, OrderMatchesStableSortAndSelection) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  std::vector<float> p(24576);
+  for (std::size_t j = 0; j < p.size(); ++j) {
+    const float r = u(rng);
+    p[j] = r < 0.2f    ? 0.0f
+           : r < 0.4f  ? float(int(8 * u(rng))) * 0.25f  // ties
+           : r < 0.45f ? 1e-40f * u(rng)                 // subnormal
+                       : std::ldexp(u(rng), int(60 * u(rng)) - 30);
+  }
+  std::vector<std::uint32_t> want(p.size());
+  std::iota(want.begin(), want.end(), 0u);
+  std::stable_sort(want.begin(), want.end(),
+                   [&](std::uint32_t a, std::uint32_t b) { return p[a] > p[b]; });
+  std::vector<std::uint32_t> got;
+  orderWaveletTerms(p, got);
+  ASSERT_EQ(got, want);
+  for (std::size_t k : {std::size_t(1), std::size_t(200), std::size_t(5000)}) {
+    std::vector<std::uint32_t> first(got.begin(), got.begin() + std::ptrdiff_t(k));
+    std::sort(first.begin(), first.end());
+    EXPECT_EQ(first, selectWaveletTerms(p, k)) << "k " << k;
+  }
+}

@@ -5,8 +5,10 @@
 
 #include <glm/geometric.hpp>
 
+#include <array>
 #include <cassert>
 #include <cmath>
+#include <mutex>
 
 namespace penumbra::core {
 
@@ -53,6 +55,23 @@ double cubeTexelSolidAngle(int n, int i, int j) {
   const double x0 = 2.0 * i / n - 1.0, x1 = 2.0 * (i + 1) / n - 1.0;
   const double y0 = 2.0 * j / n - 1.0, y1 = 2.0 * (j + 1) / n - 1.0;
   return cornerArea(x0, y0) - cornerArea(x0, y1) - cornerArea(x1, y0) + cornerArea(x1, y1);
+}
+
+std::shared_ptr<const std::vector<double>> cubeFaceSolidAngles(int n) {
+  assert(n > 0 && "cubeFaceSolidAngles(): size must be positive");
+  auto make = [n] {
+    auto t = std::make_shared<std::vector<double>>(std::size_t(n) * std::size_t(n));
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) (*t)[std::size_t(j) * n + i] = cubeTexelSolidAngle(n, i, j);
+    return std::shared_ptr<const std::vector<double>>(std::move(t));
+  };
+  int level = 0;
+  while (level <= 10 && (1 << level) != n) ++level;
+  if (level > 10) return make();
+  static std::array<std::once_flag, 11> once;
+  static std::array<std::shared_ptr<const std::vector<double>>, 11> tables;
+  std::call_once(once[std::size_t(level)], [&] { tables[std::size_t(level)] = make(); });
+  return tables[std::size_t(level)];
 }
 
 CubeFace cubeFaceOf(const glm::dvec3& d, double* u, double* v) {

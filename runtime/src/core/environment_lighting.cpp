@@ -45,12 +45,14 @@ double squaredIntegral(const EnvironmentMap& env) {
     return sum;
   }
   const int n = env.cubeSize();
+  const auto table = cubeFaceSolidAngles(n);
+  const double* dOmega = table->data();
   for (int f = 0; f < 6; ++f)
     for (int j = 0; j < n; ++j)
       for (int i = 0; i < n; ++i) {
         const float* p = &env.faces[f].rgb[(std::size_t(j) * n + i) * 3];
         const double e = double(p[0]) * p[0] + double(p[1]) * p[1] + double(p[2]) * p[2];
-        if (e != 0) sum += e * cubeTexelSolidAngle(n, i, j);
+        if (e != 0) sum += e * dOmega[std::size_t(j) * n + i];
       }
   return sum;
 }
@@ -125,6 +127,7 @@ EnvironmentMap lightingCube(const EnvironmentMap& src, int n, const glm::dmat3& 
   EnvironmentMap cube = emptyCube(n, src.source);
   if (identity && s % n == 0) {
     const int k = s / n;
+    const auto fine = cubeFaceSolidAngles(s), coarse = cubeFaceSolidAngles(n);
     detail::forEachBlock(std::size_t(6) * n, 0, [&](std::size_t row) {
       const int f = int(row / std::size_t(n)), y = int(row % std::size_t(n));
       for (int x = 0; x < n; ++x) {
@@ -132,11 +135,11 @@ EnvironmentMap lightingCube(const EnvironmentMap& src, int n, const glm::dmat3& 
         for (int b = 0; b < k; ++b)
           for (int a = 0; a < k; ++a) {
             const int sx = x * k + a, sy = y * k + b;
-            const double w = cubeTexelSolidAngle(s, sx, sy);
+            const double w = (*fine)[std::size_t(sy) * s + sx];
             const float* p = &src.faces[f].rgb[(std::size_t(sy) * s + sx) * 3];
             for (int c = 0; c < 3; ++c) acc[c] += double(p[c]) * w;
           }
-        const double inv = 1.0 / cubeTexelSolidAngle(n, x, y);
+        const double inv = 1.0 / (*coarse)[std::size_t(y) * n + x];
         cube.faces[f].set(x, y, glm::vec3(acc[0] * inv, acc[1] * inv, acc[2] * inv));
       }
     });
@@ -189,9 +192,16 @@ Expected<EnvironmentLighting> computeEnvironmentLighting(const EnvironmentMap& m
         return Status::invalid(name + ": cube faces unequal, non-square or non-finite");
   }
 
+  if (s.radianceOrder < s.order || s.radianceOrder > kMaxShOrder)
+    return Status::invalid(name + ": radiance order " + std::to_string(s.radianceOrder) +
+                           " outside " + std::to_string(s.order) + ".." +
+                           std::to_string(kMaxShOrder));
+
   EnvironmentLighting out;
   out.order = s.order;
-  out.radiance = projectEnvironment(map, kMaxShOrder, nullptr, s.threads);
+  out.radianceOrder = s.radianceOrder;
+  out.radiance = projectEnvironment(map, s.radianceOrder, nullptr, s.threads);
+  out.radiance.resize(std::size_t(shCount(kMaxShOrder)), glm::dvec3(0.0));
   for (const glm::dvec3& c : out.radiance)
     if (!finite(c))
       return Status::invalid(name + ": SH projection overflowed (radiance too large)");

@@ -6,9 +6,12 @@
 #include <glm/common.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cassert>
 #include <cmath>
 #include <limits>
+#include <memory>
+#include <mutex>
 
 namespace penumbra::core {
 namespace {
@@ -30,6 +33,29 @@ double lanczos(double x) {
 // Per-normal, per-band irradiance contributions e_l(n) = A_l Σ_m L_lm Y_lm(n) over a spherical
 // Fibonacci set, so that E(n) for any band window is Σ_l w_l e_l(n): one evaluation of the basis,
 // then each trial window costs N·bands multiply-adds.
+// The basis at every point of the Fibonacci set, order² values per point: fixed per order, so
+// made once per process for orders up to kMaxShOrder (a per-frame window needs no basis
+// evaluations), on the fly beyond.
+std::shared_ptr<const std::vector<double>> pointBasis(int order, std::size_t points) {
+  auto make = [order, points] {
+    const std::size_t count = static_cast<std::size_t>(shCount(order));
+    auto t = std::make_shared<std::vector<double>>(points * count);
+    const double goldenAngle = kPi * (3.0 - std::sqrt(5.0));
+    for (std::size_t i = 0; i < points; ++i) {
+      const double z = 1.0 - (2.0 * i + 1.0) / static_cast<double>(points);
+      const double r = std::sqrt(std::max(0.0, 1.0 - z * z));
+      const double phi = goldenAngle * static_cast<double>(i);
+      shEvaluate(order, glm::dvec3(r * std::cos(phi), r * std::sin(phi), z), t->data() + i * count);
+    }
+    return std::shared_ptr<const std::vector<double>>(std::move(t));
+  };
+  if (order > kMaxShOrder) return make();
+  static std::array<std::once_flag, kMaxShOrder + 1> once;
+  static std::array<std::shared_ptr<const std::vector<double>>, kMaxShOrder + 1> tables;
+  std::call_once(once[std::size_t(order)], [&] { tables[std::size_t(order)] = make(); });
+  return tables[std::size_t(order)];
+}
+
 class CheckSphere {
  public:
   CheckSphere(int order, const std::vector<glm::dvec3>& radiance) {
@@ -39,13 +65,10 @@ class CheckSphere {
     // band, so the sampled minimum of each lobe is within a small fraction of its depth.
     points_ = 4000 + 100 * static_cast<std::size_t>(order) * order;
     contrib_.resize(points_ * bands_.size());
-    std::vector<double> y(static_cast<std::size_t>(shCount(order)));
-    const double goldenAngle = kPi * (3.0 - std::sqrt(5.0));
+    const std::shared_ptr<const std::vector<double>> basis = pointBasis(order, points_);
+    const std::size_t count = static_cast<std::size_t>(shCount(order));
     for (std::size_t i = 0; i < points_; ++i) {
-      const double z = 1.0 - (2.0 * i + 1.0) / static_cast<double>(points_);
-      const double r = std::sqrt(std::max(0.0, 1.0 - z * z));
-      const double phi = goldenAngle * static_cast<double>(i);
-      shEvaluate(order, glm::dvec3(r * std::cos(phi), r * std::sin(phi), z), y.data());
+      const double* y = basis->data() + i * count;
       for (std::size_t b = 0; b < bands_.size(); ++b) {
         const int l = bands_[b];
         glm::dvec3 sum(0.0);
@@ -55,6 +78,22 @@ class CheckSphere {
     }
     // The mean of E over the sphere is its DC term E_00·Y_00 = A_0·L_00·Y_00.
     mean_ = radiance[0] * (lambertZonal(0) * 0.28209479177387814347);
+    // Every window has w_0 = 1 and w_l in [0, 1], so a normal whose e_0 − Σ_{l>0} |e_l| clears
+    // the acceptance threshold (with a slack far above rounding) passes under any window:
+    // acceptable() need only look at the others, and decides exactly as over the whole set.
+    for (std::size_t i = 0; i < points_; ++i) {
+      const glm::dvec3* e = &contrib_[i * bands_.size()];
+      bool safe = !bands_.empty() && bands_[0] == 0;
+      for (int c = 0; c < 3 && safe; ++c) {
+        double low = e[0][c], size = std::abs(e[0][c]);
+        for (std::size_t b = 1; b < bands_.size(); ++b) {
+          low -= std::abs(e[b][c]);
+          size += std::abs(e[b][c]);
+        }
+        safe = low >= kAutoMargin * std::max(0.0, mean_[c]) + 1e-12 * size;
+      }
+      if (!safe) unsafe_.push_back(i);
+    }
   }
 
   // Per-channel minimum of the windowed E over the set.
@@ -70,7 +109,13 @@ class CheckSphere {
   }
 
   bool acceptable(const std::vector<double>& factors) const {
-    const glm::dvec3 lo = minimum(factors);
+    glm::dvec3 lo(std::numeric_limits<double>::infinity());
+    const std::size_t nb = bands_.size();
+    for (std::size_t i : unsafe_) {
+      glm::dvec3 e(0.0);
+      for (std::size_t b = 0; b < nb; ++b) e += factors[bands_[b]] * contrib_[i * nb + b];
+      lo = glm::min(lo, e);
+    }
     for (int c = 0; c < 3; ++c)
       if (lo[c] < kAutoMargin * std::max(0.0, mean_[c])) return false;
     return true;
@@ -81,6 +126,7 @@ class CheckSphere {
   std::size_t points_ = 0;
   std::vector<glm::dvec3> contrib_;
   glm::dvec3 mean_{0.0};
+  std::vector<std::size_t> unsafe_;  // normals that some window could push below the threshold
 };
 
 double minOf(const glm::dvec3& v) { return std::min(v.x, std::min(v.y, v.z)); }

@@ -72,9 +72,11 @@ std::vector<double> cubeSupportSolidAngles(int n) {
   // lookups, and the whole table costs O(N²).
   const std::size_t w = std::size_t(n) + 1;
   std::vector<double> sat(w * w, 0.0);
+  const auto table = cubeFaceSolidAngles(n);
+  const double* dOmega = table->data();
   for (int j = 0; j < n; ++j)
     for (int i = 0; i < n; ++i)
-      sat[(j + 1) * w + (i + 1)] = cubeTexelSolidAngle(n, i, j) + sat[j * w + (i + 1)] +
+      sat[(j + 1) * w + (i + 1)] = dOmega[std::size_t(j) * n + i] + sat[j * w + (i + 1)] +
                                    sat[(j + 1) * w + i] - sat[j * w + i];
   const std::size_t face = std::size_t(n) * n;
   std::vector<double> out(6 * face);

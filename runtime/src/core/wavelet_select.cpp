@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <cstring>
 
 namespace penumbra::core {
 
@@ -52,6 +53,36 @@ std::vector<std::uint32_t> selectWaveletTerms(const std::vector<float>& priority
   for (std::size_t i = 0; i < cand.size(); ++i) out[i] = cand[i].j;
   std::sort(out.begin(), out.end());
   return out;
+}
+
+void orderWaveletTerms(const std::vector<float>& priority, std::vector<std::uint32_t>& order) {
+  const std::size_t n = priority.size();
+  // Non-negative floats order as their bit patterns; descending is the complement. LSD passes of
+  // 11, 11 and 10 bits are stable, so equal keys keep the increasing index they started in.
+  std::vector<std::uint32_t> key(n), keyTmp(n), tmp(n);
+  order.resize(n);
+  for (std::size_t j = 0; j < n; ++j) {
+    assert(priority[j] >= 0.0f && "orderWaveletTerms(): priorities must be >= 0 and finite");
+    std::uint32_t bits;
+    std::memcpy(&bits, &priority[j], sizeof bits);
+    key[j] = ~bits;
+    order[j] = std::uint32_t(j);
+  }
+  constexpr int kShift[3] = {0, 11, 22};
+  constexpr std::uint32_t kMask[3] = {0x7FF, 0x7FF, 0x3FF};
+  std::vector<std::uint32_t> count(2049);
+  for (int pass = 0; pass < 3; ++pass) {
+    std::fill(count.begin(), count.end(), 0u);
+    for (std::size_t i = 0; i < n; ++i) ++count[((key[i] >> kShift[pass]) & kMask[pass]) + 1];
+    for (std::size_t b = 1; b < count.size(); ++b) count[b] += count[b - 1];
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::uint32_t at = count[(key[i] >> kShift[pass]) & kMask[pass]]++;
+      tmp[at] = order[i];
+      keyTmp[at] = key[i];
+    }
+    order.swap(tmp);
+    key.swap(keyTmp);
+  }
 }
 
 }  // namespace penumbra::core

@@ -7,8 +7,10 @@
 #include <penumbra/runtime/lighting_spectrum.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
+#include <mutex>
 #include <numeric>
 #include <string>
 
@@ -16,6 +18,24 @@ namespace penumbra::runtime {
 namespace {
 
 constexpr int kMaxTailBand = 65535;
+
+// The Haar supports' texel counts and solid angles of a face size: fixed per size, so made once
+// per process for powers of two up to 1024 (a per-frame spectrum recomputes neither).
+struct SupportTables {
+  std::vector<float> texels;
+  std::vector<double> solidAngles;
+};
+const SupportTables& supportTables(int n) {
+  static std::array<std::once_flag, 11> once;
+  static std::array<SupportTables, 11> tables;
+  int level = 0;
+  while ((1 << level) != n) ++level;  // n is a power of two up to 1024 (checked by the caller)
+  std::call_once(once[std::size_t(level)], [&] {
+    tables[std::size_t(level)].texels = core::cubeSupportTexels(n);
+    tables[std::size_t(level)].solidAngles = core::cubeSupportSolidAngles(n);
+  });
+  return tables[std::size_t(level)];
+}
 
 }  // namespace
 
@@ -51,7 +71,9 @@ core::Expected<LightingSpectrum> LightingSpectrum::compute(const core::Environme
   LightingSpectrum s;
   // ---- SH: Parseval on the map itself ----
   // Band energies are rotation invariant: the unrotated radiance SH serve every rotation.
-  const int n8 = o.maxShOrder;
+  // Bands the lighting holds (a per-frame capture projects only the ones it lights with); the
+  // rest of its energy is the residual the white tail spreads.
+  const int n8 = std::min(o.maxShOrder, l.radianceOrder);
   const std::vector<glm::dvec3>& coeffs = l.radiance;
   s.bandEnergy_.assign(std::size_t(n8), 0.0);
   for (int i = 0; i < n8 * n8; ++i) {
@@ -102,6 +124,9 @@ core::Expected<LightingSpectrum> LightingSpectrum::compute(const core::Environme
       left -= e;
       const double a = attenuation(l, gl);
       tail += a * a * e;
+      // a_l²(2l+1) falls as l⁻⁴ and every later band holds at most the residual: once that bound
+      // is below 1e-17 of the tail, the remaining bands cannot change it.
+      if (l % 2 == 0 && l > 4 * n8 && a * a * left < 1e-17 * tail) break;
     }
     s.tailLevel_ = c;
   }
@@ -119,15 +144,12 @@ core::Expected<LightingSpectrum> LightingSpectrum::compute(const core::Environme
   if (!wav) return wav.status();
   s.wavelets_ = std::move(*wav);
   const std::size_t lights = s.wavelets_.count();
-  const std::vector<float> area = core::cubeSupportTexels(n);
-  const std::vector<double> omega = core::cubeSupportSolidAngles(n);
+  const SupportTables& support = supportTables(n);
+  const std::vector<float>& area = support.texels;
+  const std::vector<double>& omega = support.solidAngles;
   std::vector<float> priority;
   core::waveletPriorities(s.wavelets_, o.priority, area.data(), priority);
-  s.order_.resize(lights);
-  std::iota(s.order_.begin(), s.order_.end(), 0u);
-  std::sort(s.order_.begin(), s.order_.end(), [&](std::uint32_t x, std::uint32_t y) {
-    return priority[x] != priority[y] ? priority[x] > priority[y] : x < y;
-  });
+  core::orderWaveletTerms(priority, s.order_);
   s.orderedEnergy_.resize(lights);
   s.nonZeroTerms_ = 0;
   for (std::size_t i = 0; i < lights; ++i) {
@@ -149,9 +171,9 @@ core::Expected<LightingSpectrum> LightingSpectrum::compute(const core::Environme
   h = core::fnv1a64(&s.total_, sizeof s.total_, h);
   h = core::fnv1a64(s.bandEnergy_.data(), s.bandEnergy_.size() * sizeof(double), h);
   h = core::fnv1a64(&s.waveletTotal_, sizeof s.waveletTotal_, h);
-  h = core::fnv1a64(s.wavelets_.r.data(), lights * sizeof(float), h);
-  h = core::fnv1a64(s.wavelets_.g.data(), lights * sizeof(float), h);
-  h = core::fnv1a64(s.wavelets_.b.data(), lights * sizeof(float), h);
+  h = core::fnv1a64Words(s.wavelets_.r.data(), lights * sizeof(float), h);
+  h = core::fnv1a64Words(s.wavelets_.g.data(), lights * sizeof(float), h);
+  h = core::fnv1a64Words(s.wavelets_.b.data(), lights * sizeof(float), h);
   const int pr = int(o.priority);
   h = core::fnv1a64(&pr, sizeof pr, h);
   h = core::fnv1a64(&maxTerms, sizeof maxTerms, h);

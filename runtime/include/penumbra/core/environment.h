@@ -26,7 +26,9 @@
 #include <glm/vec3.hpp>
 
 #include <array>
+#include <memory>
 #include <string>
+#include <vector>
 
 namespace penumbra::core {
 
@@ -62,6 +64,10 @@ glm::dvec3 cubeDirection(CubeFace face, double u, double v);
 glm::dvec3 cubeTexelDirection(CubeFace face, int n, int i, int j);
 // Exact solid angle of texel (i, j) on an N×N face (same on every face).
 double cubeTexelSolidAngle(int n, int i, int j);
+// Every texel's cubeTexelSolidAngle(n, i, j) at [j·N + i], bit for bit. Per-frame code needs them
+// without 4N² atan2s a call: for N a power of two up to 1024 the table is made once per process
+// (thread-safe) and shared; other sizes get a table of their own.
+std::shared_ptr<const std::vector<double>> cubeFaceSolidAngles(int n);
 // Face and u, v in [−1, 1] of a direction (OpenGL's major-axis rule; ties go to X, then Y).
 CubeFace cubeFaceOf(const glm::dvec3& d, double* u, double* v);
 

@@ -8,7 +8,8 @@
 // What it holds (all in the map's own frame; world directions, glTF frame, core/environment.h):
 //  - radiance: RGB radiance SH of order kMaxShOrder (64 coefficients, core/sh.h basis: real,
 //    orthonormal, index l(l+1)+m, Condon–Shortley phase), unwindowed: *radiance*, no 1/π, no
-//    cosine. Band energies (Parseval) and lower orders come from it.
+//    cosine. Band energies (Parseval) and lower orders come from it. Bands from radianceOrder
+//    on are zero (not projected: a per-frame capture), never missing energy of the map.
 //  - windowed: the first order² of `radiance` times the window factors w_l chosen for `order`
 //    (core/sh_irradiance.h chooseShWindow): what SH PRT objects and SH irradiance are lit with.
 //  - totalEnergy: ∫|L|² dω of the map itself (RGB sum, exact texel solid angles), for the SH
@@ -22,6 +23,7 @@
 #pragma once
 
 #include <penumbra/core/environment.h>
+#include <penumbra/core/sh.h>
 #include <penumbra/core/sh_irradiance.h>
 #include <penumbra/core/status.h>
 
@@ -38,6 +40,9 @@ struct EnvironmentLightingSettings {
   ShWindow window = ShWindow::kAuto;  // window applied to the order-`order` SH
   int cubeFaceSize = 64;              // S: a power of two in 1..1024
   int threads = 0;                    // projection threads (0 = all); results do not depend on it
+  // Bands projected into `radiance`, order..kMaxShOrder; the rest stay zero. A game that
+  // captures its sky every frame lights at `order` and projects only those bands.
+  int radianceOrder = kMaxShOrder;
 };
 
 struct EnvironmentLighting {
@@ -45,6 +50,7 @@ struct EnvironmentLighting {
   std::string source;                // the map it came from: a file name without directories
   int order = 0;                     // of `windowed`
   std::vector<glm::dvec3> radiance;  // kMaxShOrder² RGB, unwindowed
+  int radianceOrder = kMaxShOrder;   // bands of `radiance` that were projected (the rest are 0)
   WindowChoice window;               // factors: `order` entries
   std::vector<glm::dvec3> windowed;  // order² RGB
   double totalEnergy = 0;            // ∫|L|² dω, ≥ 0

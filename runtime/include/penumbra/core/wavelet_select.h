@@ -33,4 +33,10 @@ std::vector<std::uint32_t> selectWaveletTerms(const std::vector<float>& priority
                                               const std::vector<std::uint32_t>& previous = {},
                                               float margin = 0.0f);
 
+// Every light by decreasing priority, ties toward the lower index, into `order` (all of them;
+// zero priorities last): the first k are selectWaveletTerms' k-set without hysteresis. A stable
+// three-pass radix sort on the priorities' bits (priorities are >= 0 and finite), linear time:
+// the per-frame spectrum needs the whole order of 6·64² terms in a fraction of a millisecond.
+void orderWaveletTerms(const std::vector<float>& priority, std::vector<std::uint32_t>& order);
+
 }  // namespace penumbra::core
