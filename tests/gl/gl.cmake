@@ -55,3 +55,9 @@ if(PENUMBRA_GL_TESTS AND TARGET penumbra_scene AND TARGET penumbra_transfer)
   penumbra_add_gtest(gl_reshade_scene_test SOURCES ${PENUMBRA_TEST_DIR}/reshade_scene_test.cpp
     LIBS penumbra_scene penumbra_gl_headless penumbra_transfer penumbra_pack_writer LABELS gl)
 endif()
+# Glossy PRT (whole matrices and clustered PCA) against the CPU reference.
+if(PENUMBRA_GL_TESTS AND TARGET penumbra_gl AND TARGET penumbra_gl_headless AND TARGET penumbra_cpca)
+  penumbra_add_gtest(gl_glossy_shading_test
+    SOURCES ${PENUMBRA_TEST_DIR}/glossy_shading_test.cpp
+    LIBS penumbra_gl penumbra_gl_headless penumbra_cpca penumbra_runtime penumbra_core LABELS gl)
+endif()

@@ -15,5 +15,6 @@ extern const char* const k_prt_transfer_glsl;  // penumbra/gl/prt_transfer.glsl,
 extern const char* const k_vertex_color_vert;
 extern const char* const k_vertex_radiance_frag;   // PRT and streamed colours
 extern const char* const k_surface_material_frag;  // function library, no main(), every program
+extern const char* const k_glossy_transfer_vert;   // glossy PRT (glossy_shading.h)
 
 }  // namespace penumbra::gl::shaders
