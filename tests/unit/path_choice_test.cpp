@@ -335,6 +335,45 @@ TEST(PathChooser, SmallOnScreenGetsLowerOrderAndNoWavelets) {
   EXPECT_EQ(d.shOrder, 3);
 }
 
+// Glossy objects: the glossy path above glossyMinPixels (whatever SH would cost), SH below it
+// after M frames, kept inside the dead band; the cost is the documented multiply-add count.
+TEST(PathChooser, GlossyTakesTheGlossyPathWhenLargeEnoughWithHysteresis) {
+  PENUMBRA_REQUIRE_DATA(overcastPath, "envmaps/royal_esplanade_1k.hdr");
+  const LightingSpectrum& overcast = spectrumOf("envmaps/royal_esplanade_1k.hdr");
+  const PathChooser chooser = makeChooser();
+  runtime::GlossyObjectInfo g;
+  g.order = 5;
+  g.rows = 64 * 9;  // 64 clusters of mean + 8 vectors
+  g.vectors = 8;
+  g.compressionError = 0.02;
+  runtime::ObjectCapabilities obj;
+  obj.maxShOrder = 5;
+  obj.vertices = 20000;
+  obj.glossy = &g;
+  const PathChooserConfig& c = chooser.config();
+  EXPECT_NEAR(chooser.glossyCostMs(g, 20000, 5),
+              c.glossyMsPerMillionMultiplyAdds * 576 * 625 * 3 * 1e-6 +
+                  c.shMsPerMillionVertexCoefficients * 20000 * 25 * 10 * 1e-6,
+              1e-12);
+  EXPECT_NEAR(chooser.glossyError(g, overcast, 4), chooser.shError(overcast, 4) + 0.02, 1e-12);
+  PathState st;
+  Decision d = chooser.choose(obj, 400, overcast, &st);
+  EXPECT_EQ(d.path, LightingPath::kGlossy) << d.reason;
+  EXPECT_EQ(d.shOrder, 5);
+  // Just below the threshold but inside the dead band: stays glossy.
+  for (int f = 0; f < 20; ++f) d = chooser.choose(obj, c.glossyMinPixels / 1.1, overcast, &st);
+  EXPECT_EQ(d.path, LightingPath::kGlossy) << d.reason;
+  // Clearly smaller: SH after switchFrames frames.
+  for (int f = 0; f < c.switchFrames - 1; ++f) {
+    d = chooser.choose(obj, 4, overcast, &st);
+    EXPECT_EQ(d.path, LightingPath::kGlossy) << "frame " << f;
+  }
+  d = chooser.choose(obj, 4, overcast, &st);
+  EXPECT_EQ(d.path, LightingPath::kSh) << d.reason;
+  PathState fresh;
+  EXPECT_EQ(chooser.choose(obj, 4, overcast, &fresh).path, LightingPath::kSh);
+}
+
 // SH estimate vs measurement on an unshadowed diffuse sphere: T_lm(n) = A_l·Y_lm(n)/π, exact for
 // any order, against E(n)/π by brute force over every texel of the map.
 TEST(PathChooser, ShErrorEstimateWithinFactorOfBruteForce) {

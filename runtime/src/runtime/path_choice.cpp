@@ -35,9 +35,10 @@ std::string percent(double x) {
 
 std::string describe(const Option& o) {
   char buf[96];
-  if (o.path == LightingPath::kSh)
-    std::snprintf(buf, sizeof buf, "sh order %d (err %s, %.3g ms)", o.order,
-                  percent(o.error).c_str(), o.cost);
+  if (o.path == LightingPath::kSh || o.path == LightingPath::kGlossy)
+    std::snprintf(buf, sizeof buf, "%s order %d (err %s, %.3g ms)",
+                  o.path == LightingPath::kSh ? "sh" : "glossy", o.order, percent(o.error).c_str(),
+                  o.cost);
   else
     std::snprintf(buf, sizeof buf, "wavelet %zu terms (err %s, %.3g ms)", o.terms,
                   percent(o.error).c_str(), o.cost);
@@ -46,12 +47,14 @@ std::string describe(const Option& o) {
 
 bool sameChoice(const Option& o, const PathState& s) {
   return o.path == s.path &&
-         (o.path == LightingPath::kSh ? o.order == s.shOrder : o.terms == s.terms);
+         (o.path == LightingPath::kWavelet ? o.terms == s.terms : o.order == s.shOrder);
 }
 
 }  // namespace
 
-const char* lightingPathName(LightingPath p) { return p == LightingPath::kSh ? "sh" : "wavelet"; }
+const char* lightingPathName(LightingPath p) {
+  return p == LightingPath::kSh ? "sh" : p == LightingPath::kWavelet ? "wavelet" : "glossy";
+}
 
 WaveletObjectInfo describeWaveletTransport(const core::WaveletTransport& t) {
   return describeWaveletTransport(core::viewOf(t));
@@ -91,6 +94,8 @@ core::Expected<PathChooser> PathChooser::Builder::build() const {
   for (std::size_t i = 0; i < c.shOrderPixels.size(); ++i)
     if (!(c.shOrderPixels[i] > 0) || (i > 0 && !(c.shOrderPixels[i] > c.shOrderPixels[i - 1])))
       return bad("SH order thresholds must be positive and strictly ascending");
+  if (!(c.glossyMsPerMillionMultiplyAdds >= 0) || !(c.glossyMinPixels >= 0))
+    return bad("glossy cost and minimum size must be >= 0");
   if (!(c.hysteresis >= 1) || !std::isfinite(c.hysteresis))
     return bad("hysteresis factor must be >= 1");
   if (c.switchFrames < 1) return bad("switchFrames must be >= 1");
@@ -103,6 +108,18 @@ double PathChooser::shError(const LightingSpectrum& s, int order) const {
 
 double PathChooser::shCostMs(std::size_t vertices, int order) const {
   return config_.shMsPerMillionVertexCoefficients * double(vertices) * double(order) * order * 1e-6;
+}
+
+double PathChooser::glossyError(const GlossyObjectInfo& g, const LightingSpectrum& s,
+                                int order) const {
+  return shError(s, order) + g.compressionError;
+}
+
+double PathChooser::glossyCostMs(const GlossyObjectInfo& g, std::size_t vertices, int order) const {
+  const double n2 = double(order) * order;
+  return config_.glossyMsPerMillionMultiplyAdds * double(g.rows) * n2 * n2 * 3 * 1e-6 +
+         config_.shMsPerMillionVertexCoefficients * double(vertices) * n2 * double(g.vectors + 2) *
+             1e-6;
 }
 
 int PathChooser::shOrderCap(double px) const {
@@ -161,7 +178,7 @@ double PathChooser::waveletCostMs(const ObjectCapabilities& object, const Lighti
 Decision PathChooser::choose(const ObjectCapabilities& object, double px, const LightingSpectrum& s,
                              PathState* st) const {
   assert(st != nullptr);
-  assert(object.maxShOrder > 0 || object.wavelet != nullptr);
+  assert(object.maxShOrder > 0 || object.wavelet != nullptr || object.glossy != nullptr);
   assert(object.wavelet == nullptr || object.wavelet->faceSize == s.waveletFaceSize());
   const PathChooserConfig& c = config_;
   const double budget = c.errorBudget, h = c.hysteresis;
@@ -208,10 +225,30 @@ Decision PathChooser::choose(const ObjectCapabilities& object, double px, const 
     wv.cost = waveletCostMs(object, s, wv.terms, st);
   }
   const bool wAllowed = wData && px >= c.waveletMinPixels;
+  const bool gData = object.glossy != nullptr;
+  Option gl;
+  gl.path = LightingPath::kGlossy;
+  if (gData) {
+    gl.order = std::max(1, std::min({object.glossy->order, s.maxShOrder(), shOrderCap(px)}));
+    gl.error = glossyError(*object.glossy, s, gl.order);
+    gl.cost = glossyCostMs(*object.glossy, object.vertices, gl.order);
+  }
+  // The dead band: a glossy object already drawn glossy keeps it down to 1/h of the threshold.
+  const bool gCurrent = st->initialized && st->path == LightingPath::kGlossy;
+  const bool gAllowed =
+      gData && (px >= c.glossyMinPixels || (gCurrent && px * h >= c.glossyMinPixels));
 
   Option target;
   std::string why;
-  if (!shData) {
+  if (gAllowed) {
+    target = gl;
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "glossy surface, %.0f px on screen", px);
+    why = buf;
+  } else if (!shData && !wData) {
+    target = gl;
+    why = "glossy transfer only";
+  } else if (!shData) {
     target = wv;
     why = "no SH transfer baked";
   } else if (!wData) {
@@ -245,7 +282,7 @@ Decision PathChooser::choose(const ObjectCapabilities& object, double px, const 
     d.changed = !st->initialized || !sameChoice(o, *st);
     st->initialized = true;
     st->path = o.path;
-    st->shOrder = o.path == LightingPath::kSh ? o.order : 0;
+    st->shOrder = o.path != LightingPath::kWavelet ? o.order : 0;
     st->terms = o.path == LightingPath::kWavelet ? o.terms : 0;
     st->pending = 0;
     d.path = o.path;
@@ -265,7 +302,13 @@ Decision PathChooser::choose(const ObjectCapabilities& object, double px, const 
   // ---- the current choice under this frame's lighting ----
   Option cur;
   cur.path = st->path;
-  if (cur.path == LightingPath::kSh) {
+  if (cur.path == LightingPath::kGlossy) {
+    if (!gData || st->shOrder < 1 || st->shOrder > object.glossy->order)
+      return adopt(target, describe(target) + ": forced, glossy order not baked; " + why);
+    cur.order = st->shOrder;
+    cur.error = glossyError(*object.glossy, s, cur.order);
+    cur.cost = glossyCostMs(*object.glossy, object.vertices, cur.order);
+  } else if (cur.path == LightingPath::kSh) {
     if (!shData || st->shOrder < 1 || st->shOrder > shHard)
       return adopt(target, describe(target) + ": forced, SH order " + std::to_string(st->shOrder) +
                                " not baked; " + why);
@@ -281,14 +324,19 @@ Decision PathChooser::choose(const ObjectCapabilities& object, double px, const 
   }
   // Screen thresholds get the same dead band: the current choice stays allowed down to 1/h of
   // the size that would allow it.
-  const bool softOut = cur.path == LightingPath::kSh
-                           ? cur.order > shOrderCap(px * h)
-                           : (px * h < c.waveletMinPixels || cur.terms > c.maxTerms);
+  const bool softOut =
+      cur.path == LightingPath::kGlossy ? !gAllowed || cur.order > shOrderCap(px * h)
+      : cur.path == LightingPath::kSh   ? cur.order > shOrderCap(px * h)
+                                        : (px * h < c.waveletMinPixels || cur.terms > c.maxTerms);
 
   bool wanted = false;
   if (!sameChoice(target, *st)) {
     if (softOut) {
       wanted = true;
+    } else if (target.path == LightingPath::kGlossy) {
+      // Chosen for its look, not its numbers: wanted once the object is clearly large enough.
+      wanted = cur.path != LightingPath::kGlossy ? px >= c.glossyMinPixels * h
+                                                 : target.order != cur.order;
     } else if (target.path != cur.path) {
       wanted = beats(target, cur.path == LightingPath::kSh ? sh : wv, budget, h);
     } else {
@@ -308,7 +356,7 @@ Decision PathChooser::choose(const ObjectCapabilities& object, double px, const 
     st->pending = 0;
   }
   d.path = cur.path;
-  d.shOrder = cur.path == LightingPath::kSh ? cur.order : 0;
+  d.shOrder = cur.path != LightingPath::kWavelet ? cur.order : 0;
   d.terms = cur.path == LightingPath::kWavelet ? cur.terms : 0;
   d.estimatedError = cur.error;
   d.estimatedCostMs = cur.cost;

@@ -10,6 +10,14 @@
 // Costs (milliseconds per frame):
 //   SH        shMsPerMillionVertexCoefficients · vertices · n² / 10⁶     (GPU; ≈ free)
 //   wavelets  waveletFixedMs + waveletMsPerMillionNonZeros · (non-zeros of the k terms) / 10⁶
+//   glossy    glossyMsPerMillionMultiplyAdds · (matrix rows applied to the lighting: vertices, or
+//             clusters·(N+1) with CPCA) · n⁴ · 3 / 10⁶  (CPU)  +  SH cost of vertices · n²·(N+2)
+//             coefficients (GPU: reconstruction and the lobe at R)
+// Glossy objects (runtime/glossy_transfer.h) take the glossy path whenever they are at least
+// glossyMinPixels on screen: a diffuse path cannot show their view-dependent highlight, so the
+// glossy path is chosen for what it draws, and its order is the baked one capped by screen size;
+// its error model is the SH truncation error plus the bake's compression error. Smaller glossy
+// objects fall back to SH (or wavelets) by the rules above.
 //
 // Hysteresis: a change of path, SH order or term count is applied only after it has been wanted
 // for `switchFrames` consecutive frames (same target path every frame); it is "wanted" only when
@@ -30,8 +38,8 @@
 
 namespace penumbra::runtime {
 
-enum class LightingPath { kSh, kWavelet };
-const char* lightingPathName(LightingPath p);  // "sh", "wavelet"
+enum class LightingPath { kSh, kWavelet, kGlossy };
+const char* lightingPathName(LightingPath p);  // "sh", "wavelet", "glossy"
 
 // What an object's wavelet transport offers the chooser (describeWaveletTransport fills it).
 struct WaveletObjectInfo {
@@ -44,16 +52,26 @@ struct WaveletObjectInfo {
 WaveletObjectInfo describeWaveletTransport(const core::WaveletTransportView& transport);
 WaveletObjectInfo describeWaveletTransport(const core::WaveletTransport& transport);
 
+// What an object's glossy transfer offers the chooser.
+struct GlossyObjectInfo {
+  int order = 0;                // baked glossy order n
+  std::size_t rows = 0;         // matrix rows applied to the lighting per frame: vertices (whole
+                                // matrices) or clusters·(vectors + 1) (CPCA)
+  std::size_t vectors = 0;      // N (0 for whole matrices)
+  double compressionError = 0;  // the bake's relative CPCA error
+};
+
 struct ObjectCapabilities {
   int maxShOrder = 0;  // SH order baked (0 = no SH transfer)
   std::size_t vertices = 0;
   const WaveletObjectInfo* wavelet = nullptr;  // null = no wavelet data (not a hero)
+  const GlossyObjectInfo* glossy = nullptr;    // null = no glossy transfer
   std::size_t waveletTermsAvailable = 0;       // 0 = all lights of the transport
 };
 
 struct Decision {
   LightingPath path = LightingPath::kSh;
-  int shOrder = 0;             // kSh
+  int shOrder = 0;             // kSh, kGlossy
   std::size_t terms = 0;       // kWavelet
   double estimatedError = 0;   // relative L2 of exit radiance (model above)
   double estimatedCostMs = 0;  // per frame
@@ -94,6 +112,10 @@ struct PathChooserConfig {
   // SH order cap by screen size: below shOrderPixels[i] pixels the order is at most i+1
   // (ascending; orders beyond the list are uncapped up to 8).
   std::vector<double> shOrderPixels = {4, 12, 32, 64, 128, 192, 256};
+  // Glossy path: CPU product speed (measured by penumbra-benchmark-glossy) and the smallest
+  // diameter on screen whose highlight is worth the path.
+  double glossyMsPerMillionMultiplyAdds = 1.0;
+  double glossyMinPixels = 24;
   double hysteresis = 1.25;  // factor (> 1 for a dead band; 1 = none)
   int switchFrames = 8;      // M >= 1
 };
@@ -128,6 +150,8 @@ class PathChooser {
                       PathState* state) const;
   double waveletCostMs(const ObjectCapabilities& object, const LightingSpectrum& s, std::size_t k,
                        PathState* state) const;
+  double glossyError(const GlossyObjectInfo& object, const LightingSpectrum& s, int order) const;
+  double glossyCostMs(const GlossyObjectInfo& object, std::size_t vertices, int order) const;
 
  private:
   explicit PathChooser(const PathChooserConfig& c) : config_(c) {}
