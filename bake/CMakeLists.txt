@@ -16,7 +16,7 @@ function(penumbra_bake_library name dir)
   set_property(GLOBAL APPEND PROPERTY PENUMBRA_BAKE_LIBRARIES ${name})
 endfunction()
 
-foreach(part stb io env import pack transfer cpca wavelet plan cli)
+foreach(part stb io env import pack transfer cpca wavelet plan inverse cli)
   add_subdirectory(${part})
 endforeach()
 

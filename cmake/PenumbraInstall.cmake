@@ -23,7 +23,7 @@ if(TARGET penumbra_bake)
   install(TARGETS ${bakeLibs} penumbra_bake penumbra_stb penumbra_openmesh
           EXPORT PenumbraBakeTargets ARCHIVE DESTINATION "${CMAKE_INSTALL_LIBDIR}")
   install(EXPORT PenumbraBakeTargets NAMESPACE Penumbra:: DESTINATION "${PENUMBRA_CMAKE_DIR}")
-  foreach(part env import io pack plan transfer wavelet)
+  foreach(part env import io pack plan transfer wavelet inverse)
     install(DIRECTORY "${PROJECT_SOURCE_DIR}/bake/${part}/include/penumbra"
             DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}")
   endforeach()

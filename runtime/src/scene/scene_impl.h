@@ -3,6 +3,7 @@
 #pragma once
 
 #include <penumbra/gl/environment_background.h>
+#include <penumbra/gl/glossy_shading.h>
 #include <penumbra/gl/irradiance_shading.h>
 #include <penumbra/gl/mesh_buffers.h>
 #include <penumbra/gl/prt_mesh_buffers.h>
@@ -15,6 +16,8 @@
 #include <penumbra/scene/scene.h>
 
 #include <penumbra/gl/surface.h>
+
+#include "scene_glossy.h"
 
 #include <cstdint>
 #include <map>
@@ -46,6 +49,7 @@ struct Drawable {
   std::optional<gl::StreamedColorMesh> stream;
   std::vector<float> rgb;                // rows × 3, the relighter's output
   std::optional<gl::MeshBuffers> plain;  // irradiance: mesh-only parts, or as a fallback
+  std::unique_ptr<GlossyDrawable> glossy;  // glossy PRT (scene_glossy.cpp), or null
 
   runtime::ObjectCapabilities caps;
   runtime::PathState state;
@@ -82,6 +86,12 @@ struct Scene::Impl {
   core::Status ensurePlain(Drawable& d);
   void choosePath(Drawable& d, DrawableInfo& info);
   core::Status prepare(Drawable& d, DrawableInfo& info);
+  // scene_glossy.cpp: the part's glossy transfer (from its SH pack) onto the GPU; per lighting
+  // change its projection or product; its draw.
+  core::Status uploadGlossy(Drawable& d, DrawableInfo& info, const runtime::PackView& v,
+                            std::size_t index);
+  core::Status prepareGlossy(Drawable& d, const DrawableInfo& info);
+  void drawGlossy(Drawable& d);
   const SpectrumSlot* slotFor(int faceSize) const;
 
   SceneOptions options;
@@ -90,6 +100,7 @@ struct Scene::Impl {
   gl::VertexColorShading vertexColors;
   gl::IrradianceShading irradiance;
   runtime::PathChooser chooser;
+  std::optional<gl::GlossyShading> glossyShading;  // created with the first glossy drawable
   std::vector<std::unique_ptr<Drawable>> drawables;  // stable: caps.wavelet points into them
   std::vector<DrawableInfo> infos;
   int lightingOrder = 3;

@@ -76,12 +76,14 @@ struct SceneOptions {
 };
 
 // How a drawable is drawn now.
-enum class DrawnPath { kNone, kSh, kWavelet, kIrradiance };
-const char* drawnPathName(DrawnPath p);  // "none", "sh", "wavelet", "irradiance"
+// kGlossy: glossy PRT (Sloan, Kautz & Snyder 2002 §6, CPCA of Sloan et al. 2003) for parts whose
+// SH pack holds glossy transfer: highlights that follow the view, the diffuse PRT term added.
+enum class DrawnPath { kNone, kSh, kWavelet, kIrradiance, kGlossy };
+const char* drawnPathName(DrawnPath p);  // "none", "sh", "wavelet", "irradiance", "glossy"
 
 // A fixed path instead of the chooser's (tools, debugging, artists' overrides).
 struct PathOverride {
-  enum class Mode { kAuto, kSh, kWavelet, kIrradiance };
+  enum class Mode { kAuto, kSh, kWavelet, kIrradiance, kGlossy };
   Mode mode = Mode::kAuto;
   int shOrder = 0;        // kSh: 1..baked order (0: the baked order)
   std::size_t terms = 0;  // kWavelet: ≥ 1 (clamped to the transport's lights)
@@ -101,12 +103,14 @@ struct DrawableInfo {
   int bakedOrder = 0;       // SH transfer order, 0 when none
   std::size_t lights = 0;   // wavelet lights 6·N², 0 when none
   int waveletFaceSize = 0;  // N, 0 when none
+  int glossyOrder = 0;      // glossy transfer order, 0 when none
+  std::size_t glossyClusters = 0, glossyVectors = 0;  // CPCA K and N (0: whole matrices)
   glm::dvec3 worldMin{0.0}, worldMax{0.0};
   double screenPixels = 0;     // projected diameter at the last update
   runtime::Decision decision;  // the chooser's, whatever the override
   PathOverride override;
   DrawnPath path = DrawnPath::kNone;
-  int shOrder = 0;            // kSh, kIrradiance: order drawn
+  int shOrder = 0;            // kSh, kIrradiance, kGlossy: order drawn
   std::size_t terms = 0;      // kWavelet: K drawn
   double estimatedError = 0;  // of the drawn path (the chooser's model)
   double estimatedCostMs = 0;
