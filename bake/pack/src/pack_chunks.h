@@ -114,4 +114,24 @@ core::Status checkGlossy(const PackObject& o, const std::string& who);
 nlohmann::json appendGlossy(const PackObject& o, std::size_t index,
                             std::deque<std::string>& headers, std::vector<ChunkSpec>& chunks);
 
+// ---- 1.6: triple product (pack_triple.cpp) ------------------------------------------------------
+
+// The triple part of PackBuilder::addObject (nothing when o.triple is empty): the visibility's
+// rows against the vertices, the material's layout and lobes (core::validateBrdfTableLayout,
+// core::validateBrdfLobe), entries = slots, face sizes equal, and every Haar-rows array as the
+// reader checks it.
+core::Status checkTriple(const PackObject& o, const std::string& who);
+
+// What the TVIS and TMAT/TLOB chunks point into while a pack is emitted, and each material's TMAT
+// chunk index once written.
+struct TripleStorage {
+  std::deque<std::string> headers;
+  std::map<const PackTripleMaterial*, std::uint32_t> materials;
+};
+
+// Appends TVIS for object `index` and its arrays, and before it its material's TMAT + TLOBs +
+// arrays unless an earlier object wrote them. Returns the META summary.
+nlohmann::json appendTriple(const PackObject& o, std::size_t index, TripleStorage& storage,
+                            std::vector<ChunkSpec>& chunks);
+
 }  // namespace penumbra::bake::pack_chunks

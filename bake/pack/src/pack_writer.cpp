@@ -212,6 +212,7 @@ core::Status PackBuilder::addObject(PackObject o) {
   }
   if (core::Status s = pack_chunks::checkMaterial(o, who); !s) return s;
   if (core::Status s = pack_chunks::checkGlossy(o, who); !s) return s;
+  if (core::Status s = pack_chunks::checkTriple(o, who); !s) return s;
   stored.object = std::move(o);
   objects_.push_back(std::move(stored));
   return core::Status::ok();
@@ -304,6 +305,7 @@ core::Status PackBuilder::stream(
   waveletHeaders.reserve(objects_.size());
   pack_chunks::MaterialStorage materials;
   std::deque<std::string> glossyHeaders;  // 1.5: GLSH payloads
+  pack_chunks::TripleStorage triples;     // 1.6: TVIS, TMAT, TLOB payloads
   bool anyWavelet = false, anyMaterial = false;
   // Fixed first three chunks; object chunks follow in object order.
   chunks.push_back({pk::kChunkMeta, pk::ElementType::kBytes, 0, nullptr, 0});
@@ -443,6 +445,7 @@ core::Status PackBuilder::stream(
     if (o.hasWavelet) list.back()["wavelet"] = waveletJson;
     if (material) list.back()["material"] = materialJson;
     if (o.glossy) list.back()["glossy"] = pack_chunks::appendGlossy(o, i, glossyHeaders, chunks);
+    if (o.triple) list.back()["triple"] = pack_chunks::appendTriple(o, i, triples, chunks);
   }
   // 1.2: the environment and the scene manifest, after every object's chunks.
   pack_chunks::StringTable stringTable(strings);
@@ -471,7 +474,12 @@ core::Status PackBuilder::stream(
   // 1.5: glossy transfer, whatever else the pack holds.
   bool anyGlossy = false;
   for (const Stored& st : objects_) anyGlossy = anyGlossy || st.object.glossy.has_value();
-  const std::uint32_t stamped = anyGlossy ? pk::kVersionMinorGlossy : minor;
+  // 1.6: triple product data, whatever else the pack holds.
+  bool anyTriple = false;
+  for (const Stored& st : objects_) anyTriple = anyTriple || st.object.triple.has_value();
+  const std::uint32_t stamped = anyTriple   ? pk::kVersionMinorTriple
+                                : anyGlossy ? pk::kVersionMinorGlossy
+                                            : minor;
 
   if (chunks.size() > std::numeric_limits<std::uint32_t>::max() ||
       strings.size() > std::numeric_limits<std::uint32_t>::max()) {

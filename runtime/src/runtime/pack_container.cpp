@@ -413,6 +413,7 @@ core::Expected<PackView> PackParser::run() {
   if (core::Status s = checkEnvironmentContents(view); !s) return s;
   if (core::Status s = parseReshade(view); !s) return s;
   if (core::Status s = parseGlossy(view); !s) return s;
+  if (core::Status s = parseTriple(view); !s) return s;
   if (metaChunk_ != SIZE_MAX) {
     const Chunk& m = chunks_[metaChunk_];
     view.metadata_ = std::string_view(reinterpret_cast<const char*>(d_ + m.offset),

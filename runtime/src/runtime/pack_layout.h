@@ -26,14 +26,16 @@ inline constexpr std::uint32_t kVersionMajor = 1;
 // writes, so a pack without the newer chunks is exactly an older file: 1.0 (mesh and SH transfer),
 // 1.1 (adds the wavelet chunks), 1.2 (adds environment lighting and the scene manifest), 1.3 (adds
 // surface materials, texture coordinates and base-colour images), 1.4 (adds the parameterized
-// re-shading expression), 1.5 (adds glossy transfer matrices and their clustered PCA).
-inline constexpr std::uint32_t kVersionMinor = 5;
+// re-shading expression), 1.5 (adds glossy transfer matrices and their clustered PCA), 1.6 (adds
+// triple product visibility and BRDF tables).
+inline constexpr std::uint32_t kVersionMinor = 6;
 inline constexpr std::uint32_t kVersionMinorBase = 0;
 inline constexpr std::uint32_t kVersionMinorWavelet = 1;
 inline constexpr std::uint32_t kVersionMinorScene = 2;
 inline constexpr std::uint32_t kVersionMinorMaterial = 3;
 inline constexpr std::uint32_t kVersionMinorReshade = 4;
 inline constexpr std::uint32_t kVersionMinorGlossy = 5;
+inline constexpr std::uint32_t kVersionMinorTriple = 6;
 
 inline constexpr std::size_t kAlignment = 64;  // of every chunk and of the chunk table
 inline constexpr std::uint32_t kNoChunk = 0xFFFFFFFFu;
@@ -78,6 +80,7 @@ enum class ElementType : std::uint32_t {
   kUint64 = 4,   // 1.1
   kInt8 = 5,     // 1.1
   kFloat64 = 6,  // 1.2
+  kUint16 = 7,   // 1.6
 };
 inline constexpr std::uint32_t kElementTypeMask = 0xFFu;
 
@@ -371,6 +374,66 @@ inline constexpr std::uint32_t kGlshArrayTypes[kGlshArrayCount] = {
 inline constexpr std::uint32_t kMaxGlossyOrder = 6;
 inline constexpr std::uint32_t kMaxGlossyVectors = 64;
 inline constexpr std::uint32_t kMaxGlossyLobeKind = 1;  // kPhong 0, kGgx 1
+
+// ---- Triple product (1.6): core/haar_rows.h rows, per object and per material -----------------
+// TVIS names its object by index (no field of the object record points to it; at most one per
+// object) and its material's TMAT, which names its lobes' TLOB records; several objects may share
+// one TMAT. TVIS and every TLOB hold one set of Haar-rows arrays: THFB THSC THIX THVL.
+inline constexpr std::uint32_t kChunkTripleVisibility = fourcc("TVIS");  // kTvisSize bytes
+inline constexpr std::uint32_t kChunkTripleMaterial = fourcc("TMAT");    // kTmatSize bytes
+inline constexpr std::uint32_t kChunkTripleLobe = fourcc("TLOB");        // kTlobSize bytes
+inline constexpr std::uint32_t kChunkHaarFaceBegin = fourcc("THFB");     // u64 rows·6 + 1
+inline constexpr std::uint32_t kChunkHaarFaceScale = fourcc("THSC");     // f32 rows·6 (int8 rows)
+inline constexpr std::uint32_t kChunkHaarIndex = fourcc("THIX");         // u16 per non-zero
+inline constexpr std::uint32_t kChunkHaarValue = fourcc("THVL");         // i8 or f32 per non-zero
+inline constexpr std::size_t kHaarArrayCount = 4;
+inline constexpr std::uint32_t kHaarArrayTypes[kHaarArrayCount] = {
+    kChunkHaarFaceBegin, kChunkHaarFaceScale, kChunkHaarIndex, kChunkHaarValue};
+inline constexpr std::size_t kHaarSlotScale = 1;  // kNoChunk for float values
+inline constexpr std::uint32_t kHaarValueFloat32 = 0;
+inline constexpr std::uint32_t kHaarValueInt8 = 1;
+inline constexpr std::uint32_t kTripleMaxFace = 256;  // u16 in-face indices
+inline constexpr std::uint32_t kTripleMaxLobes = 4;
+
+inline constexpr std::size_t kTvisSize = 64;
+inline constexpr std::uint32_t kTvisLayoutVersion = 1;
+inline constexpr std::size_t kTvisLayout = 0;     // u32
+inline constexpr std::size_t kTvisObject = 4;     // u32 index into OBJS
+inline constexpr std::size_t kTvisFaceSize = 8;   // u32 N, a power of two in 1..256
+inline constexpr std::size_t kTvisRows = 12;      // u32 = the object's vertex count
+inline constexpr std::size_t kTvisValueType = 16;  // u32 kHaarValue*
+inline constexpr std::size_t kTvisBits = 20;      // u32: 6..8 for int8, 0 for float
+inline constexpr std::size_t kTvisMaterial = 24;  // u32 chunk index of its TMAT
+inline constexpr std::size_t kTvisReserved0 = 28;  // u32: 0
+inline constexpr std::size_t kTvisNonZeros = 32;  // u64
+inline constexpr std::size_t kTvisChunks = 40;    // u32[kHaarArrayCount]
+inline constexpr std::size_t kTvisReserved = 56;  // u8[8]: 0
+static_assert(kTvisNonZeros % 8 == 0 && kTvisChunks + 4 * kHaarArrayCount == kTvisReserved &&
+              kTvisReserved + 8 == kTvisSize);
+
+inline constexpr std::size_t kTmatSize = 64;
+inline constexpr std::uint32_t kTmatLayoutVersion = 1;
+inline constexpr std::size_t kTmatLayout = 0;          // u32
+inline constexpr std::size_t kTmatFaceSize = 4;        // u32 N
+inline constexpr std::size_t kTmatNormalFaceSize = 8;  // u32 Nn in 1..64
+inline constexpr std::size_t kTmatViewFaceSize = 12;   // u32 Nv in 1..64
+inline constexpr std::size_t kTmatLobeCount = 16;      // u32 in 1..kTripleMaxLobes
+inline constexpr std::size_t kTmatLobes = 20;          // u32[kTripleMaxLobes] TLOB chunk indices
+inline constexpr std::size_t kTmatReserved = 36;       // u8[28]: 0 (unused lobe slots kNoChunk)
+static_assert(kTmatLobes + 4 * kTripleMaxLobes == kTmatReserved && kTmatReserved + 28 == kTmatSize);
+
+inline constexpr std::size_t kTlobSize = 64;
+inline constexpr std::size_t kTlobModel = 0;       // u32 core::BrdfModel
+inline constexpr std::size_t kTlobExponent = 4;    // f32
+inline constexpr std::size_t kTlobRoughness = 8;   // f32
+inline constexpr std::size_t kTlobF0 = 12;         // f32
+inline constexpr std::size_t kTlobTint = 16;       // f32[3]
+inline constexpr std::size_t kTlobValueType = 28;  // u32 kHaarValue*
+inline constexpr std::size_t kTlobBits = 32;       // u32
+inline constexpr std::size_t kTlobEntries = 36;    // u32 normal slots × view slots
+inline constexpr std::size_t kTlobNonZeros = 40;   // u64
+inline constexpr std::size_t kTlobChunks = 48;     // u32[kHaarArrayCount]
+static_assert(kTlobNonZeros % 8 == 0 && kTlobChunks + 4 * kHaarArrayCount == kTlobSize);
 
 // A string field: u32 offset into STRS, then u32 length.
 inline constexpr std::size_t kStringOffset = 0;

@@ -103,6 +103,11 @@ class PackParser {
   core::Status parseReshade(PackView& view);
   // pack_glossy.cpp (after every CRC is verified)
   core::Status parseGlossy(PackView& view);
+  // pack_triple.cpp (after every CRC is verified)
+  core::Status parseTriple(PackView& view);
+  core::Status bindHaarRows(const std::string& who, std::uint64_t chunkField, int faceSize,
+                            std::uint32_t rows, std::uint32_t valueType, std::uint32_t bits,
+                            std::uint64_t nonZeros, core::HaarRowsView& out);
 
   const unsigned char* d_;
   std::size_t n_;

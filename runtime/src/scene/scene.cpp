@@ -334,6 +334,7 @@ void Scene::setEffects(const SceneEffects& effects) {
   impl_->effects = effects;
 }
 const SceneEffects& Scene::effects() const { return impl_->effects; }
+void Scene::setDrawTiming(bool on) { impl_->timeDraws = on; }
 
 core::Status Scene::setChooserConfig(const runtime::PathChooserConfig& config) {
   auto chooser = runtime::PathChooser::Builder().config(config).build();

@@ -216,7 +216,7 @@ void Scene::draw() {
   if (irradiance) m.irradiance.setCamera(view, projection);
   // Opaque and masked drawables first, then BLEND ones back to front over them with depth writes
   // off (glTF's alpha blending: src alpha, one minus src alpha).
-  auto drawOne = [&](Drawable& d) {
+  auto drawPath = [&](Drawable& d) {
     const glm::dmat4& world = d.part->worldFromObject;
     if (d.singleSided)
       glEnable(GL_CULL_FACE);
@@ -240,6 +240,11 @@ void Scene::draw() {
         break;
     }
   };
+  auto drawOne = [&](Drawable& d) {
+    if (m.timeDraws && d.path != DrawnPath::kNone) d.timer.begin();
+    drawPath(d);
+    if (m.timeDraws) d.timer.end();
+  };
   m.blendOrder.clear();
   for (auto& d : m.drawables) {
     if (d->blend) {
@@ -249,13 +254,17 @@ void Scene::draw() {
     }
     drawOne(*d);
   }
-  if (m.blendOrder.empty()) return;
-  std::sort(m.blendOrder.begin(), m.blendOrder.end(),
-            [](const auto& a, const auto& b) { return a.first > b.first; });
-  glEnable(GL_BLEND);
-  glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
-  glDepthMask(GL_FALSE);
-  for (const auto& [distance, d] : m.blendOrder) drawOne(*d);
+  if (!m.blendOrder.empty()) {
+    std::sort(m.blendOrder.begin(), m.blendOrder.end(),
+              [](const auto& a, const auto& b) { return a.first > b.first; });
+    glEnable(GL_BLEND);
+    glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+    glDepthMask(GL_FALSE);
+    for (const auto& [distance, d] : m.blendOrder) drawOne(*d);
+  }
+  if (m.timeDraws)
+    for (std::size_t i = 0; i < m.drawables.size(); ++i)
+      m.infos[i].gpuMs = m.drawables[i]->timer.lastMs();
 }
 
 core::Status Scene::drawBackground(float scale) {

@@ -33,6 +33,7 @@
 #include <penumbra/core/wavelet_sparse.h>
 #include <penumbra/runtime/glossy_transfer.h>
 #include <penumbra/runtime/reshade.h>
+#include <penumbra/runtime/triple_relight.h>
 
 #include <cassert>
 #include <cstddef>
@@ -297,6 +298,20 @@ class PackView {
     return i < glossy_.size() && glossy_[i] ? &glossy_[i] : nullptr;
   }
 
+  // 1.6: object i's triple product data (TVIS, its TMAT and TLOBs; runtime/triple_relight.h) read
+  // in place, or null when it has none. Validated on parse: every Haar-rows array against its
+  // header (sizes, offsets increasing, in-face indices increasing and below N², int8 values
+  // non-zero within ±Q, scales finite and > 0 on non-empty faces, float values finite), lobes by
+  // core::validateBrdfLobe, layouts by core::validateBrdfTableLayout, entries = slots, the
+  // visibility's face size = its material's.
+  struct TripleView {
+    core::HaarRowsView visibility;
+    TripleMaterialView material;
+  };
+  const TripleView* triple(std::size_t i) const {
+    return i < triple_.size() && triple_[i].visibility.faceSize > 0 ? &triple_[i] : nullptr;
+  }
+
  private:
   struct Object {
     PackObjectInfo info;
@@ -333,6 +348,7 @@ class PackView {
   std::optional<SceneManifestView> scene_;
   std::optional<ReshadeView> reshade_;
   std::vector<GlossyTransferView> glossy_;  // one per object; order 0 where none
+  std::vector<TripleView> triple_;          // one per object; face size 0 where none
   std::uint32_t headerCrc_ = 0;
   std::uint32_t versionMajor_ = 0;
   std::uint32_t versionMinor_ = 0;

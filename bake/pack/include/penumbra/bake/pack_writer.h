@@ -12,6 +12,7 @@
 #pragma once
 
 #include <penumbra/bake/pack_glossy.h>
+#include <penumbra/bake/pack_triple.h>
 #include <penumbra/bake/scene_mesh.h>
 #include <penumbra/core/environment_lighting.h>
 #include <penumbra/core/status.h>
@@ -76,6 +77,11 @@ struct PackObject {
   // 1.5: glossy transfer matrices, whole or as clustered PCA (pack_glossy.h): GLSH + its arrays
   // after the object's other chunks.
   std::optional<PackGlossy> glossy;
+
+  // 1.6: triple product visibility and the material's BRDF tables (pack_triple.h): TVIS + THFB
+  // THSC THIX THVL after the object's other chunks, its material's TMAT + TLOBs (+ their arrays)
+  // with the first object that names it.
+  std::optional<PackTriple> triple;
 };
 
 // A pack object holding `mesh`'s name, world transform, albedo, geometry, material and texture
