@@ -366,7 +366,8 @@ inline constexpr std::size_t kGlshError = 60;          // f32 relative CPCA erro
 inline constexpr std::size_t kGlshChunks = 64;         // u32[kGlshArrayCount] chunk indices
 inline constexpr std::size_t kGlshReserved = 84;       // u8[44]: 0
 inline constexpr std::size_t kGlshArrayCount = 5;
-static_assert(kGlshChunks + 4 * kGlshArrayCount == kGlshReserved && kGlshReserved + 44 == kGlshSize);
+static_assert(kGlshChunks + 4 * kGlshArrayCount == kGlshReserved &&
+              kGlshReserved + 44 == kGlshSize);
 // Slots of kGlshChunks; unused slots hold kNoChunk.
 inline constexpr std::uint32_t kGlshArrayTypes[kGlshArrayCount] = {
     kChunkGlossyMatrices, kChunkGlossyClusters, kChunkGlossyBasis, kChunkGlossyWeights,
@@ -397,17 +398,17 @@ inline constexpr std::uint32_t kTripleMaxLobes = 4;
 
 inline constexpr std::size_t kTvisSize = 64;
 inline constexpr std::uint32_t kTvisLayoutVersion = 1;
-inline constexpr std::size_t kTvisLayout = 0;     // u32
-inline constexpr std::size_t kTvisObject = 4;     // u32 index into OBJS
-inline constexpr std::size_t kTvisFaceSize = 8;   // u32 N, a power of two in 1..256
-inline constexpr std::size_t kTvisRows = 12;      // u32 = the object's vertex count
+inline constexpr std::size_t kTvisLayout = 0;      // u32
+inline constexpr std::size_t kTvisObject = 4;      // u32 index into OBJS
+inline constexpr std::size_t kTvisFaceSize = 8;    // u32 N, a power of two in 1..256
+inline constexpr std::size_t kTvisRows = 12;       // u32 = the object's vertex count
 inline constexpr std::size_t kTvisValueType = 16;  // u32 kHaarValue*
-inline constexpr std::size_t kTvisBits = 20;      // u32: 6..8 for int8, 0 for float
-inline constexpr std::size_t kTvisMaterial = 24;  // u32 chunk index of its TMAT
+inline constexpr std::size_t kTvisBits = 20;       // u32: 6..8 for int8, 0 for float
+inline constexpr std::size_t kTvisMaterial = 24;   // u32 chunk index of its TMAT
 inline constexpr std::size_t kTvisReserved0 = 28;  // u32: 0
-inline constexpr std::size_t kTvisNonZeros = 32;  // u64
-inline constexpr std::size_t kTvisChunks = 40;    // u32[kHaarArrayCount]
-inline constexpr std::size_t kTvisReserved = 56;  // u8[8]: 0
+inline constexpr std::size_t kTvisNonZeros = 32;   // u64
+inline constexpr std::size_t kTvisChunks = 40;     // u32[kHaarArrayCount]
+inline constexpr std::size_t kTvisReserved = 56;   // u8[8]: 0
 static_assert(kTvisNonZeros % 8 == 0 && kTvisChunks + 4 * kHaarArrayCount == kTvisReserved &&
               kTvisReserved + 8 == kTvisSize);
 
