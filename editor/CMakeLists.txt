@@ -3,7 +3,7 @@
 # from Debian's example sources so the OpenGL one uses libepoxy (IMGUI_IMPL_OPENGL_LOADER_CUSTOM,
 # epoxy/gl.h forced in) instead of its own gl3w loader.
 if(NOT (TARGET penumbra_scene AND TARGET penumbra_env AND TARGET penumbra_import
-        AND TARGET penumbra_pack_writer AND IMGUI_LIBRARY AND IMGUI_INCLUDE_DIR
+        AND TARGET penumbra_pack_writer AND TARGET penumbra_transfer AND IMGUI_LIBRARY AND IMGUI_INCLUDE_DIR
         AND EXISTS "${IMGUI_BACKEND_DIR}/imgui_impl_opengl3.cpp"))
   message(STATUS "penumbra-editor: Dear ImGui or a Penumbra library is missing; not built")
   return()
@@ -21,4 +21,6 @@ file(GLOB srcs CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp")
 add_executable(penumbra-editor ${srcs})
 target_link_libraries(penumbra-editor PRIVATE penumbra_scene penumbra_imgui_backends penumbra_stb
                                               penumbra_env penumbra_import penumbra_pack_writer
-                                              penumbra_core CLI11::CLI11)
+                                              penumbra_transfer penumbra_io penumbra_core
+                                              CLI11::CLI11 nlohmann_json::nlohmann_json
+                                              Threads::Threads)

@@ -2,6 +2,7 @@
 // orbit/pan/zoom camera gestures, screenshots of the offscreen view and lat-long previews.
 #include "editor_app.h"
 
+#include <penumbra/bake/atomic_file.h>
 #include <penumbra/bake/image_writer.h>
 #include <penumbra/core/environment.h>
 #include <penumbra/core/rotation.h>
@@ -10,6 +11,7 @@
 #include <glm/ext/scalar_constants.hpp>
 #include <glm/geometric.hpp>
 #include <glm/gtc/matrix_transform.hpp>
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -50,8 +52,15 @@ core::Status EditorApp::openScene(const std::string& path) {
   auto scene = EditorScene::open(path);
   if (!scene) return scene.status();
   const std::string env = scene_ ? scene_->environmentPath() : std::string();
+  // The reference and its view belong to the old scene's drawables.
+  errors_ = ObjectErrors();
+  referenceView_.reset();
+  viewMode_ = ViewMode::kDrawn;
   scene_ = std::move(scene.value());
+  scene_->scene().setDrawTiming(true);
   copyPath(scenePath_, sizeof scenePath_, path);
+  sceneWarnings_ = scene_->isBakedScene() ? bakedSceneWarnings(scene_->scene().baked().directory())
+                                          : std::vector<Warning>();
   settings_.autoCamera = true;
   reframe();
   previewDirty_ = true;
@@ -93,19 +102,28 @@ core::Status EditorApp::openDropped(const std::string& path) {
 
 void EditorApp::setWindowSize(int fbW, int fbH) {
   if (fbW < 1 || fbH < 1) return;
-  const bool changed = fbW != windowW_ || fbH != windowH_;
+  const int before = viewWidth() * 100000 + viewHeight();
   windowW_ = fbW;
   windowH_ = fbH;
-  if (changed && !fixedW_) reframe();
+  if (viewWidth() * 100000 + viewHeight() != before && !fixedW_) reframe();
 }
 
-int EditorApp::viewWidth() const { return fixedW_ ? fixedW_ : windowW_; }
-int EditorApp::viewHeight() const { return fixedH_ ? fixedH_ : windowH_; }
+int EditorApp::viewWidth() const { return fixedW_ ? fixedW_ : viewRegion().width; }
+int EditorApp::viewHeight() const { return fixedH_ ? fixedH_ : viewRegion().height; }
 
 bool EditorApp::fixedSize(int* w, int* h) const {
-  *w = fixedW_;
+  *w = fixedW_ + panelWidth_;
   *h = fixedH_;
   return fixedW_ > 0;
+}
+
+bool EditorApp::overView(double x, double y) const {
+  const Region r = viewRegion();
+  return x >= r.x && x < r.x + r.width && y >= r.y && y < r.y + r.height;
+}
+
+void EditorApp::setSceneFile(const std::string& path) {
+  copyPath(sceneFile_, sizeof sceneFile_, path);
 }
 
 void EditorApp::reframe() {
@@ -125,6 +143,20 @@ core::Status EditorApp::renderView() {
   }
   if (scene_) {
     scene_->render(settings_, *view_);
+    if (scene_->hasEnvironment()) errors_.update(scene_->scene());
+    if (viewMode_ != ViewMode::kDrawn && errors_.referenceOn()) {
+      if (!referenceView_) {
+        auto rv = ReferenceView::create(scene_->scene());
+        if (!rv) return rv.status();
+        referenceView_ = std::move(*rv);
+      }
+      // Nothing to show before the first pass: the drawn frame stays.
+      if (errors_.reference().version > 0)
+        if (core::Status st =
+                referenceView_->draw(viewMode_, errors_, settings_.camera, *view_, heatScale_);
+            !st)
+          return st;
+    }
   } else {
     view_->clear(glm::vec4(glm::vec3(0.18f), 1.0f));
   }
@@ -133,10 +165,28 @@ core::Status EditorApp::renderView() {
 
 void EditorApp::presentView(int fbW, int fbH) {
   if (!view_) return;
-  // Letterbox a fixed-size view into the window, keeping its aspect.
-  const double s = std::min(double(fbW) / view_->width(), double(fbH) / view_->height());
+  // Letterbox the view into its region, keeping its aspect (GL's origin is bottom-left).
+  const Region r = editor::viewRegion(fbW, fbH, panelWidth_);
+  const double s = std::min(double(r.width) / view_->width(), double(r.height) / view_->height());
   const int w = std::max(1, int(view_->width() * s)), h = std::max(1, int(view_->height() * s));
-  display_.draw(*view_, settings_.tone, (fbW - w) / 2, (fbH - h) / 2, w, h);
+  display_.draw(*view_, displayTone(), r.x + (r.width - w) / 2,
+                fbH - (r.y + r.height) + (r.height - h) / 2, w, h);
+}
+
+gl::ToneMapSettings EditorApp::displayTone() const {
+  // The heat map's colours are display values already.
+  if (viewMode_ != ViewMode::kDifference) return settings_.tone;
+  gl::ToneMapSettings t;
+  t.exposureEv = 0;
+  t.curve = gl::ToneCurve::kClamp;
+  return t;
+}
+
+bool EditorApp::windowScreenshotDue(std::string* path) {
+  if (windowShot_.empty() || --windowShotFrames_ > 0) return false;
+  *path = std::move(windowShot_);
+  windowShot_.clear();
+  return true;
 }
 
 core::Status EditorApp::screenshot(const std::string& path) {
@@ -146,7 +196,7 @@ core::Status EditorApp::screenshot(const std::string& path) {
   std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return std::tolower(c); });
   return e == ".exr" ? bake::writeLinearExrRgba(path, image.width, image.height, image.rgba)
                      : bake::writePngRgb8(path, image.width, image.height,
-                                          gl::toneMapToSrgb8(image, settings_.tone));
+                                          gl::toneMapToSrgb8(image, displayTone()));
 }
 
 void EditorApp::orbit(double dx, double dy) {
@@ -267,6 +317,46 @@ core::Status EditorApp::execute(const ScriptCommand& c, int* waitFrames, bool* q
                                                 : gl::ToneCurve::kClamp;
   } else if (c.name == "accuracy") {
     return atLine(c, openAccuracy(a[0]));
+  } else if (c.name == "screenshot-window") {
+    // Taken at the end of the second frame from now: ImGui lays out new windows in one.
+    windowShot_ = a[0];
+    windowShotFrames_ = 2;
+    *waitFrames = 2;
+  } else if (c.name == "reference") {
+    if (!scene_) return atLine(c, core::Status::usage("open a scene first"));
+    int cube = 0;
+    if (a.size() > 1) parseInt(a[1], &cube);
+    errors_.setReference(a[0] == "on", scene_->scene(), cube);
+    if (a[0] == "off") viewMode_ = ViewMode::kDrawn;
+  } else if (c.name == "reference-wait") {
+    if (!scene_) return atLine(c, core::Status::usage("open a scene first"));
+    if (core::Status st = renderView(); !st) return atLine(c, st);  // the lighting it follows
+    return atLine(c, errors_.waitForReference(scene_->scene()));
+  } else if (c.name == "view") {
+    viewMode_ = a[0] == "reference"    ? ViewMode::kReference
+                : a[0] == "difference" ? ViewMode::kDifference
+                : a[0] == "split"      ? ViewMode::kSplit
+                                       : ViewMode::kDrawn;
+    if (viewMode_ != ViewMode::kDrawn && !errors_.referenceOn())
+      return atLine(c, core::Status::usage("view " + a[0] + ": turn the reference on first"));
+  } else if (c.name == "heat-scale") {
+    parseDouble(a[0], &d);
+    heatScale_ = float(d);
+  } else if (c.name == "panel") {
+    parseInt(a[0], &panelWidth_);
+    reframe();
+  } else if (c.name == "select") {
+    if (!scene_) return atLine(c, core::Status::usage("open a scene first"));
+    const auto i = scene_->scene().findDrawable(a[0]);
+    if (!i) return atLine(c, core::Status::invalid("select: no object '" + a[0] + "'"));
+    selected_ = int(*i);
+  } else if (c.name == "save-lighting") {
+    return atLine(c, saveLighting(a[0]));
+  } else if (c.name == "load-lighting") {
+    return atLine(c, loadLighting(a[0]));
+  } else if (c.name == "report") {
+    if (core::Status st = renderView(); !st) return atLine(c, st);
+    return atLine(c, writeReport(a[0]));
   } else if (c.name == "screenshot") {
     return atLine(c, screenshot(a[0]));
   } else if (c.name == "quit") {

@@ -11,6 +11,7 @@
 #include <penumbra/gl/irradiance_shading.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <filesystem>
 
 namespace penumbra::editor {
@@ -74,7 +75,10 @@ const core::EnvironmentLighting* EditorScene::current() const {
 core::Status EditorScene::setEnvironment(const std::string& path) {
   bake::EnvLoadOptions options;
   options.clampNegative = true;  // as penumbra-render: lossy EXR codecs leave small negatives
-  auto env = bake::loadEnvironment(path, options, nullptr);
+  // An artist still sees a map with a few bad texels, and is warned (warnings.h).
+  options.replaceNonFinite = true;
+  bake::EnvLoadStats stats;
+  auto env = bake::loadEnvironment(path, options, &stats);
   if (!env) return env.status();
   core::EnvironmentLightingSettings ls;
   ls.order = importedMesh_ ? std::min(scene_->lightingOrder(), gl::kMaxGlShOrder)
@@ -92,6 +96,7 @@ core::Status EditorScene::setEnvironment(const std::string& path) {
   if (core::Status st = scene_->setEnvironment(name); !st) return st;
   map_.emplace(std::move(*env));
   mapBackground_.emplace(std::move(*bg));
+  mapStats_ = stats;
   envPath_ = path;
   return core::Status::ok();
 }
@@ -100,6 +105,7 @@ core::Status EditorScene::setBakedEnvironment(const std::string& name) {
   if (core::Status st = scene_->setEnvironment(name); !st) return st;
   map_.reset();
   mapBackground_.reset();
+  mapStats_ = bake::EnvLoadStats();
   envPath_.clear();
   return core::Status::ok();
 }
@@ -186,6 +192,21 @@ core::Status EditorScene::overrideAuto(const std::string& name) {
   const auto i = findEntry(name);
   if (!i) return unknownObject(*scene_, name, path_);
   return setOverride(*i, scene::PathOverride{}, "auto");
+}
+
+core::Status EditorScene::applyOverride(const std::string& name, const std::string& text) {
+  if (text == "default") return overrideOrder(name, 0);
+  if (text == "auto") return overrideAuto(name);
+  const auto space = text.find(' ');
+  const std::string kind = text.substr(0, space);
+  char* end = nullptr;
+  const std::string number = space == std::string::npos ? "" : text.substr(space + 1);
+  const long n = std::strtol(number.c_str(), &end, 10);
+  if (number.empty() || *end != '\0' || n < 1 || n > (1L << 24) ||
+      (kind != "sh" && kind != "wavelet"))
+    return core::Status::invalid("override '" + text + "' for '" + name +
+                                 "': use default, auto, sh N or wavelet K");
+  return kind == "sh" ? overrideOrder(name, int(n)) : overrideWavelet(name, int(n));
 }
 
 core::Status EditorScene::setPolicy(const std::string& policy) {

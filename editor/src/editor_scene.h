@@ -5,6 +5,7 @@
 // (--path baked), and previews of the lighting.
 #pragma once
 
+#include <penumbra/bake/env_loader.h>
 #include <penumbra/core/environment.h>
 #include <penumbra/core/environment_lighting.h>
 #include <penumbra/core/status.h>
@@ -64,6 +65,8 @@ class EditorScene {
   // Loads an EXR/HDR map (penumbra-render's loader options: auto layout, negatives clamped) and
   // lights with it. On failure the previous lighting stays.
   core::Status setEnvironment(const std::string& path);
+  // What the loader changed in the loaded map (non-finite texels set to 0, negatives clamped).
+  const bake::EnvLoadStats& mapStats() const { return mapStats_; }
   // Lights with a baked environment of the scene, by name.
   core::Status setBakedEnvironment(const std::string& name);
   std::vector<std::string> bakedEnvironments() const;
@@ -83,6 +86,8 @@ class EditorScene {
   core::Status overrideWavelet(const std::string& name, int terms);
   // Object `name` follows runtime::PathChooser's decision every frame (hysteresis included).
   core::Status overrideAuto(const std::string& name);
+  // An override as the scene file's "lighting" writes it: "default", "auto", "sh N", "wavelet K".
+  core::Status applyOverride(const std::string& name, const std::string& text);
   // Every object on the chooser ("auto", as a game) or back to the default ("baked").
   core::Status setPolicy(const std::string& policy);
 
@@ -116,6 +121,7 @@ class EditorScene {
   std::string path_, meta_, envPath_, defaultEnv_;
   bool baked_ = false, importedMesh_ = false, updated_ = false;
   std::optional<core::EnvironmentMap> map_;  // a loaded map (previews, background)
+  bake::EnvLoadStats mapStats_;
   std::optional<gl::EnvironmentBackground> mapBackground_;
   std::vector<scene::PathOverride> defaults_;  // penumbra-render --path baked
   std::vector<std::string> overrideText_;

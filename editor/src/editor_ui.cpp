@@ -1,5 +1,7 @@
-// penumbra-editor's Dear ImGui panels: scene and environment, view, effects, per-object paths,
-// lighting previews and performance. Panels whose data source is not in the tree yet say so.
+// penumbra-editor's panel column (Dear ImGui): scene and environment, view, effects, reference,
+// warnings, the per-object table, lighting previews and performance. The column sits at the
+// window's left edge (layout.h), scrolls, and its right edge drags its width; the 3D view is the
+// rest of the window.
 #include "editor_app.h"
 
 #include <imgui.h>
@@ -12,68 +14,38 @@
 namespace penumbra::editor {
 namespace {
 
-void notAvailable(const char* what) { ImGui::TextDisabled("%s: not available yet", what); }
-
 ImTextureID textureId(unsigned id) { return reinterpret_cast<ImTextureID>(std::uintptr_t(id)); }
-
-// Log-log plot of relative error against frame time, one colour per knob.
-void accuracyPlot(const std::vector<AccuracyCurve>& curves) {
-  double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
-  for (const AccuracyCurve& c : curves) {
-    for (const AccuracyPoint& p : c.points) {
-      if (p.frameMs <= 0 || p.errorVertex <= 0) continue;
-      x0 = std::min(x0, std::log10(p.frameMs));
-      x1 = std::max(x1, std::log10(p.frameMs));
-      y0 = std::min(y0, std::log10(p.errorVertex));
-      y1 = std::max(y1, std::log10(p.errorVertex));
-    }
-  }
-  if (x0 > x1) {
-    ImGui::TextDisabled("no points with frame_ms > 0 and error > 0");
-    return;
-  }
-  if (x1 - x0 < 1e-6) x1 = x0 + 1, x0 -= 1;
-  if (y1 - y0 < 1e-6) y1 = y0 + 1, y0 -= 1;
-  const ImVec2 size(360, 200), at = ImGui::GetCursorScreenPos();
-  ImDrawList* dl = ImGui::GetWindowDrawList();
-  dl->AddRectFilled(at, ImVec2(at.x + size.x, at.y + size.y), IM_COL32(25, 25, 30, 255));
-  auto map = [&](double lx, double ly) {
-    return ImVec2(float(at.x + 8 + (lx - x0) / (x1 - x0) * (size.x - 16)),
-                  float(at.y + size.y - 8 - (ly - y0) / (y1 - y0) * (size.y - 16)));
-  };
-  const ImU32 colours[] = {IM_COL32(255, 120, 80, 255),  IM_COL32(90, 200, 255, 255),
-                           IM_COL32(140, 230, 120, 255), IM_COL32(240, 210, 80, 255),
-                           IM_COL32(220, 130, 240, 255), IM_COL32(200, 200, 200, 255)};
-  for (std::size_t k = 0; k < curves.size(); ++k) {
-    std::vector<ImVec2> pts;
-    for (const AccuracyPoint& p : curves[k].points)
-      if (p.frameMs > 0 && p.errorVertex > 0)
-        pts.push_back(map(std::log10(p.frameMs), std::log10(p.errorVertex)));
-    std::sort(pts.begin(), pts.end(), [](const ImVec2& a, const ImVec2& b) { return a.x < b.x; });
-    const ImU32 col = colours[k % 6];
-    for (std::size_t i = 0; i < pts.size(); ++i) {
-      dl->AddCircleFilled(pts[i], 2.5f, col);
-      if (i) dl->AddLine(pts[i - 1], pts[i], col);
-    }
-  }
-  ImGui::Dummy(size);
-  ImGui::TextDisabled("x: frame ms 10^%.1f..10^%.1f, y: vertex rel. L2 10^%.1f..10^%.1f", x0, x1,
-                      y0, y1);
-  for (std::size_t k = 0; k < curves.size(); ++k) {
-    const ImU32 c = colours[k % 6];
-    ImGui::TextColored(ImColor(c).Value, "%s (%zu)", curves[k].knob.c_str(),
-                       curves[k].points.size());
-    if (k % 3 != 2 && k + 1 < curves.size()) ImGui::SameLine();
-  }
-}
 
 }  // namespace
 
+PlotMarker EditorApp::markerFor(const std::string& object) const {
+  if (!scene_) return {};
+  const auto i = scene_->scene().findDrawable(object);
+  if (!i) return {};
+  const scene::DrawableInfo& d = scene_->scene().drawable(*i);
+  if (d.path == scene::DrawnPath::kWavelet) return {"wavelet_terms", std::to_string(d.terms)};
+  if (d.path == scene::DrawnPath::kSh || d.path == scene::DrawnPath::kIrradiance)
+    return {"sh_order", std::to_string(d.shOrder)};
+  return {};
+}
+
 void EditorApp::drawUi() {
   refreshPreviews();
-  ImGui::SetNextWindowPos(ImVec2(8, 8), ImGuiCond_FirstUseEver);
-  ImGui::SetNextWindowSize(ImVec2(380, 0), ImGuiCond_FirstUseEver);
-  ImGui::Begin("Penumbra editor");
+  refreshWarnings();
+  const Region panel = panelRegion(windowW_, windowH_, panelWidth_);
+  ImGui::SetNextWindowPos(ImVec2(0, 0), ImGuiCond_Always);
+  // A width set by a script or a window resize is applied; one dragged by the user is kept.
+  if (panel.width != uiPanelWidth_)
+    ImGui::SetNextWindowSize(ImVec2(float(panel.width), float(panel.height)), ImGuiCond_Always);
+  ImGui::SetNextWindowSizeConstraints(
+      ImVec2(float(std::min(kMinPanelWidth, panel.width)), float(panel.height)),
+      ImVec2(float(std::max(windowW_ - kMinViewWidth, 1)), float(panel.height)));
+  ImGui::Begin("Penumbra editor", nullptr,
+               ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoCollapse |
+                   ImGuiWindowFlags_NoBringToFrontOnFocus);
+  // The right edge's drag resizes the column (Always above re-applies the kept width).
+  panelWidth_ = clampPanelWidth(int(ImGui::GetWindowWidth()), windowW_);
+  uiPanelWidth_ = panelWidth_;
 
   if (ImGui::CollapsingHeader("Scene", ImGuiTreeNodeFlags_DefaultOpen)) {
     ImGui::InputText("scene", scenePath_, sizeof scenePath_);
@@ -88,12 +60,28 @@ void EditorApp::drawUi() {
       }
       ImGui::EndCombo();
     }
+    if (scene_ && scene_->isBakedScene() &&
+        ImGui::BeginCombo("environment", scene_->scene().currentEnvironment().c_str())) {
+      for (const std::string& e : scene_->bakedEnvironments()) {
+        if (ImGui::Selectable(e.c_str(), e == scene_->scene().currentEnvironment())) {
+          note(scene_->setBakedEnvironment(e));
+          previewDirty_ = true;
+        }
+      }
+      ImGui::EndCombo();
+    }
     ImGui::TextDisabled("drop a .pnb/mesh or an .exr/.hdr on the window");
     if (scene_) {
-      ImGui::Text("%zu objects, %zu triangles, SH order %d, window %s %.3g",
-                  scene_->objects().size(), scene_->triangles(), scene_->lightingOrder(),
-                  core::shWindowName(scene_->window().shape), scene_->window().width);
+      ImGui::TextWrapped("%zu objects, %zu triangles, SH order %d, window %s %.3g",
+                         scene_->objects().size(), scene_->triangles(), scene_->lightingOrder(),
+                         core::shWindowName(scene_->window().shape), scene_->window().width);
     }
+    ImGui::InputText("scene file", sceneFile_, sizeof sceneFile_);
+    if (ImGui::IsItemHovered())
+      ImGui::SetTooltip("the scene JSON the bake read: its \"lighting\" holds the setup below");
+    if (ImGui::Button("Save lighting")) note(saveLighting(sceneFile_));
+    ImGui::SameLine();
+    if (ImGui::Button("Load lighting")) note(loadLighting(sceneFile_));
     if (!status_.empty()) ImGui::TextColored(ImVec4(1, 0.4f, 0.3f, 1), "%s", status_.c_str());
   }
 
@@ -118,7 +106,11 @@ void EditorApp::drawUi() {
       reframe();
     }
     ImGui::SameLine();
-    ImGui::TextDisabled("drag: orbit, right/shift: pan, wheel: zoom, alt: rotate map");
+    ImGui::TextDisabled("(?)");
+    if (ImGui::IsItemHovered())
+      ImGui::SetTooltip(
+          "on the view: drag orbits, right or shift drag pans, wheel zooms, alt drag "
+          "rotates the map");
     ImGui::InputText("png", shotPath_, sizeof shotPath_);
     ImGui::SameLine();
     if (ImGui::Button("Screenshot")) note(screenshot(shotPath_));
@@ -132,105 +124,23 @@ void EditorApp::drawUi() {
     ImGui::BeginDisabled(!(scene_ && scene_->hasWaveletObjects()));
     ImGui::Checkbox("all-frequency (wavelets; off: SH fallback)", &settings_.effects.allFrequency);
     ImGui::EndDisabled();
-    ImGui::BeginDisabled(true);
-    ImGui::Checkbox("interreflection", &settings_.effects.interreflection);
-    ImGui::EndDisabled();
-    notAvailable("interreflection toggle (a pack holds one transfer)");
+    ImGui::TextDisabled("interreflection: as baked (a pack holds one transfer)");
   }
 
+  drawReferencePanel();
+  drawWarnings();
+
   if (ImGui::CollapsingHeader("Objects", ImGuiTreeNodeFlags_DefaultOpen) && scene_) {
-    float budget = float(scene_->errorBudget());
-    if (ImGui::DragFloat("error budget", &budget, 0.0005f, 0.0001f, 1, "%.4f") && budget > 0)
-      note(scene_->setErrorBudget(budget));
-    ImGui::TextDisabled("error: relative L2 of exit radiance, unshadowed model (PATH_CHOICE.md)");
-    const std::vector<ObjectInfo> objects = scene_->objects(settings_, viewHeight());
-    if (ImGui::BeginTable("objects", 6, ImGuiTableFlags_Borders | ImGuiTableFlags_RowBg)) {
-      ImGui::TableSetupColumn("object");
-      ImGui::TableSetupColumn("path");
-      ImGui::TableSetupColumn("cost");
-      ImGui::TableSetupColumn("error");
-      ImGui::TableSetupColumn("chooser");
-      ImGui::TableSetupColumn("override");
-      ImGui::TableHeadersRow();
-      for (std::size_t i = 0; i < objects.size(); ++i) {
-        const ObjectInfo& o = objects[i];
-        ImGui::PushID(int(i));
-        ImGui::TableNextRow();
-        ImGui::TableNextColumn();
-        if (ImGui::Selectable(o.name.c_str(), selected_ == int(i))) selected_ = int(i);
-        ImGui::TableNextColumn();
-        if (o.hasSh) {
-          ImGui::Text("%s (baked SH %d)", o.drawnPath.c_str(), o.bakedOrder);
-        } else {
-          ImGui::TextUnformatted(o.drawnPath.c_str());
-        }
-        ImGui::TableNextColumn();
-        // Multiply-adds per frame per channel of the per-vertex dot product.
-        if (o.haveEstimate) {
-          ImGui::Text("%.4f ms", o.drawnCostMs);
-        } else {
-          ImGui::TextDisabled("n/a");
-        }
-        ImGui::TableNextColumn();
-        if (o.haveEstimate) {
-          ImGui::Text("%.4f", o.drawnError);
-          if (ImGui::IsItemHovered()) {
-            ImGui::SetTooltip("chooser: %s %d%s, error %.4f, %.4f ms, %.0f px%s\n%s",
-                              runtime::lightingPathName(o.choice.path),
-                              o.choice.path == runtime::LightingPath::kSh ? o.choice.shOrder
-                                                                          : int(o.choice.terms),
-                              o.choice.path == runtime::LightingPath::kSh ? "" : " terms",
-                              o.choice.estimatedError, o.choice.estimatedCostMs, o.screenPixels,
-                              o.choice.withinBudget ? "" : " (over budget)",
-                              o.choice.reason.c_str());
-          }
-        } else {
-          ImGui::TextDisabled("n/a");
-        }
-        ImGui::TableNextColumn();
-        if (o.haveEstimate) {
-          ImGui::Text(
-              "%s %d", runtime::lightingPathName(o.choice.path),
-              o.choice.path == runtime::LightingPath::kSh ? o.choice.shOrder : int(o.choice.terms));
-        } else {
-          ImGui::TextDisabled("n/a");
-        }
-        ImGui::TableNextColumn();
-        if (scene_->isPack()) {
-          ImGui::SetNextItemWidth(110);
-          if (ImGui::BeginCombo("##ovr", o.overrideText.c_str())) {
-            if (ImGui::Selectable("default", o.overrideText == "default"))
-              note(scene_->overrideOrder(o.name, 0));
-            if (ImGui::Selectable("auto (chooser)", o.overrideText == "auto"))
-              note(scene_->overrideAuto(o.name));
-            for (int n = 1; n <= o.bakedOrder; ++n) {
-              const std::string label = "sh " + std::to_string(n);
-              if (ImGui::Selectable(label.c_str(), o.overrideText == label))
-                note(scene_->overrideOrder(o.name, n));
-            }
-            if (o.hasWavelet) {
-              for (std::size_t k : {10, 30, 100, 200, 500, 1000}) {
-                if (k > o.waveletLights) break;
-                const std::string label = "wavelet " + std::to_string(k);
-                if (ImGui::Selectable(label.c_str(), o.overrideText == label))
-                  note(scene_->overrideWavelet(o.name, int(k)));
-              }
-            }
-            ImGui::EndCombo();
-          }
-        }
-        ImGui::PopID();
-      }
-      ImGui::EndTable();
-    }
+    drawObjectTable();
   }
 
   if (ImGui::CollapsingHeader("Lighting", ImGuiTreeNodeFlags_DefaultOpen)) {
     if (original_.id()) {
+      const float w = std::min(ImGui::GetContentRegionAvail().x, 384.0f);
       ImGui::TextUnformatted("map (world frame, rotated)");
-      ImGui::Image(textureId(original_.id()), ImVec2(192, 96));
+      ImGui::Image(textureId(original_.id()), ImVec2(w, w / 2));
       ImGui::Text("SH order %d reconstruction (windowed)", scene_->lightingOrder());
-      ImGui::Image(textureId(reconstruction_.id()), ImVec2(192, 96));
+      ImGui::Image(textureId(reconstruction_.id()), ImVec2(w, w / 2));
     } else {
       ImGui::TextDisabled("no environment map loaded");
     }
@@ -247,7 +157,7 @@ void EditorApp::drawUi() {
     ImGui::Text("view %dx%d, mean %.2f ms over %zu frames", viewWidth(), viewHeight(),
                 meanFrameMs(), frameCount_);
     if (accuracy_.empty()) {
-      ImGui::TextDisabled(
+      ImGui::TextWrapped(
           "accuracy vs time: --accuracy DIR or script 'accuracy DIR' "
           "(penumbra-bench accuracy --out DIR)");
     } else {
@@ -258,13 +168,59 @@ void EditorApp::drawUi() {
                                    : "";
       bool matched = false;
       const std::vector<AccuracyCurve> curves = curvesForObject(accuracy_, name, &matched);
-      ImGui::Text("accuracy vs time, %s: %s", accuracyDir_.c_str(),
-                  matched ? ("object '" + name + "'").c_str()
-                          : "no rows name the selected object; all rows");
-      accuracyPlot(curves);
+      ImGui::TextWrapped("accuracy vs time, %s: %s", accuracyDir_.c_str(),
+                         matched ? ("object '" + name + "'").c_str()
+                                 : "no rows name the selected object; all rows");
+      drawAccuracyPlot(curves, markerFor(name), &plot_);
     }
   }
   ImGui::End();
+}
+
+void EditorApp::drawReferencePanel() {
+  if (!ImGui::CollapsingHeader("Reference", ImGuiTreeNodeFlags_DefaultOpen)) return;
+  ImGui::TextWrapped(
+      "Ray-traced ground truth: direct shadowed diffuse light, one ray per cube texel per vertex "
+      "(Embree, in the background).");
+  bool on = errors_.referenceOn();
+  ImGui::BeginDisabled(!(scene_ && scene_->hasEnvironment()));
+  if (ImGui::Checkbox("reference", &on) && scene_) {
+    errors_.setReference(on, scene_->scene());
+    if (!on) viewMode_ = ViewMode::kDrawn;
+  }
+  ImGui::EndDisabled();
+  if (!errors_.referenceOn()) return;
+  const ReferenceSnapshot& r = errors_.reference();
+  ImGui::ProgressBar(float(r.fraction()), ImVec2(-1, 0));
+  ImGui::Text("cube 6x%d^2, %zu of %zu texels, %.3g Mrays in %.1f s", r.cubeSize, r.texelsDone,
+              r.texelCount, double(r.rays) * 1e-6, r.seconds);
+  int mode = int(viewMode_);
+  ImGui::RadioButton("drawn", &mode, int(ViewMode::kDrawn));
+  ImGui::SameLine();
+  ImGui::RadioButton("reference", &mode, int(ViewMode::kReference));
+  ImGui::SameLine();
+  ImGui::RadioButton("difference", &mode, int(ViewMode::kDifference));
+  ImGui::SameLine();
+  ImGui::RadioButton("split", &mode, int(ViewMode::kSplit));
+  viewMode_ = ViewMode(mode);
+  if (viewMode_ == ViewMode::kDifference) {
+    ImGui::SliderFloat("heat scale", &heatScale_, 0.01f, 1.0f, "%.2f",
+                       ImGuiSliderFlags_Logarithmic);
+    ImGui::TextDisabled("|drawn - reference| / mean reference: black 0, red >= scale");
+  }
+  if (viewMode_ == ViewMode::kSplit) ImGui::TextDisabled("left: drawn, right: reference");
+}
+
+void EditorApp::drawWarnings() {
+  if (warnings_.empty()) return;
+  char header[64];
+  std::snprintf(header, sizeof header, "Warnings (%zu)###warnings", warnings_.size());
+  if (!ImGui::CollapsingHeader(header, ImGuiTreeNodeFlags_DefaultOpen)) return;
+  for (const Warning& w : warnings_) {
+    ImGui::TextColored(ImVec4(1, 0.75f, 0.3f, 1), "%s:", w.kind.c_str());
+    ImGui::SameLine();
+    ImGui::TextWrapped("%s", w.text.c_str());
+  }
 }
 
 }  // namespace penumbra::editor

@@ -3,6 +3,8 @@
 #include "editor_app.h"
 #include "script.h"
 
+#include <penumbra/bake/image_writer.h>
+
 #include <epoxy/gl.h>
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
@@ -26,7 +28,7 @@ namespace {
 using penumbra::core::Status;
 
 struct Args {
-  std::string scene, env, script, accuracy;
+  std::string scene, env, script, accuracy, sceneFile;
   int width = 1280, height = 720;
 };
 
@@ -81,6 +83,11 @@ int runWindow(const Args& a, const std::vector<penumbra::editor::ScriptCommand>*
     if (app && rc == 0 && !a.env.empty()) {
       if (auto s = app->openEnvironment(a.env); !s) rc = fail(s);
     }
+    if (app && rc == 0 && !a.sceneFile.empty()) {
+      app->setSceneFile(a.sceneFile);
+      // A scene file without a "lighting" yet is where the first save goes.
+      if (auto s = app->loadLighting(a.sceneFile, false); !s) rc = fail(s);
+    }
     std::size_t next = 0;
     int wait = 0;
     bool quit = rc != 0 || !app;
@@ -122,7 +129,7 @@ int runWindow(const Args& a, const std::vector<penumbra::editor::ScriptCommand>*
       const ImGuiIO& io = ImGui::GetIO();
       double x = 0, y = 0;
       glfwGetCursorPos(window, &x, &y);
-      if (!io.WantCaptureMouse) {
+      if (!io.WantCaptureMouse && app->overView(x, y)) {
         const double dx = x - lastX, dy = y - lastY;
         const bool left = glfwGetMouseButton(window, GLFW_MOUSE_BUTTON_LEFT) == GLFW_PRESS;
         const bool right = glfwGetMouseButton(window, GLFW_MOUSE_BUTTON_RIGHT) == GLFW_PRESS ||
@@ -152,6 +159,21 @@ int runWindow(const Args& a, const std::vector<penumbra::editor::ScriptCommand>*
       app->presentView(fbW, fbH);
       glViewport(0, 0, fbW, fbH);
       ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+      if (std::string shot; app->windowScreenshotDue(&shot)) {
+        // The whole window as shown, UI included (row 0 of GL is the bottom).
+        std::vector<unsigned char> rgb(std::size_t(fbW) * std::size_t(fbH) * 3),
+            flipped(rgb.size());
+        glPixelStorei(GL_PACK_ALIGNMENT, 1);
+        glReadBuffer(GL_BACK);
+        glReadPixels(0, 0, fbW, fbH, GL_RGB, GL_UNSIGNED_BYTE, rgb.data());
+        const std::size_t row = std::size_t(fbW) * 3;
+        for (int y = 0; y < fbH; ++y)
+          std::copy_n(&rgb[std::size_t(fbH - 1 - y) * row], row, &flipped[std::size_t(y) * row]);
+        if (auto s = penumbra::bake::writePngRgb8(shot, fbW, fbH, flipped); !s) {
+          rc = fail(s);
+          break;
+        }
+      }
       glfwSwapBuffers(window);
       app->recordFrameTime(
           std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
@@ -195,6 +217,8 @@ int main(int argc, char** argv) {
   cli.add_option("--script", a.script,
                  "run the commands of FILE (docs/EDITOR.md), then exit (0, or non-zero with a "
                  "message on a bad command)");
+  cli.add_option("--scene-file", a.sceneFile,
+                 "the scene JSON the bake read: its \"lighting\" is loaded, and saved there");
   cli.add_option("--width", a.width, "window width")->check(CLI::Range(64, 8192));
   cli.add_option("--height", a.height, "window height")->check(CLI::Range(64, 8192));
   cli.set_version_flag("--version", "penumbra-editor " PENUMBRA_VERSION " (" PENUMBRA_REVISION ")");

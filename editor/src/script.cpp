@@ -78,6 +78,29 @@ std::string checkCommand(const ScriptCommand& c) {
                : "takes aces|reinhard|clamp";
   } else if (c.name == "screenshot") {
     return n == 1 ? "" : "takes one OUT.png or OUT.exr";
+  } else if (c.name == "screenshot-window") {
+    return n == 1 ? "" : "takes one OUT.png";
+  } else if (c.name == "reference") {
+    if (n == 2 && c.args[0] == "on" && parseInt(c.args[1], &i) && i >= 1 && i <= 256 &&
+        (i & (i - 1)) == 0)
+      return "";
+    return n == 1 && onOff(c.args[0])
+               ? ""
+               : "takes on|off, or on N (cube face size, a power of two up to 256)";
+  } else if (c.name == "reference-wait") {
+    return n == 0 ? "" : "takes no arguments";
+  } else if (c.name == "view") {
+    return n == 1 && (c.args[0] == "drawn" || c.args[0] == "reference" ||
+                      c.args[0] == "difference" || c.args[0] == "split")
+               ? ""
+               : "takes drawn|reference|difference|split";
+  } else if (c.name == "heat-scale") {
+    return n == 1 && parseDouble(c.args[0], &d) && d > 0 ? "" : "takes one number > 0";
+  } else if (c.name == "panel") {
+    return n == 1 && parseInt(c.args[0], &i) && i >= 0 && i <= 8192 ? "" : "takes a width 0..8192";
+  } else if (c.name == "select" || c.name == "save-lighting" || c.name == "load-lighting" ||
+             c.name == "report") {
+    return n == 1 ? "" : "takes one argument";
   } else if (c.name == "quit") {
     return n == 0 ? "" : "takes no arguments";
   }

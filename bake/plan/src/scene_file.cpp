@@ -262,11 +262,53 @@ SceneEffects parseEffects(const json& e, const std::string& ptr, bool hero) {
   return out;
 }
 
+// The editor's "lighting" (docs/SCENE.md): checked so a hand edit fails here, never baked.
+void checkLighting(const json& l, const SceneDesc& scene) {
+  const std::string p = "/lighting";
+  expectObject(l, p, {"environment", "map", "rotation_y_deg", "exposure_ev", "tone", "overrides"});
+  if (l.contains("environment") && l.contains("map"))
+    fail(p, "give \"environment\" or \"map\", not both");
+  if (l.contains("environment")) {
+    const std::string e = getString(l, p, "environment", true);
+    bool known = false;
+    for (const SceneEnvironment& env : scene.environments) known = known || env.name == e;
+    if (!known) fail(child(p, "environment"), "no environment named '" + e + "'");
+  }
+  if (l.contains("map") && getString(l, p, "map", true).empty())
+    fail(child(p, "map"), "must not be empty");
+  for (const char* key : {"rotation_y_deg", "exposure_ev"})
+    if (l.contains(key)) getNumber(l[key], child(p, key));
+  static const std::set<std::string> tones = {"aces", "reinhard", "clamp"};
+  if (l.contains("tone") && !tones.count(getString(l, p, "tone", true)))
+    fail(child(p, "tone"), "must be aces, reinhard or clamp");
+  if (!l.contains("overrides")) return;
+  const json& o = l["overrides"];
+  const std::string po = child(p, "overrides");
+  if (!o.is_object()) fail(po, "must be an object");
+  for (auto it = o.begin(); it != o.end(); ++it) {
+    const std::string name = it.key().substr(0, it.key().find('/'));  // "object" or "object/part"
+    bool known = false;
+    for (const SceneObject& obj : scene.objects) known = known || obj.name == name;
+    if (!known) fail(child(po, it.key()), "no object named '" + name + "'");
+    const std::string v = it->is_string() ? it->get<std::string>() : "";
+    std::size_t used = 0;
+    bool ok = v == "default" || v == "auto";
+    for (const char* kind : {"sh ", "wavelet "})
+      if (!ok && v.rfind(kind, 0) == 0) {
+        const std::string n = v.substr(std::string(kind).size());
+        ok = !n.empty() && n.find_first_not_of("0123456789") == std::string::npos &&
+             n.size() < 9 && std::stoi(n, &used) >= 1;
+      }
+    if (!ok) fail(child(po, it.key()), "must be \"default\", \"auto\", \"sh N\" or \"wavelet K\"");
+  }
+}
+
 SceneDesc parseDocument(const json& doc, const std::string& sceneFile) {
   SceneDesc scene;
   scene.file = sceneFile;
   const fs::path base = fs::path(sceneFile).parent_path();
-  expectObject(doc, "", {"$schema", "version", "name", "seed", "objects", "environments"});
+  expectObject(doc, "",
+               {"$schema", "version", "name", "seed", "objects", "environments", "lighting"});
   if (!doc.contains("version")) fail("/version", "is required (1)");
   if (getInt(doc, "", "version", 1, 1, 1) != 1) fail("/version", "must be 1");
   scene.name = getString(doc, "", "name", false, fs::path(sceneFile).stem().string());
@@ -340,6 +382,7 @@ SceneDesc parseDocument(const json& doc, const std::string& sceneFile) {
       obj.effects = parseEffects(o["effects"], child(p, "effects"), obj.hero);
     scene.objects.push_back(std::move(obj));
   }
+  if (doc.contains("lighting")) checkLighting(doc["lighting"], scene);
   return scene;
 }
 

@@ -4,6 +4,7 @@
 
 #include <penumbra/core/sh.h>
 
+#include <algorithm>
 #include <cassert>
 #include <cstring>
 
@@ -45,13 +46,10 @@ int PrtScene::maxOrder() const {
   return m;
 }
 
-void PrtScene::relight(std::size_t objectIndex, const std::vector<glm::vec3>& lighting,
-                       std::vector<glm::vec3>* out) const {
-  assert(objectIndex < objects_.size() && "PrtScene::relight(): object index out of range");
-  const PrtObject& o = objects_[objectIndex];
-  const std::size_t n = std::size_t(core::shCount(o.order));
-  assert(lighting.size() >= n && "PrtScene::relight(): lighting has fewer than order² terms");
-  const std::size_t row = n * std::size_t(o.channels);
+void relightPrtObject(const PrtObject& o, const std::vector<glm::vec3>& lighting,
+                      std::vector<glm::vec3>* out) {
+  const std::size_t row = std::size_t(core::shCount(o.order)) * std::size_t(o.channels);
+  const std::size_t n = std::min(std::size_t(core::shCount(o.order)), lighting.size());
   const glm::vec3 scale = o.outputScale();
   out->resize(o.vertexCount());
   for (std::size_t v = 0; v < o.vertexCount(); ++v) {
@@ -65,6 +63,15 @@ void PrtScene::relight(std::size_t objectIndex, const std::vector<glm::vec3>& li
     }
     (*out)[v] = glm::vec3(b) * scale;
   }
+}
+
+void PrtScene::relight(std::size_t objectIndex, const std::vector<glm::vec3>& lighting,
+                       std::vector<glm::vec3>* out) const {
+  assert(objectIndex < objects_.size() && "PrtScene::relight(): object index out of range");
+  const PrtObject& o = objects_[objectIndex];
+  assert(lighting.size() >= std::size_t(core::shCount(o.order)) &&
+         "PrtScene::relight(): lighting has fewer than order² terms");
+  relightPrtObject(o, lighting, out);
 }
 
 }  // namespace penumbra::runtime

@@ -4,6 +4,7 @@
 
 #include <penumbra/gl/environment_background.h>
 #include <penumbra/gl/glossy_shading.h>
+#include <penumbra/gl/gpu_timer.h>
 #include <penumbra/gl/irradiance_shading.h>
 #include <penumbra/gl/mesh_buffers.h>
 #include <penumbra/gl/prt_mesh_buffers.h>
@@ -63,6 +64,7 @@ struct Drawable {
   std::uint64_t waveletLitGeneration = 0;
   std::size_t waveletLitTerms = 0;
   std::vector<std::uint32_t> terms;  // the K lights relit (increasing), reused every frame
+  gl::GpuTimer timer;  // setDrawTiming
 };
 
 // Spectrum of the current lighting for drawables of one wavelet face size (0: SH only).
@@ -107,6 +109,7 @@ struct Scene::Impl {
   int maxFaceSize = 0;
   std::size_t triangles = 0;
   SceneEffects effects;
+  bool timeDraws = false;
 
   // Environments and the current one.
   std::vector<core::EnvironmentLighting> environments;

@@ -36,6 +36,11 @@ struct PrtObject {
   glm::vec3 outputScale() const { return albedoInTransfer ? glm::vec3(1.0f) : albedo; }
 };
 
+// B = outputScale · Σ_i L_i T_i per vertex of `object`, summed in double, for `lighting` of any
+// length: terms beyond object.order² are ignored, missing ones count as 0 (a lower order drawn).
+void relightPrtObject(const PrtObject& object, const std::vector<glm::vec3>& lighting,
+                      std::vector<glm::vec3>* out);
+
 class PrtScene {
  public:
   // Objects of the pack that carry transfer (others are skipped). Fails when none does.

@@ -205,6 +205,12 @@ class Scene {
   const runtime::LightingSpectrum* spectrum(int faceSize) const;
   // The latest exit radiance of a hero drawable (rows × 3 floats) or null.
   const std::vector<float>* waveletColors(std::size_t drawable) const;
+  // The exit radiance per vertex that the last update() prepared for `drawable`, before its
+  // base-colour texture, computed on the CPU (tools compare it with references): SH PRT
+  // outputScale · Σ L_i T_i at the drawn order; wavelets the relighter's rows; irradiance
+  // (ρ/π)·E(Rᵀn) at each vertex normal (per-fragment shading interpolates the normal instead).
+  // Invalid input before the first update() or when the drawable was not drawn.
+  core::Status vertexRadiance(std::size_t drawable, std::vector<glm::vec3>* out) const;
 
   const runtime::BakedScene& baked() const;
   Bounds worldBounds() const;
