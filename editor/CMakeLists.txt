@@ -22,5 +22,6 @@ add_executable(penumbra-editor ${srcs})
 target_link_libraries(penumbra-editor PRIVATE penumbra_scene penumbra_imgui_backends penumbra_stb
                                               penumbra_env penumbra_import penumbra_pack_writer
                                               penumbra_transfer penumbra_io penumbra_core
+                                              penumbra_inverse
                                               CLI11::CLI11 nlohmann_json::nlohmann_json
                                               Threads::Threads)

@@ -7,6 +7,7 @@
 #include "editor_scene.h"
 #include "layout.h"
 #include "lighting_setup.h"
+#include "match_photo_panel.h"
 #include "object_errors.h"
 #include "reference_view.h"
 #include "script.h"
@@ -98,6 +99,7 @@ class EditorApp {
   ViewDisplay display_;
   std::unique_ptr<EditorScene> scene_;
   ViewSettings settings_;
+  MatchPhotoPanel matchPhoto_;
   std::optional<gl::Framebuffer> view_;
   int windowW_ = 1280, windowH_ = 720;  // the window's framebuffer
   int panelWidth_ = kDefaultPanelWidth;

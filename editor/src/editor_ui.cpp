@@ -146,6 +146,8 @@ void EditorApp::drawUi() {
     }
   }
 
+  if (ImGui::CollapsingHeader("Match photo")) matchPhoto_.draw(scene_.get(), settings_.camera);
+
   if (ImGui::CollapsingHeader("Performance", ImGuiTreeNodeFlags_DefaultOpen)) {
     std::vector<float> ms(frameMs_.begin(), frameMs_.end());
     const float last = ms.empty() ? 0.0f : ms.back();

@@ -193,6 +193,17 @@ TEST_F(ImportHostile, PlyVertexCountThatWrapsIsTruncated) {
   expectError(p, ErrorClass::kInvalidInput, "truncated PLY");
 }
 
+TEST_F(ImportHostile, PlyElementWithoutPropertiesCannotCountForever) {
+  // No bytes per item, 2^64 − 1 items: iterated, it would never end.
+  std::string ply = "ply\nformat binary_little_endian 1.0\nelement junk 18446744073709551615\n" +
+                    binaryPlyHeader("3", "uchar int").substr(36) + threeVertices();
+  ply.push_back(3);
+  ply.append(std::string(12, '\0'));
+  const std::string p = dir_.file("junk.ply");
+  put(p, ply);
+  expectError(p, ErrorClass::kInvalidInput, "truncated PLY");
+}
+
 TEST_F(ImportHostile, PlyFaceListLengthsOutOfReason) {
   for (const auto& [name, count] :
        {std::pair<std::string, std::int32_t>{"minus5.ply", -5}, {"huge_list.ply", 2147483647}}) {

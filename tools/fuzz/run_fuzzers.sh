@@ -17,7 +17,8 @@ shift || true
 build="${BUILD_DIR:-$root/build/fuzz}"
 jobs="${JOBS:-2}"
 data="${DATA_DIR:-$root/../shared/data}"
-all_targets=(penumbra_fuzz_pack_reader penumbra_fuzz_gltf_import penumbra_fuzz_env_load)
+all_targets=(penumbra_fuzz_pack_reader penumbra_fuzz_gltf_import penumbra_fuzz_mesh_file
+             penumbra_fuzz_env_load)
 if [ -d "$root/bake/plan" ]; then
   all_targets+=(penumbra_fuzz_scene_file)
 fi

@@ -4,9 +4,11 @@
 #include "mesh_readers.h"
 #include "mesh_text.h"
 
+#include <algorithm>
 #include <cstring>
 #include <limits>
 #include <string_view>
+#include <utility>
 
 namespace penumbra::bake::detail {
 namespace {
@@ -150,10 +152,12 @@ Status checkCounts(const std::string& path, const Header& h, std::size_t availab
     std::uint64_t item = 0;
     for (const Property& p : e.properties)
       item += h.format == PlyFormat::kAscii ? 2 : sizeOf(p.list ? p.countType : p.type);
-    if (item == 0) item = h.format == PlyFormat::kAscii ? 1 : 0;
+    // An element without properties takes no bytes, but a count of 2^64 of them would still be
+    // iterated: count it at a byte each.
+    if (item == 0) item = 1;
     if (!what.empty()) what += ", ";
     what += std::to_string(e.count) + " " + e.name;
-    if (item > 0 && e.count > (available - std::min<std::uint64_t>(need, available)) / item)
+    if (e.count > (available - std::min<std::uint64_t>(need, available)) / item)
       return Status::invalid(path + ": truncated PLY: the header declares " + what +
                              " elements, more than the " + std::to_string(available) +
                              " bytes after the header can hold");
