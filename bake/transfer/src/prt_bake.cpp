@@ -306,9 +306,14 @@ core::Expected<PrtResult> Baker::run(PrtStats* stats) {
     const std::size_t nv = world_[o].positions.size();
     const bool baked = s_.mode == PrtMode::kInterreflected || s_.bakeObjects.empty() ||
                        (o < s_.bakeObjects.size() && s_.bakeObjects[o] != 0);
-    for (std::size_t v0 = 0; baked && v0 < nv; v0 += kBlockVertices)
+    std::size_t first = 0, last = nv;
+    if (s_.mode != PrtMode::kInterreflected && o < s_.bakeVertexRanges.size()) {
+      last = std::min<std::size_t>(nv, s_.bakeVertexRanges[o].second);
+      first = std::min<std::size_t>(last, s_.bakeVertexRanges[o].first);
+    }
+    for (std::size_t v0 = first; baked && v0 < last; v0 += kBlockVertices)
       blocks_.push_back({static_cast<std::uint32_t>(o), static_cast<std::uint32_t>(v0),
-                         static_cast<std::uint32_t>(std::min(nv, v0 + kBlockVertices)),
+                         static_cast<std::uint32_t>(std::min(last, v0 + kBlockVertices)),
                          total + v0});
     total += nv;
     for (const glm::vec3& n : world_[o].normals) st.skippedVertices += n == glm::vec3(0.0f);

@@ -31,6 +31,7 @@
 #include <cstdint>
 #include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace penumbra::bake {
@@ -66,6 +67,11 @@ struct PrtSettings {
   // Objects whose vertices are baked (non-zero entries); empty: all. The others only occlude and
   // their rows stay zero. Ignored by kInterreflected, whose bounces need every object's transfer.
   std::vector<std::uint8_t> bakeObjects;
+  // Of the baked objects, only vertices [first, second) of object o when o <
+  // bakeVertexRanges.size() (a sharded bake's vertex block); the other rows stay zero. Every
+  // vertex's row depends only on its own inputs, so a row is the same bytes whichever range baked
+  // it. Ignored by kInterreflected.
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> bakeVertexRanges;
 };
 
 // Per object: vertexCount rows of order²·channels floats. Row v, coefficient i, channel c is
