@@ -1,5 +1,6 @@
 // Scene bake executor (scene_bake.h): import, plan, then the environments and every unit that is
 // not up to date, then the manifests and the report — one stage per file (scene_bake_stages.h).
+// The same executor merges a sharded bake, with the shards as the source of each output.
 #include <penumbra/bake/scene_bake.h>
 
 #include "scene_bake_stages.h"
@@ -41,18 +42,8 @@ bool BakeContext::upToDate(const std::string& id, const std::string& hash,
   return h && hashHex(*h) == it->second.second;
 }
 
-}  // namespace detail
-
-namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double since(Clock::time_point t) {
-  return std::chrono::duration<double>(Clock::now() - t).count();
-}
-
 // The previous manifest's unit hashes (none with --force, or when it is missing or unreadable).
-void readPrevious(detail::BakeContext* c) {
+void readPrevious(BakeContext* c) {
   if (c->options.force) return;
   std::ifstream in(c->path("scene_manifest.json"), std::ios::binary);
   if (!in) return;
@@ -64,42 +55,97 @@ void readPrevious(detail::BakeContext* c) {
       c->previous[u["id"].get<std::string>()] = {u["hash"], u["output_hash"]};
 }
 
-}  // namespace
-
-core::Expected<SceneBakeOutcome> bakeScene(const SceneDesc& scene,
-                                           const SceneBakeOptions& options) {
-  const auto start = Clock::now();
-  std::error_code ec;
-  std::filesystem::create_directories(options.outDir, ec);
-  if (!std::filesystem::is_directory(options.outDir))
-    return core::Status::io(options.outDir + ": cannot create the output directory");
-  detail::BakeContext c{scene, options, {}, {}, {}, 0, 0};
-
-  const auto importStart = Clock::now();
-  if (core::Status s = detail::importObjects(&c); !s) return s;
-  const double importSeconds = since(importStart);
-  const auto planStart = Clock::now();
-  const ScenePlan plan = planScene(scene, c.loaded);
-  const double planSeconds = since(planStart);
-  readPrevious(&c);
-
-  // The lighting order is the scene's highest SH order (at least 3); the radiance cube serves
-  // every hero's wavelet face size at any rotation (core::defaultCubeFaceSize).
+void setLightingSettings(BakeContext* c, const ScenePlan& plan) {
   int shOrder = 3, maxCube = 0;
   for (const PlannedUnit& u : plan.units) {
     shOrder = std::max(shOrder, u.order);
     if (u.kind == UnitKind::kWavelet) maxCube = std::max(maxCube, u.wavelet.cube);
   }
+  c->lightingOrder = shOrder;
+  c->lightingCube = core::defaultCubeFaceSize(maxCube);
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double since(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
+
+// A one-process bake: what is not up to date is baked in place.
+class BakingSource : public OutputSource {
+ public:
+  core::Status environment(BakeContext* c, const SceneEnvironment& env, const UnitRecord& r,
+                           std::string* status, double* seconds) override {
+    const auto t0 = Clock::now();
+    *status = "up to date";
+    if (!c->upToDate(r.id, r.hash, r.file)) {
+      if (core::Status s = bakeEnvironmentPack(c, env, c->path(r.file)); !s) return s;
+      *status = "baked";
+    }
+    *seconds = since(t0);
+    return core::Status::ok();
+  }
+  core::Status unit(BakeContext* c, const PlannedUnit& u, const UnitKey& key,
+                    UnitRun* run) override {
+    const auto t0 = Clock::now();
+    if (c->upToDate(u.id, key.hash, u.id + ".pnb")) {
+      run->status = "up to date";
+    } else if (core::Status s = bakeUnitPack(c, u, key, c->path(u.id + ".pnb"), run); !s) {
+      return s;
+    }
+    run->seconds = since(t0);
+    return core::Status::ok();
+  }
+};
+
+}  // namespace
+
+core::Expected<SceneBakeOutcome> runSceneBake(const SceneDesc& scene,
+                                              const SceneBakeOptions& options,
+                                              OutputSource& source) {
+  const auto start = Clock::now();
+  std::error_code ec;
+  std::filesystem::create_directories(options.outDir, ec);
+  if (!std::filesystem::is_directory(options.outDir))
+    return core::Status::io(options.outDir + ": cannot create the output directory");
+  BakeContext c{scene, options, {}, {}, {}, 0, 0};
+
+  const auto importStart = Clock::now();
+  if (core::Status s = importObjects(&c); !s) return s;
+  const double importSeconds = since(importStart);
+  const auto planStart = Clock::now();
+  const ScenePlan plan = planScene(scene, c.loaded);
+  const double planSeconds = since(planStart);
+  readPrevious(&c);
+  setLightingSettings(&c, plan);
+  if (core::Status s = source.prepare(&c, plan); !s) return s;
+
   nlohmann::json report = {{"scene", scene.file},
                            {"output_dir", options.outDir},
                            {"warnings", nlohmann::json::array()},
                            {"environments", nlohmann::json::array()},
                            {"units", nlohmann::json::array()}};
-  std::vector<detail::UnitRecord> units;
-  if (core::Status s = detail::bakeEnvironments(&c, shOrder, core::defaultCubeFaceSize(maxCube),
-                                                &units, &report);
-      !s)
-    return s;
+  std::vector<UnitRecord> units;
+  for (const SceneEnvironment& env : scene.environments) {
+    core::Expected<UnitRecord> r = environmentRecord(&c, env);
+    if (!r) return r.status();
+    std::string status;
+    double seconds = 0;
+    if (core::Status s = source.environment(&c, env, *r, &status, &seconds); !s) return s;
+    ++(status == "baked" ? c.baked : c.fresh);
+    core::Expected<std::uint64_t> oh = hashFile(c.path(r->file));
+    if (!oh) return oh.status();
+    r->outputHash = hashHex(*oh);
+    core::Expected<std::uint32_t> crc = packHeaderCrc(c.path(r->file));
+    if (!crc) return crc.status();
+    r->headerCrc = *crc;
+    units.push_back(*r);
+    report["environments"].push_back(
+        {{"name", env.name}, {"status", status}, {"seconds", seconds}});
+    c.log(r->id + ": " + status);
+  }
 
   std::map<std::size_t, nlohmann::json> computed, skipped;
   for (std::size_t i = 0; i < scene.objects.size(); ++i) {
@@ -107,16 +153,21 @@ core::Expected<SceneBakeOutcome> bakeScene(const SceneDesc& scene,
     skipped[i] = nlohmann::json::array();
   }
   for (const PlannedUnit& u : plan.units) {
-    detail::UnitRecord r;
-    if (core::Status s = detail::bakeUnit(&c, u, &r, &report, &computed, &skipped); !s) return s;
+    core::Expected<UnitKey> key = unitKey(&c, u);
+    if (!key) return key.status();
+    UnitRun run;
+    if (core::Status s = source.unit(&c, u, *key, &run); !s) return s;
+    ++(run.status == "baked" ? c.baked : c.fresh);
+    UnitRecord r;
+    if (core::Status s = recordUnit(&c, u, *key, run, &r, &report, &computed, &skipped); !s)
+      return s;
     units.push_back(std::move(r));
   }
 
   report["units_baked"] = c.baked;
   report["units_up_to_date"] = c.fresh;
   report["seconds"] = {{"import", importSeconds}, {"plan", planSeconds}, {"total", since(start)}};
-  if (core::Status s = detail::writeManifests(c, plan, units, computed, skipped, report); !s)
-    return s;
+  if (core::Status s = writeManifests(c, plan, units, computed, skipped, report); !s) return s;
 
   SceneBakeOutcome out;
   out.manifestPath = c.path("scene_manifest.json");
@@ -129,6 +180,14 @@ core::Expected<SceneBakeOutcome> bakeScene(const SceneDesc& scene,
   for (const SceneEnvironment& e : scene.environments) inputs.insert(e.path);
   out.inputs.assign(inputs.begin(), inputs.end());
   return out;
+}
+
+}  // namespace detail
+
+core::Expected<SceneBakeOutcome> bakeScene(const SceneDesc& scene,
+                                           const SceneBakeOptions& options) {
+  detail::BakingSource source;
+  return detail::runSceneBake(scene, options, source);
 }
 
 }  // namespace penumbra::bake

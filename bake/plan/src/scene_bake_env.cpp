@@ -13,7 +13,6 @@
 #include <penumbra/core/sh_convert.h>
 
 #include <algorithm>
-#include <chrono>
 #include <filesystem>
 
 namespace penumbra::bake::detail {
@@ -36,83 +35,66 @@ core::Expected<core::EnvironmentLighting> lightingFromCmgenSh(const std::string&
 
 }  // namespace
 
-core::Status bakeEnvironments(BakeContext* c, int order, int cubeFaceSize,
-                              std::vector<UnitRecord>* units, json* report) {
+core::Expected<UnitRecord> environmentRecord(BakeContext* c, const SceneEnvironment& env) {
+  core::Expected<std::uint64_t> fh = c->hashOf(env.path);
+  if (!fh)
+    return core::Status::io(c->scene.file + ": environment '" + env.name +
+                            "': " + fh.status().message());
+  ContentHash h;
+  h.field(c->options.toolVersion).field("environment lighting").u64(*fh).field(env.layout);
+  if (env.cmgenSh) h.field("cmgen sh");
+  h.u64(env.clampNegative ? 1 : 0)
+      .u64(std::uint64_t(c->lightingOrder))
+      .u64(std::uint64_t(c->lightingCube));
+  UnitRecord r;
+  r.id = "env." + env.name;
+  r.kind = "environment";
+  r.file = r.id + ".pnb";
+  r.hash = hashHex(h.value());
+  r.inputs = {env.path};
+  return r;
+}
+
+core::Status bakeEnvironmentPack(BakeContext* c, const SceneEnvironment& env,
+                                 const std::string& packPath) {
   const std::string& label = c->scene.file;
-  for (const SceneEnvironment& env : c->scene.environments) {
-    const auto t0 = std::chrono::steady_clock::now();
-    core::Expected<std::uint64_t> fh = c->hashOf(env.path);
-    if (!fh)
-      return core::Status::io(label + ": environment '" + env.name + "': " + fh.status().message());
-    ContentHash h;
-    h.field(c->options.toolVersion).field("environment lighting").u64(*fh).field(env.layout);
-    if (env.cmgenSh) h.field("cmgen sh");
-    h.u64(env.clampNegative ? 1 : 0).u64(std::uint64_t(order)).u64(std::uint64_t(cubeFaceSize));
-    UnitRecord r;
-    r.id = "env." + env.name;
-    r.kind = "environment";
-    r.file = r.id + ".pnb";
-    r.hash = hashHex(h.value());
-    r.inputs = {env.path};
-    std::string status = "up to date";
-    if (!c->upToDate(r.id, r.hash, r.file)) {
-      core::Expected<core::EnvironmentLighting> lighting =
-          core::Status::internal("environment lighting not computed");
-      if (env.cmgenSh) {
-        lighting = lightingFromCmgenSh(env.path, order, cubeFaceSize);
-      } else {
-        EnvLoadOptions lo;
-        if (!parseEnvLayout(env.layout, &lo.layout)) lo.layout = EnvLayout::kAuto;
-        lo.clampNegative = env.clampNegative;
-        core::Expected<core::EnvironmentMap> map = loadEnvironment(env.path, lo, nullptr);
-        if (!map)
-          return core::Status(map.status().errorClass(), label + ": environment '" + env.name +
-                                                             "': " + map.status().message());
-        core::EnvironmentLightingSettings ls;
-        ls.order = order;
-        ls.cubeFaceSize = cubeFaceSize;
-        ls.threads = c->options.threads;
-        lighting = core::computeEnvironmentLighting(*map, ls);
-      }
-      if (!lighting)
-        return core::Status(
-            lighting.status().errorClass(),
-            label + ": environment '" + env.name + "': " + lighting.status().message());
-      const int lightingOrder = lighting->order;
-      lighting->name = env.name;
-      lighting->source = std::filesystem::path(env.path).filename().string();
-      PackBuilder pack;
-      if (core::Status s = pack.setEnvironment(std::move(*lighting)); !s) return s;
-      const json meta = {{"tool", c->options.toolVersion},
-                         {"kind", "environment"},
-                         {"unit", r.id},
-                         {"source", std::filesystem::path(env.path).filename().string()},
-                         {"settings",
-                          {{"order", lightingOrder},
-                           {"cube", cubeFaceSize},
-                           {"window", env.cmgenSh ? "none (cmgen sh.txt)" : "auto"}}}};
-      if (core::Status s = pack.setMetadataJson(meta.dump()); !s) return s;
-      if (core::Status s = pack.write(c->path(r.file)); !s) return s;
-      status = "baked";
-      ++c->baked;
-    } else {
-      ++c->fresh;
-    }
-    core::Expected<std::uint64_t> oh = hashFile(c->path(r.file));
-    if (!oh) return oh.status();
-    r.outputHash = hashHex(*oh);
-    core::Expected<std::uint32_t> crc = packHeaderCrc(c->path(r.file));
-    if (!crc) return crc.status();
-    r.headerCrc = *crc;
-    units->push_back(r);
-    (*report)["environments"].push_back(
-        {{"name", env.name},
-         {"status", status},
-         {"seconds",
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()}});
-    c->log(r.id + ": " + status);
+  const int order = c->lightingOrder, cubeFaceSize = c->lightingCube;
+  core::Expected<core::EnvironmentLighting> lighting =
+      core::Status::internal("environment lighting not computed");
+  if (env.cmgenSh) {
+    lighting = lightingFromCmgenSh(env.path, order, cubeFaceSize);
+  } else {
+    EnvLoadOptions lo;
+    if (!parseEnvLayout(env.layout, &lo.layout)) lo.layout = EnvLayout::kAuto;
+    lo.clampNegative = env.clampNegative;
+    core::Expected<core::EnvironmentMap> map = loadEnvironment(env.path, lo, nullptr);
+    if (!map)
+      return core::Status(map.status().errorClass(),
+                          label + ": environment '" + env.name + "': " + map.status().message());
+    core::EnvironmentLightingSettings ls;
+    ls.order = order;
+    ls.cubeFaceSize = cubeFaceSize;
+    ls.threads = c->options.threads;
+    lighting = core::computeEnvironmentLighting(*map, ls);
   }
-  return core::Status::ok();
+  if (!lighting)
+    return core::Status(lighting.status().errorClass(),
+                        label + ": environment '" + env.name + "': " + lighting.status().message());
+  const int lightingOrder = lighting->order;
+  lighting->name = env.name;
+  lighting->source = std::filesystem::path(env.path).filename().string();
+  PackBuilder pack;
+  if (core::Status s = pack.setEnvironment(std::move(*lighting)); !s) return s;
+  const json meta = {{"tool", c->options.toolVersion},
+                     {"kind", "environment"},
+                     {"unit", "env." + env.name},
+                     {"source", std::filesystem::path(env.path).filename().string()},
+                     {"settings",
+                      {{"order", lightingOrder},
+                       {"cube", cubeFaceSize},
+                       {"window", env.cmgenSh ? "none (cmgen sh.txt)" : "auto"}}}};
+  if (core::Status s = pack.setMetadataJson(meta.dump()); !s) return s;
+  return pack.write(packPath);
 }
 
 }  // namespace penumbra::bake::detail

@@ -12,7 +12,6 @@
 #include <penumbra/bake/prt_bake.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <map>
 #include <set>
@@ -20,12 +19,6 @@
 
 namespace penumbra::bake::detail {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double since(Clock::time_point t) {
-  return std::chrono::duration<double>(Clock::now() - t).count();
-}
 
 // The object as it enters a hash: everything that changes what a bake sees.
 json objectCanonical(const SceneObject& o) {
@@ -73,19 +66,6 @@ double dcEnergy(const PrtResult& r, const std::vector<std::size_t>& which) {
   }
   return e;
 }
-
-struct UnitRun {
-  json refinement = json();  // receiver refinement per target part (null: not run)
-  std::vector<std::string> warnings;
-  std::string status;  // "baked", "up to date"
-  double seconds = 0;
-  std::size_t raysCast = 0;
-  int bouncesGathered = 0;
-  std::vector<double> bounceFractions;  // energy added by bounce b / energy before it
-  std::string bounceStop;               // why bouncing stopped
-  json extra = json::object();
-  std::string note;
-};
 
 // ‖T_a − T_b‖ / max(‖T_a‖, ‖T_b‖, floor) over every coefficient and channel of two rows.
 double rowDifference(const float* a, const float* b, std::size_t n, double floor) {
@@ -241,164 +221,312 @@ core::Expected<PrtResult> refineReceivers(std::vector<MeshObject>& sceneParts,
 
 }  // namespace
 
-core::Status bakeUnit(BakeContext* c, const PlannedUnit& u, UnitRecord* record, json* report,
-                      std::map<std::size_t, json>* computedOut,
-                      std::map<std::size_t, json>* skippedOut) {
+namespace {
+
+// The unit's ray scene in component order, and which of its parts are targets (stored in the pack).
+struct UnitParts {
+  std::vector<MeshObject> scene;
+  std::vector<std::size_t> targets;  // indices into scene
+  std::vector<std::string> targetNames;
+};
+
+UnitParts unitParts(const BakeContext& c, const PlannedUnit& u) {
+  UnitParts p;
+  for (std::size_t i : u.scene) {
+    const bool target = std::find(u.targets.begin(), u.targets.end(), i) != u.targets.end();
+    for (const MeshObject& m : c.loaded[i].parts) {
+      if (target) {
+        p.targets.push_back(p.scene.size());
+        p.targetNames.push_back(m.name);
+      }
+      p.scene.push_back(m);
+    }
+  }
+  return p;
+}
+
+PrtSettings prtSettingsOf(const BakeContext& c, const PlannedUnit& u) {
+  PrtSettings ps;
+  ps.order = u.order;
+  ps.rays = u.rays;
+  ps.seed = c.scene.seed;
+  ps.threads = c.options.threads;
+  ps.rgb = true;
+  return ps;
+}
+
+// Every target part's mesh, with the transfer of `prt` (null: mesh only) attached.
+std::vector<PackObject> packObjectsOf(const UnitParts& parts, PrtResult* prt) {
+  std::vector<PackObject> out;
+  for (std::size_t t = 0; t < parts.targets.size(); ++t) {
+    const MeshObject& m = parts.scene[parts.targets[t]];
+    PackObject o = packObjectOf(m);
+    if (prt) {
+      o.transferOrder = std::uint32_t(prt->order);
+      o.transferChannels = std::uint32_t(prt->channels);
+      o.albedoInTransfer = prt->objects[parts.targets[t]].albedoInTransfer;
+      o.transfer = std::move(prt->objects[parts.targets[t]].transfer);
+    }
+    out.push_back(std::move(o));
+  }
+  return out;
+}
+
+core::Status writeUnitPack(const BakeContext& c, const PlannedUnit& u, const UnitKey& key,
+                           std::vector<PackObject> packObjects, const std::string& packPath) {
+  const bool sh = u.kind == UnitKind::kShadowed || u.kind == UnitKind::kInterreflected;
+  PackBuilder pack;
+  json objs = json::array();
+  for (PackObject& o : packObjects) {
+    objs.push_back(o.name);
+    if (core::Status s = pack.addObject(std::move(o)); !s) return s;
+  }
+  json meta = {{"tool", c.options.toolVersion},
+               {"kind", u.kind == UnitKind::kMesh ? "mesh" : (sh ? "sh-prt" : "wavelet")},
+               {"unit", u.id},
+               {"settings", key.settings},
+               {"objects", objs}};
+  if (sh)
+    meta["convention"] = {
+        {"basis", "real orthonormal SH, index l(l+1)+m, Condon-Shortley phase"},
+        {"frame", "world directions of the unit's prototype, glTF frame"},
+        {"quantity",
+         "transfer T: exit radiance B = sum_i L_i T_i; T includes albedo/pi, the "
+         "clamped cosine and visibility; objects whose albedo_in_transfer is false (textured) "
+         "were baked for albedo 1 at the receiver: B = albedo x base-colour texture x "
+         "sum_i L_i T_i per fragment"}};
+  if (core::Status s = pack.setMetadataJson(meta.dump()); !s) return s;
+  return pack.write(packPath);
+}
+
+}  // namespace
+
+core::Expected<UnitKey> unitKey(BakeContext* c, const PlannedUnit& u) {
   const SceneDesc& scene = c->scene;
-  const SceneBakeOptions& options = c->options;
-  const std::string& label = scene.file;
-  std::vector<LoadedObject>& loaded = c->loaded;
-  std::map<std::size_t, json>& computed = *computedOut;
-  std::map<std::size_t, json>& skipped = *skippedOut;
-  const auto t0 = Clock::now();
-  const json settings = unitSettings(u, scene.seed);
+  UnitKey key;
+  key.settings = unitSettings(u, scene.seed);
   // Hash: tool, settings, every object of the ray scene and their files.
   ContentHash h;
-  h.field(options.toolVersion).field(settings.dump());
+  h.field(c->options.toolVersion).field(key.settings.dump());
   std::set<std::string> unitInputs;
   for (std::size_t i : u.scene) {
     h.field(objectCanonical(scene.objects[i]).dump());
     h.u64(std::find(u.targets.begin(), u.targets.end(), i) != u.targets.end() ? 1 : 0);
-    for (const std::string& f : loaded[i].inputFiles) {
+    for (const std::string& f : c->loaded[i].inputFiles) {
       core::Expected<std::uint64_t> fh = c->hashOf(f);
       if (!fh)
-        return core::Status::io(label + ": object '" + scene.objects[i].name +
+        return core::Status::io(scene.file + ": object '" + scene.objects[i].name +
                                 "': " + fh.status().message());
       h.field(f).u64(*fh);
       unitInputs.insert(f);
     }
   }
-  const std::string hash = hashHex(h.value());
-  const std::string file = u.id + ".pnb";
-  UnitRun run;
+  key.hash = hashHex(h.value());
+  key.inputs.assign(unitInputs.begin(), unitInputs.end());
+  return key;
+}
 
-  if (c->upToDate(u.id, hash, file)) {
-    run.status = "up to date";
-    ++c->fresh;
-  } else {
-    // The ray scene in component order; targets' parts get stored.
-    std::vector<MeshObject> sceneParts;
-    std::vector<std::size_t> targetPartIdx;
-    std::vector<std::string> targetPartNames;
-    for (std::size_t i : u.scene) {
-      const bool target = std::find(u.targets.begin(), u.targets.end(), i) != u.targets.end();
-      for (const MeshObject& m : loaded[i].parts) {
-        if (target) {
-          targetPartIdx.push_back(sceneParts.size());
-          targetPartNames.push_back(m.name);
-        }
-        sceneParts.push_back(m);
-      }
+bool unitSplitsByVertex(const PlannedUnit& u) {
+  return u.kind == UnitKind::kShadowed && !u.analytic && !u.refine.enabled;
+}
+
+std::size_t unitTargetVertices(const BakeContext& c, const PlannedUnit& u) {
+  std::size_t n = 0;
+  for (std::size_t i : u.targets)
+    for (const MeshObject& m : c.loaded[i].parts) n += m.vertexCount();
+  return n;
+}
+
+std::size_t unitRowFloats(const PlannedUnit& u) { return std::size_t(u.order * u.order) * 3; }
+
+core::Expected<std::vector<float>> bakeUnitRows(BakeContext* c, const PlannedUnit& u,
+                                                std::size_t begin, std::size_t end,
+                                                std::size_t* raysCast) {
+  if (!unitSplitsByVertex(u))
+    return core::Status::internal("unit '" + u.id + "' cannot be baked in vertex blocks");
+  const UnitParts parts = unitParts(*c, u);
+  PrtSettings ps = prtSettingsOf(*c, u);
+  ps.mode = PrtMode::kShadowed;
+  // Only the targets' vertices inside [begin, end) of their concatenation are traced.
+  ps.bakeObjects.assign(parts.scene.size(), 0);
+  ps.bakeVertexRanges.assign(parts.scene.size(), {0, 0});
+  std::size_t offset = 0;
+  for (std::size_t t : parts.targets) {
+    const std::size_t nv = parts.scene[t].vertexCount();
+    const std::size_t b = std::clamp(begin, offset, offset + nv) - offset;
+    const std::size_t e = std::clamp(end, offset, offset + nv) - offset;
+    if (b < e) {
+      ps.bakeObjects[t] = 1;
+      ps.bakeVertexRanges[t] = {std::uint32_t(b), std::uint32_t(e)};
     }
-    PrtResult prt;
-    const bool sh = u.kind == UnitKind::kShadowed || u.kind == UnitKind::kInterreflected;
-    if (sh) {
-      PrtSettings ps;
-      ps.order = u.order;
-      ps.rays = u.rays;
-      ps.seed = scene.seed;
-      ps.threads = options.threads;
-      ps.rgb = true;
-      std::vector<MeshObject> traced;
-      if (u.analytic) {
-        // Convex and isolated: only the object itself, and no rays.
-        ps.mode = PrtMode::kUnshadowed;
+    offset += nv;
+  }
+  PrtStats st;
+  auto r = bakePrt(parts.scene, ps, &st);
+  if (!r) return r.status();
+  if (r->channels != 3)
+    return core::Status::internal("unit '" + u.id + "': a scene bake's transfer is RGB");
+  *raysCast = st.raysCast;
+  const std::size_t row = unitRowFloats(u);
+  std::vector<float> rows;
+  rows.reserve((end - begin) * row);
+  offset = 0;
+  for (std::size_t t : parts.targets) {
+    const std::size_t nv = parts.scene[t].vertexCount();
+    const std::size_t b = std::clamp(begin, offset, offset + nv) - offset;
+    const std::size_t e = std::clamp(end, offset, offset + nv) - offset;
+    const std::vector<float>& tr = r->objects[t].transfer;
+    rows.insert(rows.end(), tr.begin() + std::ptrdiff_t(b * row),
+                tr.begin() + std::ptrdiff_t(e * row));
+    offset += nv;
+  }
+  return rows;
+}
+
+core::Status writeUnitPackFromRows(BakeContext* c, const PlannedUnit& u, const UnitKey& key,
+                                   std::vector<float> rows, const std::string& packPath) {
+  UnitParts parts = unitParts(*c, u);
+  const std::size_t row = unitRowFloats(u);
+  if (rows.size() != unitTargetVertices(*c, u) * row)
+    return core::Status::internal("unit '" + u.id + "': " + std::to_string(rows.size() / row) +
+                                  " rows for " + std::to_string(unitTargetVertices(*c, u)) +
+                                  " vertices");
+  PrtResult prt;
+  prt.order = u.order;
+  prt.channels = 3;
+  prt.mode = PrtMode::kShadowed;
+  prt.objects.resize(parts.scene.size());
+  std::size_t offset = 0;
+  for (std::size_t t : parts.targets) {
+    const std::size_t n = parts.scene[t].vertexCount() * row;
+    prt.objects[t].name = parts.scene[t].name;
+    prt.objects[t].albedoInTransfer = !parts.scene[t].albedoPerFragment();
+    prt.objects[t].transfer.assign(rows.begin() + std::ptrdiff_t(offset),
+                                   rows.begin() + std::ptrdiff_t(offset + n));
+    offset += n;
+  }
+  rows = {};
+  return writeUnitPack(*c, u, key, packObjectsOf(parts, &prt), packPath);
+}
+
+core::Status bakeUnitPack(BakeContext* c, const PlannedUnit& u, const UnitKey& key,
+                          const std::string& packPath, UnitRun* runOut) {
+  UnitRun& run = *runOut;
+  UnitParts parts = unitParts(*c, u);
+  std::vector<MeshObject>& sceneParts = parts.scene;
+  const std::vector<std::size_t>& targetPartIdx = parts.targets;
+  PrtResult prt;
+  const bool sh = u.kind == UnitKind::kShadowed || u.kind == UnitKind::kInterreflected;
+  if (sh) {
+    PrtSettings ps = prtSettingsOf(*c, u);
+    if (u.analytic) {
+      // Convex and isolated: only the object itself, and no rays.
+      ps.mode = PrtMode::kUnshadowed;
+      PrtStats st;
+      auto r = bakePrt(sceneParts, ps, &st);
+      if (!r) return r.status();
+      prt = std::move(*r);
+    } else {
+      ps.mode = PrtMode::kShadowed;
+      if (u.refine.enabled) {
+        auto r = refineReceivers(sceneParts, targetPartIdx, ps, u.refine, &run);
+        if (!r) return r.status();
+        prt = std::move(*r);
+      } else {
+        // Only the targets' rows are stored, so only their vertices are traced (the rest of the
+        // ray scene occludes); the same rows a sharded bake's vertex blocks give.
+        ps.bakeObjects.assign(sceneParts.size(), 0);
+        for (std::size_t t : targetPartIdx) ps.bakeObjects[t] = 1;
         PrtStats st;
         auto r = bakePrt(sceneParts, ps, &st);
         if (!r) return r.status();
         prt = std::move(*r);
-      } else {
-        ps.mode = PrtMode::kShadowed;
-        if (u.refine.enabled) {
-          auto r = refineReceivers(sceneParts, targetPartIdx, ps, u.refine, &run);
-          if (!r) return r.status();
-          prt = std::move(*r);
-        } else {
-          PrtStats st;
-          auto r = bakePrt(sceneParts, ps, &st);
-          if (!r) return r.status();
-          prt = std::move(*r);
-          run.raysCast += st.raysCast;
-        }
-        if (u.kind == UnitKind::kInterreflected) {
-          double energy = dcEnergy(prt, targetPartIdx);
-          run.bounceStop = "reached the maximum of " + std::to_string(u.maxBounces) + " bounces";
-          for (int k = 1; k <= u.maxBounces; ++k) {
-            ps.mode = PrtMode::kInterreflected;
-            ps.bounces = k;
-            PrtStats sk;
-            auto rk = bakePrt(sceneParts, ps, &sk);
-            if (!rk) return rk.status();
-            run.raysCast += sk.raysCast;
-            const double ek = dcEnergy(*rk, targetPartIdx);
-            const double fraction = energy > 0 ? (ek - energy) / energy : 0.0;
-            prt = std::move(*rk);
-            run.bouncesGathered = k;
-            run.bounceFractions.push_back(fraction);
-            energy = ek;
-            if (fraction < u.stopFraction) {
-              std::ostringstream s;
-              s << "bounce " << k << " added " << fraction << " of the energy so far, below "
-                << u.stopFraction;
-              run.bounceStop = s.str();
-              break;
-            }
+        run.raysCast += st.raysCast;
+      }
+      if (u.kind == UnitKind::kInterreflected) {
+        ps.bakeObjects.clear();
+        double energy = dcEnergy(prt, targetPartIdx);
+        run.bounceStop = "reached the maximum of " + std::to_string(u.maxBounces) + " bounces";
+        for (int k = 1; k <= u.maxBounces; ++k) {
+          ps.mode = PrtMode::kInterreflected;
+          ps.bounces = k;
+          PrtStats sk;
+          auto rk = bakePrt(sceneParts, ps, &sk);
+          if (!rk) return rk.status();
+          run.raysCast += sk.raysCast;
+          const double ek = dcEnergy(*rk, targetPartIdx);
+          const double fraction = energy > 0 ? (ek - energy) / energy : 0.0;
+          prt = std::move(*rk);
+          run.bouncesGathered = k;
+          run.bounceFractions.push_back(fraction);
+          energy = ek;
+          if (fraction < u.stopFraction) {
+            std::ostringstream s;
+            s << "bounce " << k << " added " << fraction << " of the energy so far, below "
+              << u.stopFraction;
+            run.bounceStop = s.str();
+            break;
           }
         }
       }
     }
-    std::vector<PackObject> packObjects;
-    for (std::size_t t = 0; t < targetPartIdx.size(); ++t) {
-      const MeshObject& m = sceneParts[targetPartIdx[t]];
-      PackObject o = packObjectOf(m);
-      if (sh) {
-        o.transferOrder = std::uint32_t(prt.order);
-        o.transferChannels = std::uint32_t(prt.channels);
-        o.albedoInTransfer = prt.objects[targetPartIdx[t]].albedoInTransfer;
-        o.transfer = std::move(prt.objects[targetPartIdx[t]].transfer);
-      }
-      packObjects.push_back(std::move(o));
-    }
-    if (u.kind == UnitKind::kWavelet) {
-      auto w = runWaveletStep(sceneParts, targetPartNames, u.wavelet, scene.seed, options.threads,
-                              &packObjects);
-      if (!w) return w.status();
-      run.raysCast = w->raysCast;
-      run.extra = {{"rows", w->rows},
-                   {"non_zeros", w->nonZeros},
-                   {"matrix_bytes", w->matrixBytes},
-                   {"stored", w->stored}};
-      run.note = w->note;
-    }
-    PackBuilder pack;
-    json objs = json::array();
-    for (PackObject& o : packObjects) {
-      objs.push_back(o.name);
-      if (core::Status s = pack.addObject(std::move(o)); !s) return s;
-    }
-    json meta = {{"tool", options.toolVersion},
-                 {"kind", u.kind == UnitKind::kMesh ? "mesh" : (sh ? "sh-prt" : "wavelet")},
-                 {"unit", u.id},
-                 {"settings", settings},
-                 {"objects", objs}};
-    if (sh)
-      meta["convention"] = {
-          {"basis", "real orthonormal SH, index l(l+1)+m, Condon-Shortley phase"},
-          {"frame", "world directions of the unit's prototype, glTF frame"},
-          {"quantity",
-           "transfer T: exit radiance B = sum_i L_i T_i; T includes albedo/pi, the "
-           "clamped cosine and visibility; objects whose albedo_in_transfer is false (textured) "
-           "were baked for albedo 1 at the receiver: B = albedo x base-colour texture x "
-           "sum_i L_i T_i per fragment"}};
-    if (core::Status s = pack.setMetadataJson(meta.dump()); !s) return s;
-    if (core::Status s = pack.write(c->path(file)); !s) return s;
-    run.status = "baked";
-    ++c->baked;
   }
-  run.seconds = since(t0);
+  std::vector<PackObject> packObjects = packObjectsOf(parts, sh ? &prt : nullptr);
+  if (u.kind == UnitKind::kWavelet) {
+    auto w = runWaveletStep(sceneParts, parts.targetNames, u.wavelet, c->scene.seed,
+                            c->options.threads, &packObjects);
+    if (!w) return w.status();
+    run.raysCast = w->raysCast;
+    run.extra = {{"rows", w->rows},
+                 {"non_zeros", w->nonZeros},
+                 {"matrix_bytes", w->matrixBytes},
+                 {"stored", w->stored}};
+    run.note = w->note;
+  }
+  if (core::Status s = writeUnitPack(*c, u, key, std::move(packObjects), packPath); !s) return s;
+  run.status = "baked";
+  return core::Status::ok();
+}
+
+json unitRunJson(const UnitRun& r) {
+  return {{"refinement", r.refinement},
+          {"warnings", r.warnings},
+          {"status", r.status},
+          {"seconds", r.seconds},
+          {"rays_cast", r.raysCast},
+          {"bounces_gathered", r.bouncesGathered},
+          {"bounce_fractions", r.bounceFractions},
+          {"bounce_stop", r.bounceStop},
+          {"extra", r.extra},
+          {"note", r.note}};
+}
+
+UnitRun unitRunFromJson(const json& j) {
+  UnitRun r;
+  if (!j.is_object()) return r;
+  if (j.contains("refinement")) r.refinement = j["refinement"];
+  r.warnings = j.value("warnings", std::vector<std::string>{});
+  r.status = j.value("status", "");
+  r.seconds = j.value("seconds", 0.0);
+  r.raysCast = j.value("rays_cast", std::size_t(0));
+  r.bouncesGathered = j.value("bounces_gathered", 0);
+  r.bounceFractions = j.value("bounce_fractions", std::vector<double>{});
+  r.bounceStop = j.value("bounce_stop", "");
+  r.extra = j.value("extra", json::object());
+  r.note = j.value("note", "");
+  return r;
+}
+
+core::Status recordUnit(BakeContext* c, const PlannedUnit& u, const UnitKey& key,
+                        const UnitRun& run, UnitRecord* record, json* report,
+                        std::map<std::size_t, json>* computedOut,
+                        std::map<std::size_t, json>* skippedOut) {
+  const SceneDesc& scene = c->scene;
+  std::map<std::size_t, json>& computed = *computedOut;
+  std::map<std::size_t, json>& skipped = *skippedOut;
+  const std::string file = u.id + ".pnb";
   core::Expected<std::uint64_t> oh = hashFile(c->path(file));
   if (!oh) return oh.status();
-
   json targets = json::array(), sceneNames = json::array(), instances = json::array();
   for (std::size_t i : u.targets) targets.push_back(scene.objects[i].name);
   for (std::size_t i : u.scene) sceneNames.push_back(scene.objects[i].name);
@@ -408,14 +536,14 @@ core::Status bakeUnit(BakeContext* c, const PlannedUnit& u, UnitRecord* record, 
   record->id = u.id;
   record->kind = unitKindName(u.kind);
   record->file = file;
-  record->hash = hash;
+  record->hash = key.hash;
   record->outputHash = hashHex(*oh);
   record->headerCrc = *crc;
-  record->settings = settings;
+  record->settings = key.settings;
   for (std::size_t i : u.targets) record->targets.push_back(scene.objects[i].name);
   for (std::size_t i : u.scene) record->raySceneNames.push_back(scene.objects[i].name);
   for (std::size_t i : u.instances) record->instances.push_back(scene.objects[i].name);
-  record->inputs.assign(unitInputs.begin(), unitInputs.end());
+  record->inputs = key.inputs;
   json ru = {{"id", u.id},
              {"kind", unitKindName(u.kind)},
              {"status", run.status},
