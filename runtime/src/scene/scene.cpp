@@ -18,6 +18,8 @@ const char* drawnPathName(DrawnPath p) {
       return "wavelet";
     case DrawnPath::kIrradiance:
       return "irradiance";
+    case DrawnPath::kGlossy:
+      return "glossy";
     default:
       return "none";
   }
@@ -84,6 +86,8 @@ core::Status Scene::Impl::upload() {
         if (!buffers) return named(buffers.status(), label);
         d->sh.emplace(std::move(*buffers));
         d->caps.maxShOrder = src.order;
+        if (v.glossy(part.sh))
+          if (core::Status st = uploadGlossy(*d, info, v, part.sh); !st) return named(st, label);
         d->shLighting.reserve(std::size_t(core::kMaxShOrder * core::kMaxShOrder));
         info.bakedOrder = src.order;
         shOrder = std::max(shOrder, src.order);
@@ -321,6 +325,9 @@ core::Status Scene::setPathOverride(std::size_t i, const PathOverride& o) {
     return core::Status::invalid("'" + info.name +
                                  "' has no wavelet transport (bake it as a hero with "
                                  "all_frequency, or with penumbra-bake wavelet)");
+  if (o.mode == Mode::kGlossy && !d.glossy)
+    return core::Status::invalid("'" + info.name +
+                                 "' has no glossy transfer (bake it with the glossy effect)");
   if (o.mode == Mode::kWavelet && o.terms == 0)
     return core::Status::invalid("'" + info.name + "': wavelet terms must be at least 1");
   d.override = o;

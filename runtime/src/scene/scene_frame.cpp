@@ -83,15 +83,17 @@ void Scene::Impl::choosePath(Drawable& d, DrawableInfo& info) {
   runtime::ObjectCapabilities caps = d.caps;
   caps.maxShOrder = d.sh && effects.shadows ? d.caps.maxShOrder : 0;
   caps.wavelet = d.relighter && effects.allFrequency ? &d.waveletInfo : nullptr;
+  caps.glossy = d.glossy && effects.shadows ? &d.glossy->info : nullptr;
   const SpectrumSlot* slot = slotFor(caps.wavelet ? d.transport.faceSize : 0);
   const runtime::LightingSpectrum& s = *slot->spectrum;
   info.path = DrawnPath::kIrradiance;
   info.shOrder = irradianceOrder;
   info.terms = 0;
-  if (caps.maxShOrder > 0 || caps.wavelet) {
+  if (caps.maxShOrder > 0 || caps.wavelet || caps.glossy) {
     info.decision = chooser.choose(caps, info.screenPixels, s, &d.state);
-    info.path = info.decision.path == runtime::LightingPath::kWavelet ? DrawnPath::kWavelet
-                                                                      : DrawnPath::kSh;
+    info.path = info.decision.path == runtime::LightingPath::kWavelet  ? DrawnPath::kWavelet
+                : info.decision.path == runtime::LightingPath::kGlossy ? DrawnPath::kGlossy
+                                                                       : DrawnPath::kSh;
     info.shOrder = info.decision.shOrder;
     info.terms = info.decision.terms;
   }
@@ -117,6 +119,15 @@ void Scene::Impl::choosePath(Drawable& d, DrawableInfo& info) {
     case Mode::kIrradiance:
       info.path = DrawnPath::kIrradiance;
       break;
+    case Mode::kGlossy:
+      if (caps.glossy) {
+        info.path = DrawnPath::kGlossy;
+        info.shOrder = caps.glossy->order;
+      } else {
+        info.path = caps.maxShOrder > 0 ? DrawnPath::kSh : DrawnPath::kIrradiance;
+        info.shOrder = caps.maxShOrder;
+      }
+      break;
     case Mode::kAuto:
       break;
   }
@@ -128,6 +139,10 @@ void Scene::Impl::choosePath(Drawable& d, DrawableInfo& info) {
     case DrawnPath::kWavelet:
       info.estimatedError = chooser.waveletError(caps, s, info.terms, &d.state);
       info.estimatedCostMs = chooser.waveletCostMs(caps, s, info.terms, &d.state);
+      break;
+    case DrawnPath::kGlossy:
+      info.estimatedError = chooser.glossyError(*caps.glossy, s, info.shOrder);
+      info.estimatedCostMs = chooser.glossyCostMs(*caps.glossy, info.vertices, info.shOrder);
       break;
     default:
       info.shOrder = irradianceOrder;
@@ -175,6 +190,8 @@ core::Status Scene::Impl::prepare(Drawable& d, DrawableInfo& info) {
         d.waveletLitTerms = info.terms;
       }
       return core::Status::ok();
+    case DrawnPath::kGlossy:
+      return prepareGlossy(d, info);
     default:
       return ensurePlain(d);
   }
@@ -205,8 +222,9 @@ void Scene::draw() {
   const gl::ScopedDrawState state(gl::kOpaqueState);
   const glm::dmat4 view = m.camera.view();
   const glm::dmat4 projection = m.camera.projection(double(m.viewportWidth) / m.viewportHeight);
-  bool sh = false, wavelet = false, irradiance = false;
+  bool sh = false, wavelet = false, irradiance = false, glossy = false;
   for (const auto& d : m.drawables) {
+    glossy = glossy || d->path == DrawnPath::kGlossy;
     sh = sh || d->path == DrawnPath::kSh;
     wavelet = wavelet || d->path == DrawnPath::kWavelet;
     irradiance = irradiance || d->path == DrawnPath::kIrradiance;
@@ -214,6 +232,7 @@ void Scene::draw() {
   if (sh) m.prt.setCamera(view, projection);
   if (wavelet) m.vertexColors.setCamera(view, projection);
   if (irradiance) m.irradiance.setCamera(view, projection);
+  if (glossy) m.glossyShading->setCamera(view, projection, m.camera.eye);
   // Opaque and masked drawables first, then BLEND ones back to front over them with depth writes
   // off (glTF's alpha blending: src alpha, one minus src alpha).
   auto drawPath = [&](Drawable& d) {
@@ -235,6 +254,9 @@ void Scene::draw() {
       case DrawnPath::kIrradiance:
         m.irradiance.setSurface(d.surface);
         m.irradiance.draw(*d.plain, world, d.albedo);
+        break;
+      case DrawnPath::kGlossy:
+        m.drawGlossy(d);
         break;
       case DrawnPath::kNone:
         break;
