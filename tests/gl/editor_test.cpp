@@ -2,11 +2,11 @@
 // environment and saves screenshots of the 3D view; each must match penumbra-render's PNG of the
 // same settings (an independent program: headless EGL, its own CLI and frame setup) and the two
 // rotations must differ. PNG pixels are compared as 8-bit sRGB values.
+#include "png_file.h"
 #include "run_process.h"
 #include "test_data.h"
 
 #include <gtest/gtest.h>
-#include <stb_image.h>
 
 #include <algorithm>
 #include <cmath>
@@ -19,22 +19,6 @@
 
 namespace penumbra::test {
 namespace {
-
-struct Png {
-  int width = 0, height = 0;
-  std::vector<unsigned char> rgb;
-};
-
-Png loadPng(const std::string& path) {
-  Png p;
-  int channels = 0;
-  unsigned char* data = stbi_load(path.c_str(), &p.width, &p.height, &channels, 3);
-  if (data) {
-    p.rgb.assign(data, data + std::size_t(p.width) * std::size_t(p.height) * 3);
-    stbi_image_free(data);
-  }
-  return p;
-}
 
 struct Difference {
   double mean = 0;  // mean |a − b| over all channels, in 8-bit steps / 255

@@ -3,11 +3,11 @@
 // must give the same picture: the sample and penumbra-render byte for byte (both headless EGL),
 // the editor (a GLFW window under Xvfb, GLX) within its context's rounding. A different rotation
 // must give a different picture, so the comparison can fail.
+#include "png_file.h"
 #include "run_process.h"
 #include "test_data.h"
 
 #include <gtest/gtest.h>
-#include <stb_image.h>
 
 #include <algorithm>
 #include <cmath>
@@ -18,22 +18,6 @@
 
 namespace penumbra::test {
 namespace {
-
-struct Png {
-  int width = 0, height = 0;
-  std::vector<unsigned char> rgb;
-};
-
-Png loadPng(const std::string& path) {
-  Png p;
-  int channels = 0;
-  unsigned char* data = stbi_load(path.c_str(), &p.width, &p.height, &channels, 3);
-  if (data) {
-    p.rgb.assign(data, data + std::size_t(p.width) * std::size_t(p.height) * 3);
-    stbi_image_free(data);
-  }
-  return p;
-}
 
 // Mean and largest |a − b| over every channel of every pixel, in 8-bit steps.
 std::pair<double, int> difference(const Png& a, const Png& b) {
