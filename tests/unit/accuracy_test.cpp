@@ -289,4 +289,28 @@ TEST_F(AccuracySmall, ErrorDoesNotGrowWithRays) {
   EXPECT_LT(rows->back().errorVertex, 0.5 * rows->front().errorVertex);
 }
 
+// Inverse lighting's curve: a convex sphere's noise-free photo gives back the map's order-3 SH
+// (every band is observable there), and 10% noise costs accuracy.
+TEST(AccuracyInverse, NoiseFreeConvexRecoveryAndNoiseCost) {
+  PENUMBRA_REQUIRE_DATA(path, "envmaps/royal_esplanade_1k.hdr");
+  auto env = bake::loadEnvironment(path, {});
+  ASSERT_TRUE(env) << env.status().message();
+  bench::BenchMap map{"royal_esplanade", std::move(*env), 0.0};
+  bench::BenchMeshEntry mesh{"sphere", sphereMesh(600), {}, 0};
+  bench::InverseSweep sweep;
+  sweep.modes = {bake::PrtMode::kUnshadowed};
+  sweep.orders = {3};
+  sweep.noise = {0.0, 0.1};
+  sweep.imageSize = 48;
+  auto rows = bench::sweepInverseLighting(map, mesh, sweep, 1, 1);
+  ASSERT_TRUE(rows) << rows.status().message();
+  ASSERT_EQ(rows->size(), 2u);
+  EXPECT_EQ((*rows)[0].knob, "inverse_lighting:unshadowed:noise0%");
+  EXPECT_LT((*rows)[0].errorVertex, 1e-4);
+  EXPECT_GT((*rows)[1].errorVertex, 10 * (*rows)[0].errorVertex);
+  // The observations are the vertices the camera sees: a little over half of the sphere's 600.
+  EXPECT_GT((*rows)[0].vertices, 250u);
+  EXPECT_LT((*rows)[0].vertices, 600u);
+}
+
 }  // namespace

@@ -9,6 +9,7 @@
 // knob changes) and frame milliseconds (the per-frame CPU runtime work the knob changes).
 #pragma once
 
+#include <penumbra/bake/prt_bake.h>
 #include <penumbra/bake/scene_mesh.h>
 #include <penumbra/bake/wavelet_bake.h>
 #include <penumbra/core/environment.h>
@@ -145,7 +146,7 @@ struct AccuracyConfig {
 
 // Every knob, grouped by CSV file stem ("sh_order", "sh_window", "prt_rays", "prt_bounces",
 // "wavelet_terms", "wavelet_bits", "wavelet_cube", "wavelet_rays_per_texel",
-// "ng2003_sh_vs_wavelet").
+// "ng2003_sh_vs_wavelet", "inverse_lighting").
 struct KnobTable {
   std::string file;
   std::vector<AccuracyRow> rows;
@@ -188,6 +189,23 @@ core::Expected<std::vector<KnobTable>> sweepWavelet(const BenchMap& map, const B
                                                     const VertexImage& image,
                                                     const WaveletSweep& sweep, int runs,
                                                     int threads);
+
+// Inverse lighting (bake/inverse): recovered SH against the map's for each transfer mode, order
+// and noise level (a fraction of the mean pixel). errorVertex: the coefficients' relative L2;
+// errorImage: the fit against the noise-free photo over the used pixels; bakeSeconds: building the
+// operator (transfer bake + rays); frameMs: the solve (QR, GSVD, GCV). `vertices` holds the used
+// pixels.
+struct InverseSweep {
+  std::vector<bake::PrtMode> modes = {bake::PrtMode::kUnshadowed, bake::PrtMode::kShadowed};
+  std::vector<int> orders = {2, 3, 4, 6, 8};
+  std::vector<double> noise = {0.0, 0.001, 0.01, 0.1};
+  int rays = 256;
+  int imageSize = 96;
+};
+core::Expected<std::vector<AccuracyRow>> sweepInverseLighting(const BenchMap& map,
+                                                              const BenchMeshEntry& mesh,
+                                                              const InverseSweep& sweep, int runs,
+                                                              int threads);
 
 // Summary helpers: the knee of a curve (first point after which the log-log slope of error against
 // the knob's time falls below `slope` in magnitude, i.e. doubling the time buys less than

@@ -92,6 +92,16 @@ core::Expected<std::vector<KnobTable>> runAccuracy(const AccuracyConfig& c) {
     }
   }
   tables.insert(tables.end(), wavelet.begin(), wavelet.end());
+
+  // Inverse lighting on the first mesh under the first map: order × noise × occlusion.
+  InverseSweep is;
+  is.imageSize = c.quick ? 64 : 128;
+  is.rays = c.quick ? 64 : 256;
+  if (c.quick) is.orders = {2, 3, 4};
+  say("inverse_lighting on " + c.maps.at(0).name + " / " + c.meshes.at(0).name);
+  auto inv = sweepInverseLighting(c.maps.at(0), c.meshes.at(0), is, c.runs, c.threads);
+  if (!inv) return inv.status();
+  tables.push_back({"inverse_lighting", *inv});
   for (auto& t : tables)
     for (auto& r : t.rows) r.scene = c.scene;
   return tables;

@@ -4,12 +4,14 @@
 // Ramamoorthi & Hanrahan 2003), or an imported mesh lit by SH irradiance (Ramamoorthi & Hanrahan
 // 2001). A per-pixel (--view) wavelet pack is written as its relit image without GL.
 #include "builtin_sphere.h"
+#include "ratio_render.h"
 
 #include <penumbra/bake/env_loader.h>
 #include <penumbra/bake/image_writer.h>
 #include <penumbra/bake/import.h>
 #include <penumbra/bake/mesh_pack.h>
 #include <penumbra/bake/output_paths.h>
+#include <penumbra/bake/photo_input.h>
 #include <penumbra/core/environment_lighting.h>
 #include <penumbra/core/rotation.h>
 #include <penumbra/gl/draw_state.h>
@@ -43,6 +45,8 @@ struct Args {
   std::string mesh, pack, sceneDir, env, environment, layout = "auto", window = "auto";
   std::string shading = "fragment", camera = "auto", out, exr, albedo, tone = "aces";
   std::string background = "env", path = "baked", select = "area";
+  std::string ratioPhoto, ratioLighting;  // ratio-image relighting (ratio_render.h)
+  double ratioGuard = bake::kDefaultRatioGuard;
   int order = 3, width = 1024, height = 768, terms = 200, threads = 0;
   double rotateYDeg = 0, exposure = 0, fov = 40, budget = 0.01;
   // Options given explicitly (combinations that make no sense are usage errors).
@@ -50,6 +54,7 @@ struct Args {
               *widthOption = nullptr, *heightOption = nullptr, *fovOption = nullptr,
               *orderOption = nullptr;
   bool given(const CLI::Option* o) const { return o && o->count() > 0; }
+  std::vector<std::string> setAlbedo;  // NAME=R,G,B: re-shading edits (runtime/reshade.h)
 };
 
 core::WaveletPriority priorityOf(const std::string& select) {
@@ -178,11 +183,28 @@ core::Status checkArgs(const Args& a) {
     return core::Status::usage("nothing to write: give -o OUT.png and/or --exr OUT.exr");
   if (!std::isfinite(a.rotateYDeg) || !std::isfinite(a.exposure))
     return core::Status::usage("--rotate-y and --exposure must be finite");
+  if (a.ratioPhoto.empty() != a.ratioLighting.empty())
+    return core::Status::usage("ratio relighting needs both --ratio-photo and --ratio-lighting");
   return core::Status::ok();
 }
 
-int run(const Args& a) {
+int run(Args a) {
   if (core::Status s = checkArgs(a); !s) return fail(s);
+  // Ratio relighting: the photo's size is the view's (a different --width/--height is an error).
+  std::optional<core::ImageRgb> ratioPhoto;
+  if (!a.ratioPhoto.empty()) {
+    auto photo = bake::loadPhoto(a.ratioPhoto);
+    if (!photo) return fail(photo.status());
+    if ((a.given(a.widthOption) && a.width != photo->width) ||
+        (a.given(a.heightOption) && a.height != photo->height))
+      return fail(core::Status::invalid(
+          a.ratioPhoto + " is " + std::to_string(photo->width) + "x" +
+          std::to_string(photo->height) + " but --width/--height ask for " +
+          std::to_string(a.width) + "x" + std::to_string(a.height)));
+    a.width = photo->width;
+    a.height = photo->height;
+    ratioPhoto.emplace(std::move(*photo));
+  }
   bake::EnvLoadOptions envOptions;
   if (!bake::parseEnvLayout(a.layout, &envOptions.layout))
     return fail(core::Status::usage(
@@ -301,6 +323,24 @@ int run(const Args& a) {
   if (core::Status st = s.setEnvironmentRotation(core::rotationAboutY(a.rotateYDeg)); !st)
     return fail(st);
   if (core::Status st = applyPathPolicy(a, &s); !st) return fail(st);
+  // Albedo edits through the pack's re-shading expression (penumbra-bake reshade), no re-bake.
+  for (const std::string& edit : a.setAlbedo) {
+    const std::size_t eq = edit.rfind('=');
+    glm::vec3 rho;
+    if (eq == std::string::npos || !parseRgb(edit.substr(eq + 1), &rho))
+      return fail(core::Status::usage("--set-albedo '" + edit + "' is not NAME=R,G,B"));
+    const std::string name = edit.substr(0, eq);
+    bool found = false;
+    for (const scene::EditableAlbedo& e : s.editableAlbedos()) {
+      if (e.name != name) continue;
+      found = true;
+      if (core::Status st = s.setEditableAlbedo(e.drawable, rho); !st)
+        return fail(core::Status::usage("--set-albedo '" + edit + "': " + st.message()));
+    }
+    if (!found)
+      return fail(core::Status::usage("--set-albedo '" + edit + "': '" + name +
+                                      "' has no editable albedo in this pack"));
+  }
 
   const double aspect = double(a.width) / double(a.height);
   scene::Camera camera;
@@ -313,6 +353,19 @@ int run(const Args& a) {
   }
   s.setCamera(camera, a.width, a.height);
   if (core::Status st = s.update(); !st) return fail(st);
+  if (ratioPhoto) {
+    bake::RatioRelightStats stats;
+    auto relit = renderRatio(s, s.currentEnvironment(), a.ratioLighting, *ratioPhoto, a.ratioGuard,
+                             &stats);
+    if (!relit) return fail(relit.status());
+    if (core::Status st = writeImages(a, *relit, tone); !st) return fail(st);
+    std::printf(
+        "penumbra-render: ratio relighting of %s: %zu pixels on the model, %zu guarded (render "
+        "under the recovered lighting <= %.3g x its mean: the new render used); %s\n",
+        a.ratioPhoto.c_str(), stats.covered, stats.guarded, a.ratioGuard,
+        context->describe().c_str());
+    return 0;
+  }
 
   auto fb = gl::Framebuffer::create(a.width, a.height);
   if (!fb) return fail(fb.status());
@@ -383,6 +436,9 @@ int main(int argc, char** argv) {
   app.add_option("--env", a.env,
                  "environment map: EXR or Radiance .hdr (file, directory or %s pattern of cube "
                  "faces); required unless --scene");
+  app.add_option("--set-albedo", a.setAlbedo,
+                 "NAME=R,G,B: a new albedo for an object the pack keeps editable (penumbra-bake "
+                 "reshade), interreflections re-evaluated without a re-bake");
   app.add_option("--environment", a.environment, "--scene: the baked map NAME (default: first)");
   app.add_option("--path", a.path,
                  "baked: every baked effect in full (SH at its order, heroes on wavelets with "
@@ -444,6 +500,17 @@ int main(int argc, char** argv) {
   app.add_option("-o,--output", a.out, "tone-mapped sRGB PNG");
   app.add_option("--exr", a.exr, "linear exit radiance as float RGB OpenEXR");
   app.add_option("--albedo", a.albedo, "linear albedo r,g,b in [0,1] for every object (--mesh)");
+  app.add_option("--ratio-photo", a.ratioPhoto,
+                 "ratio relighting: a linear photo (EXR/HDR) of the model in this view, relit "
+                 "from --ratio-lighting to --env as photo x render(new) / render(recovered)");
+  app.add_option("--ratio-lighting", a.ratioLighting,
+                 "ratio relighting: the photo's lighting as SH JSON (penumbra-bake "
+                 "inverse-lighting -o, or irradiance)");
+  app.add_option("--ratio-guard", a.ratioGuard,
+                 "ratio relighting: where render(recovered) <= GUARD x its mean over the model, "
+                 "the new render is used instead of the ratio")
+      ->check(CLI::Range(0.0, 0.5))
+      ->capture_default_str();
   app.set_version_flag("--version", "penumbra-render " PENUMBRA_VERSION " (" PENUMBRA_REVISION ")");
   try {
     app.parse(argc, argv);
@@ -461,7 +528,8 @@ int main(int argc, char** argv) {
   }
   // Outputs before any work: none may replace an input or the other output, both must be writable.
   if (penumbra::core::Status s = penumbra::bake::checkOutputPaths(
-          {a.mesh, a.pack, a.env, a.sceneDir}, {{"-o", a.out}, {"--exr", a.exr}});
+          {a.mesh, a.pack, a.env, a.sceneDir, a.ratioPhoto, a.ratioLighting},
+          {{"-o", a.out}, {"--exr", a.exr}});
       !s) {
     std::fprintf(stderr, "penumbra-render: %s\n", s.message().c_str());
     return s.exitCode();
