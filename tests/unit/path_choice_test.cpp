@@ -4,12 +4,15 @@
 // on an unshadowed diffuse sphere vs brute-force irradiance over the map, wavelets with k terms vs
 // all terms on a dense unshadowed transport.
 #include <penumbra/bake/env_loader.h>
+#include <penumbra/core/brdf_table.h>
 #include <penumbra/core/environment.h>
+#include <penumbra/core/haar_rows.h>
 #include <penumbra/core/sh.h>
 #include <penumbra/core/sh_projection.h>
 #include <penumbra/core/wavelet_sparse.h>
 #include <penumbra/runtime/lighting_spectrum.h>
 #include <penumbra/runtime/path_choice.h>
+#include <penumbra/runtime/triple_relight.h>
 #include <penumbra/runtime/wavelet_relight.h>
 
 #include <gtest/gtest.h>
@@ -493,4 +496,99 @@ TEST(PathChooser, WaveletErrorEstimateWithinFactorOfAllTerms) {
     }
   }
   std::printf("worst wavelet factor %.3f\n", worst);
+}
+
+// Triple product objects: the triple path above tripleMinPixels with the fewest terms whose
+// estimate meets the budget (bisection checked against the neighbours), the documented cost, SH
+// below the threshold after M frames; and the estimate against the measured error of k terms
+// against all terms on visibility and BRDF tables built here (a sharp and a soft map).
+TEST(PathChooser, TripleTakesTheTriplePathWithTheFewestTermsWithinBudget) {
+  PENUMBRA_REQUIRE_DATA(sunPath, "envmaps/pedestrian_overpass_1k.hdr");
+  PENUMBRA_REQUIRE_DATA(overcastPath, "envmaps/royal_esplanade_1k.hdr");
+  // 300 vertices on a sphere, visibility 1 above the horizon with two blocking caps.
+  const std::size_t face = std::size_t(kN) * kN, lights = 6 * face;
+  const auto normals = fibonacciSphere(300);
+  core::HaarRowsOptions vo;
+  vo.quantize = false;
+  core::HaarRowsBuilder vb(kN, vo);
+  std::vector<glm::vec3> positions, nrm;
+  for (const glm::dvec3& n : normals) {
+    std::vector<float> v(lights, 0.0f);
+    for (int f = 0; f < 6; ++f)
+      for (int j = 0; j < kN; ++j)
+        for (int i = 0; i < kN; ++i) {
+          const glm::dvec3 d = core::cubeTexelDirection(core::CubeFace(f), kN, i, j);
+          const bool blocked = glm::dot(d, glm::normalize(glm::dvec3(1, 1, 0))) > 0.9 ||
+                               glm::dot(d, glm::dvec3(0, 0, 1)) > 0.95;
+          v[f * face + std::size_t(j) * kN + i] = glm::dot(d, n) > 0 && !blocked ? 1.0f : 0.0f;
+        }
+    vb.addTexelRow(v.data());
+    positions.emplace_back(n);
+    nrm.emplace_back(n);
+  }
+  const core::HaarRows vis = std::move(*vb.build());
+  core::BrdfTableLayout layout;
+  layout.faceSize = kN;
+  layout.normalFaceSize = 2;
+  layout.viewFaceSize = 2;
+  core::BrdfLobe lambert, ggx;
+  lambert.tint = glm::vec3(0.5f);
+  ggx.model = core::BrdfModel::kGgx;
+  ggx.roughness = 0.3f;
+  std::vector<core::BrdfTable> tables;
+  for (const core::BrdfLobe& l : {lambert, ggx})
+    tables.push_back(std::move(*core::buildBrdfTable(l, layout, vo)));
+  const runtime::TripleMaterialView material = runtime::tripleMaterialOf(tables);
+  const runtime::TripleObjectInfo info =
+      runtime::describeTripleProduct(core::viewOf(vis), material);
+  EXPECT_EQ(info.rows, 300u);
+  EXPECT_EQ(info.tableEntries, 24u * 24u);
+  EXPECT_DOUBLE_EQ(info.visibilityNonZeros, double(vis.nonZeros()));
+
+  const PathChooser chooser = makeChooser();
+  const PathChooserConfig& c = chooser.config();
+  runtime::ObjectCapabilities obj;
+  obj.maxShOrder = 4;
+  obj.vertices = 300;
+  obj.triple = &info;
+  EXPECT_NEAR(chooser.tripleCostMs(info, 100),
+              c.waveletFixedMs + c.tripleMsPerMillionNonZeros *
+                                     (info.visibilityNonZeros + 300 * (info.entryNonZeros + 200)) *
+                                     1e-6,
+              1e-12);
+  for (const char* name :
+       {"envmaps/pedestrian_overpass_1k.hdr", "envmaps/royal_esplanade_1k.hdr"}) {
+    const LightingSpectrum& s = spectrumOf(name);
+    PathState st;
+    Decision d = chooser.choose(obj, 400, s, &st);
+    ASSERT_EQ(d.path, LightingPath::kTriple) << d.reason;
+    ASSERT_GT(d.terms, 0u);
+    if (d.withinBudget && d.terms > 1) {
+      EXPECT_LE(chooser.tripleError(info, s, d.terms), kBudget);
+      EXPECT_GT(chooser.tripleError(info, s, d.terms - 1), kBudget);
+    }
+    // The estimate against the measured error of the chosen and a few other term counts.
+    runtime::TripleRelighter r(core::viewOf(vis), material, positions, nrm);
+    ASSERT_TRUE(r.setLightingWavelets(s.wavelets()));
+    std::vector<std::uint32_t> all(s.lights());
+    for (std::size_t j = 0; j < all.size(); ++j) all[j] = std::uint32_t(j);
+    const glm::vec3 eye(0, 1, 4);
+    std::vector<float> ref(900), out(900);
+    r.relightTerms(all, eye, ref.data());
+    std::printf("%s: %s\n     k  estimate  measured\n", name, d.reason.c_str());
+    for (std::size_t k : std::initializer_list<std::size_t>{10, 30, 100, 300, d.terms}) {
+      std::vector<std::uint32_t> terms(s.termOrder().begin(),
+                                       s.termOrder().begin() + std::ptrdiff_t(k));
+      std::sort(terms.begin(), terms.end());
+      r.relightTerms(terms, eye, out.data());
+      const double measured = relativeL2(out, ref), estimate = chooser.tripleError(info, s, k);
+      std::printf(" %5zu  %8.4f%%  %8.4f%%\n", k, 100 * estimate, 100 * measured);
+      // The lighting's truncation error bounds the product's here (the transport is a low pass);
+      // measured, not a theorem.
+      EXPECT_LE(measured, 1.5 * estimate + 1e-6) << name << " k " << k;
+    }
+    // Small on screen: SH after switchFrames frames.
+    for (int f = 0; f < c.switchFrames; ++f) d = chooser.choose(obj, 8, s, &st);
+    EXPECT_EQ(d.path, LightingPath::kSh) << d.reason;
+  }
 }

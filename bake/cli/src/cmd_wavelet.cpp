@@ -1,11 +1,15 @@
 // `penumbra-bake wavelet`: all-frequency wavelet transport (Ng, Ramamoorthi & Hanrahan 2003) of the
-// hero objects of a mesh file (or of the pixels of a fixed view), written as a .pnb 1.1 pack.
+// hero objects of a mesh file (or of the pixels of a fixed view), written as a .pnb 1.1 pack; with
+// --glossy, their triple product visibility and BRDF tables instead (Ng, Ramamoorthi & Hanrahan
+// 2004), a 1.6 pack.
 #include "cli_common.h"
 #include "depfile.h"
 
 #include <penumbra/bake/import.h>
 #include <penumbra/bake/pack_writer.h>
+#include <penumbra/bake/triple_material.h>
 #include <penumbra/bake/wavelet_bake.h>
+#include <penumbra/core/brdf_table.h>
 #include <penumbra/core/wavelet_cube.h>
 
 #include <cstdio>
@@ -27,6 +31,11 @@ struct WaveletArgs {
   int threads = 0;
   std::uint64_t seed = 1;
   float kd = 0.8f, ks = 0.2f, exponent = 32.0f;
+  // --glossy: the triple product instead of the diffuse transport.
+  std::string glossy;
+  int glossyNormals = 8, glossyViews = 4;
+  std::size_t brdfTerms = 128, visibilityTerms = 0;
+  float roughness = 0.5f, specular = 0.2f;
   std::string output;
   std::string report;
   bool quiet = false;
@@ -47,6 +56,112 @@ nlohmann::json transportJson(const std::string& name, const core::WaveletTranspo
           {"bytes_per_row", t.rows ? double(t.matrixBytes()) / t.rows : 0.0},
           {"dense_float_bytes", dense * 4},
           {"skipped_rows", skipped}};
+}
+
+core::Expected<core::BrdfModel> glossyModel(const std::string& name) {
+  if (name == "lambert") return core::BrdfModel::kLambert;
+  if (name == "blinn-phong") return core::BrdfModel::kBlinnPhong;
+  if (name == "ggx") return core::BrdfModel::kGgx;
+  return core::Status::usage("--glossy '" + name + "' is not lambert, blinn-phong or ggx");
+}
+
+nlohmann::json rowsJson(const core::HaarRows& r) {
+  return {{"rows", r.rows},
+          {"non_zeros", r.nonZeros()},
+          {"density", r.density()},
+          {"bytes", r.bytes()},
+          {"bytes_per_row", r.rows ? double(r.bytes()) / r.rows : 0.0}};
+}
+
+// The heroes' triple product visibility, and per distinct material its BRDF tables (a material
+// is shared by every hero with the same lobes).
+core::Status bakeGlossy(const WaveletArgs& args, bake::WaveletBakeSettings settings,
+                        const bake::ImportedScene& scene, bake::WaveletBakeStats& stats,
+                        const bake::WaveletProgress& progress, bake::PackBuilder& pack,
+                        nlohmann::json& objects, nlohmann::json& glossyJson) {
+  core::Expected<core::BrdfModel> model = glossyModel(args.glossy);
+  if (!model) return model.status();
+  settings.maxTermsPerRow = args.visibilityTerms;
+  core::BrdfTableLayout layout;
+  layout.faceSize = args.cube;
+  layout.normalFaceSize = args.glossyNormals;
+  layout.viewFaceSize = args.glossyViews;
+  if (core::Status s = core::validateBrdfTableLayout(layout); !s) return s;
+  const auto t0 = std::chrono::steady_clock::now();
+  core::Expected<std::vector<bake::TripleVisibility>> vis =
+      bake::bakeTripleVisibility(scene.objects, settings, &stats, progress);
+  if (!vis) return vis.status();
+  const double visibilitySeconds = secondsSince(t0);
+  bake::TripleMaterialSettings ms;
+  ms.model = *model;
+  ms.roughness = args.roughness;
+  ms.exponent = args.exponent;
+  ms.specular = args.specular;
+  core::HaarRowsOptions to;
+  to.quantize = args.bits != 0;
+  to.quantization.bits = args.bits == 0 ? 8 : args.bits;
+  to.maxTerms = args.brdfTerms;
+  std::vector<std::pair<std::vector<core::BrdfLobe>, std::shared_ptr<bake::PackTripleMaterial>>>
+      materials;
+  const auto same = [](const std::vector<core::BrdfLobe>& a, const std::vector<core::BrdfLobe>& b) {
+    if (a.size() != b.size()) return false;
+    for (std::size_t i = 0; i < a.size(); ++i)
+      if (a[i].model != b[i].model || a[i].exponent != b[i].exponent ||
+          a[i].roughness != b[i].roughness || a[i].f0 != b[i].f0 || a[i].tint != b[i].tint)
+        return false;
+    return true;
+  };
+  const auto t1 = std::chrono::steady_clock::now();
+  std::size_t tableBytes = 0, tableNonZeros = 0, tableEntries = 0;
+  for (bake::TripleVisibility& v : *vis) {
+    const bake::MeshObject& m = scene.objects[v.objectIndex];
+    const std::vector<core::BrdfLobe> lobes = bake::tripleLobesFor(m, ms);
+    std::shared_ptr<bake::PackTripleMaterial> material;
+    for (auto& [l, mat] : materials)
+      if (same(l, lobes)) material = mat;
+    if (!material) {
+      material = std::make_shared<bake::PackTripleMaterial>();
+      material->layout = layout;
+      for (const core::BrdfLobe& lobe : lobes) {
+        core::Expected<core::BrdfTable> t = core::buildBrdfTable(lobe, layout, to);
+        if (!t) return core::Status::invalid("object '" + m.name + "': " + t.status().message());
+        tableBytes += t->rows.bytes();
+        tableNonZeros += t->rows.nonZeros();
+        tableEntries += t->rows.rows;
+        material->lobes.push_back(std::move(*t));
+      }
+      materials.emplace_back(lobes, material);
+    }
+    nlohmann::json lobesJson = nlohmann::json::array();
+    for (const core::BrdfLobe& l : lobes)
+      lobesJson.push_back(
+          {{"model", core::brdfModelName(l.model)},
+           {"tint", {l.tint.x, l.tint.y, l.tint.z}},
+           {"roughness", l.model == core::BrdfModel::kGgx ? l.roughness : 0.0f},
+           {"f0", l.model == core::BrdfModel::kGgx ? l.f0 : 0.0f},
+           {"exponent", l.model == core::BrdfModel::kBlinnPhong ? l.exponent : 0.0f}});
+    objects.push_back({{"name", v.name},
+                       {"vertices", m.vertexCount()},
+                       {"triangles", m.triangleCount()},
+                       {"visibility", rowsJson(v.visibility)},
+                       {"skipped_rows", v.skippedRows.size()},
+                       {"lobes", lobesJson}});
+    bake::PackObject o = bake::packObjectOf(m);
+    o.triple = bake::PackTriple{std::move(v.visibility), material};
+    if (core::Status s = pack.addObject(std::move(o)); !s) return s;
+  }
+  glossyJson = {{"model", args.glossy},
+                {"normal_face_size", args.glossyNormals},
+                {"view_face_size", args.glossyViews},
+                {"brdf_terms", args.brdfTerms},
+                {"visibility_terms", args.visibilityTerms},
+                {"materials", materials.size()},
+                {"table_entries", tableEntries},
+                {"table_non_zeros", tableNonZeros},
+                {"table_bytes", tableBytes},
+                {"visibility_seconds", visibilitySeconds},
+                {"table_seconds", secondsSince(t1)}};
+  return core::Status::ok();
 }
 
 int runWavelet(const WaveletArgs& args) {
@@ -82,6 +197,9 @@ int runWavelet(const WaveletArgs& args) {
       return reportFailure(
           core::Status::usage("--object and --view cannot be combined: a view "
                               "shades every visible surface"));
+    if (!args.glossy.empty())
+      return reportFailure(core::Status::usage(
+          "--glossy and --view cannot be combined: the triple product relights vertices"));
   }
 
   core::Expected<bake::ImportedScene> scene =
@@ -95,6 +213,7 @@ int runWavelet(const WaveletArgs& args) {
   bake::WaveletBakeStats stats;
   bake::PackBuilder pack;
   nlohmann::json objects = nlohmann::json::array();
+  nlohmann::json glossyJson;
   if (image) {
     bake::WaveletMaterial material;
     material.kd = args.kd;
@@ -115,6 +234,11 @@ int runWavelet(const WaveletArgs& args) {
     o.imageHeight = std::uint32_t(camera.height);
     o.waveletDithered = args.dither && args.bits != 0;
     if (core::Status s = pack.addObject(std::move(o)); !s) return reportFailure(s);
+  } else if (!args.glossy.empty()) {
+    if (core::Status s =
+            bakeGlossy(args, settings, *scene, stats, progress, pack, objects, glossyJson);
+        !s)
+      return reportFailure(s);
   } else {
     core::Expected<std::vector<bake::WaveletObjectTransport>> r =
         bake::bakeWaveletTransport(scene->objects, settings, &stats, progress);
@@ -144,6 +268,7 @@ int runWavelet(const WaveletArgs& args) {
                                  {"rows", image ? "pixels" : "vertices"},
                                  {"hero_objects", args.objects},
                                  {"subdivide_to", args.subdivideTo}};
+  if (!glossyJson.is_null()) settingsJson["glossy"] = glossyJson;
   if (image) {
     settingsJson["view"] = camera.text;
     settingsJson["material"] = {{"kd", args.kd},
@@ -153,7 +278,9 @@ int runWavelet(const WaveletArgs& args) {
   }
   nlohmann::json meta = {
       {"tool", "penumbra-bake " PENUMBRA_VERSION},
-      {"kind", image ? "wavelet-image" : "wavelet-prt"},
+      {"kind", image                 ? "wavelet-image"
+               : args.glossy.empty() ? "wavelet-prt"
+                                     : "triple-product"},
       {"source", sourceJson(args.mesh)},
       {"settings", settingsJson},
       {"convention",
@@ -161,9 +288,13 @@ int runWavelet(const WaveletArgs& args) {
         {"frame",
          "world directions, glTF frame (right-handed, +Y up); cube faces of "
          "core/environment.h"},
-        {"quantity", image ? "T = V f_BlinnPhong max(n.w,0) dOmega; B = sum_j Ltilde_j Ttilde_j"
-                           : "T = V max(n.w,0) dOmega/pi (rho = 1); B_c = rho_c sum_j Ltilde_j "
-                             "Ttilde_j, Ltilde = Haar of raw texel radiance"}}},
+        {"quantity",
+         image ? "T = V f_BlinnPhong max(n.w,0) dOmega; B = sum_j Ltilde_j Ttilde_j"
+         : args.glossy.empty()
+             ? "T = V max(n.w,0) dOmega/pi (rho = 1); B_c = rho_c sum_j Ltilde_j "
+               "Ttilde_j, Ltilde = Haar of raw texel radiance"
+             : "V = unoccluded fraction per texel; rho~ = f_r max(n.w,0) dOmega per (normal, "
+               "view) slot; B_c = sum_lobes tint_c sum_ijk C_ijk Ltilde_i,c Vtilde_j rho~_k"}}},
       {"objects", objects}};
   if (core::Status s = pack.setMetadataJson(meta.dump()); !s) return reportFailure(s);
   if (core::Status s = writePack(pack, args.output); !s) return reportFailure(s);
@@ -226,8 +357,34 @@ Command registerWavelet(CLI::App& root) {
   app->add_option("--ks", args->ks, "--view: Blinn-Phong specular reflectance")
       ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
-  app->add_option("--exponent", args->exponent, "--view: Blinn-Phong exponent")
-      ->check(CLI::Range(0.0, 1.0e6))
+  app->add_option("--exponent", args->exponent,
+                  "--view, --glossy blinn-phong: Blinn-Phong exponent")
+      ->check(CLI::Range(0.0, 1.0e4))
+      ->capture_default_str();
+  app->add_option("--glossy", args->glossy,
+                  "bake the triple product (Ng 2004) instead: visibility and BRDF tables of a "
+                  "Lambert lobe plus lambert, blinn-phong or ggx (roughness from the glTF)")
+      ->check(CLI::IsMember({"lambert", "blinn-phong", "ggx"}));
+  app->add_option("--glossy-normals", args->glossyNormals,
+                  "--glossy: BRDF table normals on a 6xMxM cube")
+      ->check(CLI::Range(1, 64))
+      ->capture_default_str();
+  app->add_option("--glossy-views", args->glossyViews,
+                  "--glossy: BRDF table view directions on a 6xMxM cube")
+      ->check(CLI::Range(1, 64))
+      ->capture_default_str();
+  app->add_option("--brdf-terms", args->brdfTerms,
+                  "--glossy: Haar terms kept per BRDF table entry (0: all)")
+      ->capture_default_str();
+  app->add_option("--visibility-terms", args->visibilityTerms,
+                  "--glossy: Haar terms kept per vertex visibility (0: all)")
+      ->capture_default_str();
+  app->add_option("--roughness", args->roughness,
+                  "--glossy ggx: roughness where the file gives none")
+      ->check(CLI::Range(double(core::kGgxMinRoughness), 1.0))
+      ->capture_default_str();
+  app->add_option("--specular", args->specular, "--glossy blinn-phong: specular reflectance")
+      ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
   app->add_option("--subdivide-to", args->subdivideTo,
                   "subdivide each object until it has at least V vertices");

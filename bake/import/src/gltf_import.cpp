@@ -614,6 +614,13 @@ class GltfWalker {
       if (!(sm.baseColorFactor[c] >= 0.0f && sm.baseColorFactor[c] <= 1.0f))
         return Status::invalid(where + ": material " + std::to_string(material) +
                                " baseColorFactor outside [0, 1]");
+    sm.metallic = float(pbr.metallicFactor);
+    sm.roughness = float(pbr.roughnessFactor);
+    if (!(sm.metallic >= 0.0f && sm.metallic <= 1.0f && sm.roughness >= 0.0f &&
+          sm.roughness <= 1.0f))
+      return Status::invalid(where + ": material " + std::to_string(material) +
+                             " metallicFactor or roughnessFactor outside [0, 1]");
+    sm.metallicRoughness = true;
     const auto tr = m.extensions.find("KHR_materials_transmission");
     if (tr != m.extensions.end())
       sm.transmission =

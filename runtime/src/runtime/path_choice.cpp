@@ -40,20 +40,44 @@ std::string describe(const Option& o) {
                   o.path == LightingPath::kSh ? "sh" : "glossy", o.order, percent(o.error).c_str(),
                   o.cost);
   else
-    std::snprintf(buf, sizeof buf, "wavelet %zu terms (err %s, %.3g ms)", o.terms,
+    std::snprintf(buf, sizeof buf, "%s %zu terms (err %s, %.3g ms)",
+                  o.path == LightingPath::kTriple ? "triple" : "wavelet", o.terms,
                   percent(o.error).c_str(), o.cost);
   return buf;
 }
 
+bool termsPath(LightingPath p) { return p == LightingPath::kWavelet || p == LightingPath::kTriple; }
+
 bool sameChoice(const Option& o, const PathState& s) {
-  return o.path == s.path &&
-         (o.path == LightingPath::kWavelet ? o.terms == s.terms : o.order == s.shOrder);
+  return o.path == s.path && (termsPath(o.path) ? o.terms == s.terms : o.order == s.shOrder);
 }
 
 }  // namespace
 
 const char* lightingPathName(LightingPath p) {
-  return p == LightingPath::kSh ? "sh" : p == LightingPath::kWavelet ? "wavelet" : "glossy";
+  return p == LightingPath::kSh        ? "sh"
+         : p == LightingPath::kWavelet ? "wavelet"
+         : p == LightingPath::kGlossy  ? "glossy"
+                                       : "triple";
+}
+
+TripleObjectInfo describeTripleProduct(const core::HaarRowsView& visibility,
+                                       const TripleMaterialView& material) {
+  TripleObjectInfo info;
+  info.faceSize = visibility.faceSize;
+  info.rows = visibility.rows;
+  info.visibilityNonZeros = double(visibility.nonZeros);
+  info.tableEntries = core::brdfNormalSlots(material.layout);
+  bool viewDependent = false;
+  for (std::size_t l = 0; l < material.lobes.size(); ++l) {
+    viewDependent = viewDependent || material.lobes[l].viewDependent();
+    const core::HaarRowsView& t = material.tables[l];
+    if (t.rows > 0) info.entryNonZeros += double(t.nonZeros) / double(t.rows);
+  }
+  if (viewDependent)
+    info.tableEntries *=
+        6 * std::size_t(material.layout.viewFaceSize) * std::size_t(material.layout.viewFaceSize);
+  return info;
 }
 
 WaveletObjectInfo describeWaveletTransport(const core::WaveletTransport& t) {
@@ -96,6 +120,8 @@ core::Expected<PathChooser> PathChooser::Builder::build() const {
       return bad("SH order thresholds must be positive and strictly ascending");
   if (!(c.glossyMsPerMillionMultiplyAdds >= 0) || !(c.glossyMinPixels >= 0))
     return bad("glossy cost and minimum size must be >= 0");
+  if (!(c.tripleMsPerMillionNonZeros >= 0) || !(c.tripleMinPixels >= 0))
+    return bad("triple product cost and minimum size must be >= 0");
   if (!(c.hysteresis >= 1) || !std::isfinite(c.hysteresis))
     return bad("hysteresis factor must be >= 1");
   if (c.switchFrames < 1) return bad("switchFrames must be >= 1");
@@ -120,6 +146,18 @@ double PathChooser::glossyCostMs(const GlossyObjectInfo& g, std::size_t vertices
   return config_.glossyMsPerMillionMultiplyAdds * double(g.rows) * n2 * n2 * 3 * 1e-6 +
          config_.shMsPerMillionVertexCoefficients * double(vertices) * n2 * double(g.vectors + 2) *
              1e-6;
+}
+
+double PathChooser::tripleError(const TripleObjectInfo& t, const LightingSpectrum& s,
+                                std::size_t k) const {
+  return s.waveletLightingError(k) + t.truncationError;
+}
+
+double PathChooser::tripleCostMs(const TripleObjectInfo& t, std::size_t k) const {
+  const double entries = double(std::min<std::size_t>(t.rows, t.tableEntries));
+  return config_.waveletFixedMs +
+         config_.tripleMsPerMillionNonZeros *
+             (t.visibilityNonZeros + entries * (t.entryNonZeros + 2.0 * double(k))) * 1e-6;
 }
 
 int PathChooser::shOrderCap(double px) const {
@@ -178,7 +216,9 @@ double PathChooser::waveletCostMs(const ObjectCapabilities& object, const Lighti
 Decision PathChooser::choose(const ObjectCapabilities& object, double px, const LightingSpectrum& s,
                              PathState* st) const {
   assert(st != nullptr);
-  assert(object.maxShOrder > 0 || object.wavelet != nullptr || object.glossy != nullptr);
+  assert(object.maxShOrder > 0 || object.wavelet != nullptr || object.glossy != nullptr ||
+         object.triple != nullptr);
+  assert(object.triple == nullptr || object.triple->faceSize == s.waveletFaceSize());
   assert(object.wavelet == nullptr || object.wavelet->faceSize == s.waveletFaceSize());
   const PathChooserConfig& c = config_;
   const double budget = c.errorBudget, h = c.hysteresis;
@@ -238,13 +278,49 @@ Decision PathChooser::choose(const ObjectCapabilities& object, double px, const 
   const bool gAllowed =
       gData && (px >= c.glossyMinPixels || (gCurrent && px * h >= c.glossyMinPixels));
 
+  // The triple product: the fewest lighting terms within budget (its error is non-increasing in k).
+  const bool tData = object.triple != nullptr;
+  std::size_t tHard = 0;
+  Option tr;
+  tr.path = LightingPath::kTriple;
+  if (tData) {
+    tHard = std::max<std::size_t>(1, s.maxTerms());
+    const std::size_t cap = std::max<std::size_t>(1, std::min(tHard, c.maxTerms));
+    std::size_t lo = 1, hi = cap;
+    if (tripleError(*object.triple, s, cap) <= budget) {
+      while (lo < hi) {
+        const std::size_t mid = lo + (hi - lo) / 2;
+        if (tripleError(*object.triple, s, mid) <= budget)
+          hi = mid;
+        else
+          lo = mid + 1;
+      }
+      tr.terms = lo;
+    } else {
+      tr.terms = cap;
+    }
+    tr.error = tripleError(*object.triple, s, tr.terms);
+    tr.cost = tripleCostMs(*object.triple, tr.terms);
+  }
+  const bool tCurrent = st->initialized && st->path == LightingPath::kTriple;
+  const bool tAllowed =
+      tData && (px >= c.tripleMinPixels || (tCurrent && px * h >= c.tripleMinPixels));
+
   Option target;
   std::string why;
-  if (gAllowed) {
+  if (tAllowed && !(gAllowed && beats(gl, tr, budget, 1.0))) {
+    target = tr;
+    char buf[96];
+    std::snprintf(buf, sizeof buf, "all-frequency glossy surface, %.0f px on screen", px);
+    why = buf;
+  } else if (gAllowed) {
     target = gl;
     char buf[64];
     std::snprintf(buf, sizeof buf, "glossy surface, %.0f px on screen", px);
     why = buf;
+  } else if (!shData && !wData && !gData) {
+    target = tr;
+    why = "triple product data only";
   } else if (!shData && !wData) {
     target = gl;
     why = "glossy transfer only";
@@ -282,8 +358,8 @@ Decision PathChooser::choose(const ObjectCapabilities& object, double px, const 
     d.changed = !st->initialized || !sameChoice(o, *st);
     st->initialized = true;
     st->path = o.path;
-    st->shOrder = o.path != LightingPath::kWavelet ? o.order : 0;
-    st->terms = o.path == LightingPath::kWavelet ? o.terms : 0;
+    st->shOrder = !termsPath(o.path) ? o.order : 0;
+    st->terms = termsPath(o.path) ? o.terms : 0;
     st->pending = 0;
     d.path = o.path;
     d.shOrder = st->shOrder;
@@ -302,7 +378,14 @@ Decision PathChooser::choose(const ObjectCapabilities& object, double px, const 
   // ---- the current choice under this frame's lighting ----
   Option cur;
   cur.path = st->path;
-  if (cur.path == LightingPath::kGlossy) {
+  if (cur.path == LightingPath::kTriple) {
+    if (!tData || st->terms < 1 || st->terms > tHard)
+      return adopt(target,
+                   describe(target) + ": forced, triple product data not available; " + why);
+    cur.terms = st->terms;
+    cur.error = tripleError(*object.triple, s, cur.terms);
+    cur.cost = tripleCostMs(*object.triple, cur.terms);
+  } else if (cur.path == LightingPath::kGlossy) {
     if (!gData || st->shOrder < 1 || st->shOrder > object.glossy->order)
       return adopt(target, describe(target) + ": forced, glossy order not baked; " + why);
     cur.order = st->shOrder;
@@ -325,20 +408,31 @@ Decision PathChooser::choose(const ObjectCapabilities& object, double px, const 
   // Screen thresholds get the same dead band: the current choice stays allowed down to 1/h of
   // the size that would allow it.
   const bool softOut =
-      cur.path == LightingPath::kGlossy ? !gAllowed || cur.order > shOrderCap(px * h)
-      : cur.path == LightingPath::kSh   ? cur.order > shOrderCap(px * h)
-                                        : (px * h < c.waveletMinPixels || cur.terms > c.maxTerms);
+      cur.path == LightingPath::kTriple   ? !tAllowed || cur.terms > c.maxTerms
+      : cur.path == LightingPath::kGlossy ? !gAllowed || cur.order > shOrderCap(px * h)
+      : cur.path == LightingPath::kSh     ? cur.order > shOrderCap(px * h)
+                                          : (px * h < c.waveletMinPixels || cur.terms > c.maxTerms);
 
   bool wanted = false;
   if (!sameChoice(target, *st)) {
     if (softOut) {
       wanted = true;
+    } else if (target.path == LightingPath::kTriple && cur.path != LightingPath::kTriple) {
+      // Chosen for its look, as the glossy path: wanted once the object is clearly large enough.
+      wanted = px >= c.tripleMinPixels * h;
+    } else if (target.path == LightingPath::kTriple) {
+      wanted = (cur.error > h * budget && target.error < cur.error) ||
+               (target.error <= budget && cur.cost > h * target.cost);
     } else if (target.path == LightingPath::kGlossy) {
       // Chosen for its look, not its numbers: wanted once the object is clearly large enough.
       wanted = cur.path != LightingPath::kGlossy ? px >= c.glossyMinPixels * h
                                                  : target.order != cur.order;
     } else if (target.path != cur.path) {
-      wanted = beats(target, cur.path == LightingPath::kSh ? sh : wv, budget, h);
+      wanted = beats(target,
+                     cur.path == LightingPath::kSh        ? sh
+                     : cur.path == LightingPath::kWavelet ? wv
+                                                          : cur,
+                     budget, h);
     } else {
       wanted = (cur.error > h * budget && target.error < cur.error) ||
                (target.error <= budget && cur.cost > h * target.cost);
@@ -356,8 +450,8 @@ Decision PathChooser::choose(const ObjectCapabilities& object, double px, const 
     st->pending = 0;
   }
   d.path = cur.path;
-  d.shOrder = cur.path != LightingPath::kWavelet ? cur.order : 0;
-  d.terms = cur.path == LightingPath::kWavelet ? cur.terms : 0;
+  d.shOrder = !termsPath(cur.path) ? cur.order : 0;
+  d.terms = termsPath(cur.path) ? cur.terms : 0;
   d.estimatedError = cur.error;
   d.estimatedCostMs = cur.cost;
   d.withinBudget = cur.error <= budget;

@@ -18,6 +18,14 @@
 // glossy path is chosen for what it draws, and its order is the baked one capped by screen size;
 // its error model is the SH truncation error plus the bake's compression error. Smaller glossy
 // objects fall back to SH (or wavelets) by the rules above.
+//   triple    waveletFixedMs + tripleMsPerMillionNonZeros · (visibility non-zeros of every vertex
+//             + entries · (BRDF non-zeros per entry + 2k)) / 10⁶, entries = min(vertices, table
+//             entries): the per-vertex passes and the per-entry Haar products (runtime/
+//             triple_relight.h); error LightingSpectrum::waveletLightingError(k) + the bake's
+//             truncation error. Objects with triple product data (all-frequency glossy: shadows
+//             and highlights at any frequency, Ng, Ramamoorthi & Hanrahan 2004) take it whenever
+//             they are at least tripleMinPixels on screen, with the fewest terms within budget,
+//             unless they also have glossy SH transfer that meets the budget more cheaply.
 //
 // Hysteresis: a change of path, SH order or term count is applied only after it has been wanted
 // for `switchFrames` consecutive frames (same target path every frame); it is "wanted" only when
@@ -30,6 +38,7 @@
 #include <penumbra/core/status.h>
 #include <penumbra/core/wavelet_sparse.h>
 #include <penumbra/runtime/lighting_spectrum.h>
+#include <penumbra/runtime/triple_relight.h>
 
 #include <cstddef>
 #include <cstdint>
@@ -38,8 +47,8 @@
 
 namespace penumbra::runtime {
 
-enum class LightingPath { kSh, kWavelet, kGlossy };
-const char* lightingPathName(LightingPath p);  // "sh", "wavelet", "glossy"
+enum class LightingPath { kSh, kWavelet, kGlossy, kTriple };
+const char* lightingPathName(LightingPath p);  // "sh", "wavelet", "glossy", "triple"
 
 // What an object's wavelet transport offers the chooser (describeWaveletTransport fills it).
 struct WaveletObjectInfo {
@@ -61,18 +70,31 @@ struct GlossyObjectInfo {
   double compressionError = 0;  // the bake's relative CPCA error
 };
 
+// What an object's triple product data offers the chooser (describeTripleProduct fills it).
+struct TripleObjectInfo {
+  int faceSize = 0;
+  std::uint32_t rows = 0;
+  double visibilityNonZeros = 0;  // over all rows
+  std::size_t tableEntries = 0;   // normal slots × view slots of its material
+  double entryNonZeros = 0;       // mean BRDF non-zeros per entry, summed over the lobes
+  double truncationError = 0;     // the bake's relative error from kept terms (0: unknown)
+};
+TripleObjectInfo describeTripleProduct(const core::HaarRowsView& visibility,
+                                       const TripleMaterialView& material);
+
 struct ObjectCapabilities {
   int maxShOrder = 0;  // SH order baked (0 = no SH transfer)
   std::size_t vertices = 0;
   const WaveletObjectInfo* wavelet = nullptr;  // null = no wavelet data (not a hero)
   const GlossyObjectInfo* glossy = nullptr;    // null = no glossy transfer
+  const TripleObjectInfo* triple = nullptr;    // null = no triple product data
   std::size_t waveletTermsAvailable = 0;       // 0 = all lights of the transport
 };
 
 struct Decision {
   LightingPath path = LightingPath::kSh;
   int shOrder = 0;             // kSh, kGlossy
-  std::size_t terms = 0;       // kWavelet
+  std::size_t terms = 0;       // kWavelet, kTriple
   double estimatedError = 0;   // relative L2 of exit radiance (model above)
   double estimatedCostMs = 0;  // per frame
   bool withinBudget = false;
@@ -116,6 +138,10 @@ struct PathChooserConfig {
   // diameter on screen whose highlight is worth the path.
   double glossyMsPerMillionMultiplyAdds = 1.0;
   double glossyMinPixels = 24;
+  // Triple product path: CPU speed per non-zero read (penumbra-benchmark-triple) and the smallest
+  // diameter on screen worth it.
+  double tripleMsPerMillionNonZeros = 1.0;
+  double tripleMinPixels = 64;
   double hysteresis = 1.25;  // factor (> 1 for a dead band; 1 = none)
   int switchFrames = 8;      // M >= 1
 };
@@ -152,6 +178,9 @@ class PathChooser {
                        PathState* state) const;
   double glossyError(const GlossyObjectInfo& object, const LightingSpectrum& s, int order) const;
   double glossyCostMs(const GlossyObjectInfo& object, std::size_t vertices, int order) const;
+  double tripleError(const TripleObjectInfo& object, const LightingSpectrum& s,
+                     std::size_t k) const;
+  double tripleCostMs(const TripleObjectInfo& object, std::size_t k) const;
 
  private:
   explicit PathChooser(const PathChooserConfig& c) : config_(c) {}

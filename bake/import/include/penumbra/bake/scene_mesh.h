@@ -62,6 +62,12 @@ struct SurfaceMaterial {
   // is not cut out (thin-walled: no refraction).
   float transmission = 0.0f;
   std::shared_ptr<const Texture> baseColorTexture;  // null: none
+  // pbrMetallicRoughness's metallicFactor and roughnessFactor (glTF's defaults 1 and 1), for the
+  // glossy lobes of the triple product bake; `metallicRoughness` false when the file has no glTF
+  // material for the object (PLY, OBJ, glTF's default material). Their textures are not read.
+  float metallic = 1.0f;
+  float roughness = 1.0f;
+  bool metallicRoughness = false;
 
   // The fraction of light a ray passing through the surface at texture coordinate uv lets
   // through: 0 opaque, 1 a hole (MASK below the cutoff), 1 − α for BLEND, max(t, ·) with
