@@ -4,6 +4,7 @@
 // unless the previous bake's output is up to date (scene_bake_stages.h).
 #include "scene_bake_stages.h"
 
+#include "glossy_step.h"
 #include "wavelet_step.h"
 
 #include <penumbra/bake/content_hash.h>
@@ -28,6 +29,13 @@ json objectCanonical(const SceneObject& o) {
             {"subdivide_to", o.subdivideTo}};
   j["node"] = o.node ? json(*o.node) : json(nullptr);
   j["albedo"] = o.albedo ? json{o.albedo->x, o.albedo->y, o.albedo->z} : json(nullptr);
+  if (o.effects.glossy) {
+    const GlossyEffect& g = *o.effects.glossy;
+    j["glossy"] = {{"brdf", g.brdf},       {"exponent", g.exponent}, {"roughness", g.roughness},
+                   {"specular", {g.specular.x, g.specular.y, g.specular.z}},
+                   {"order", g.order},     {"clusters", g.clusters}, {"vectors", g.vectors},
+                   {"int16", g.int16Weights}};
+  }
   return j;
 }
 
@@ -327,7 +335,7 @@ core::Expected<UnitKey> unitKey(BakeContext* c, const PlannedUnit& u) {
 }
 
 bool unitSplitsByVertex(const PlannedUnit& u) {
-  return u.kind == UnitKind::kShadowed && !u.analytic && !u.refine.enabled;
+  return u.kind == UnitKind::kShadowed && !u.analytic && !u.refine.enabled && !u.glossy;
 }
 
 std::size_t unitTargetVertices(const BakeContext& c, const PlannedUnit& u) {
@@ -471,7 +479,18 @@ core::Status bakeUnitPack(BakeContext* c, const PlannedUnit& u, const UnitKey& k
       }
     }
   }
+  GlossyStepResult glossy;
+  if (sh) {
+    auto g = runGlossyStep(c->scene, c->loaded, u, sceneParts, targetPartIdx, prt,
+                           c->options.threads);
+    if (!g) return g.status();
+    glossy = std::move(*g);
+    run.raysCast += glossy.raysCast;
+    if (!glossy.report.empty()) run.extra["glossy"] = glossy.report;
+  }
   std::vector<PackObject> packObjects = packObjectsOf(parts, sh ? &prt : nullptr);
+  for (std::size_t t = 0; t < glossy.perTarget.size(); ++t)
+    if (glossy.perTarget[t]) packObjects[t].glossy = std::move(glossy.perTarget[t]);
   if (u.kind == UnitKind::kWavelet) {
     auto w = runWaveletStep(sceneParts, parts.targetNames, u.wavelet, c->scene.seed,
                             c->options.threads, &packObjects);
@@ -552,7 +571,12 @@ core::Status recordUnit(BakeContext* c, const PlannedUnit& u, const UnitKey& key
              {"targets", targets},
              {"ray_scene", sceneNames}};
   if (!run.note.empty()) ru["note"] = run.note;
-  if (!run.extra.empty()) ru["wavelet"] = run.extra;
+  json extra = run.extra;
+  if (extra.contains("glossy")) {
+    ru["glossy"] = extra["glossy"];
+    extra.erase("glossy");
+  }
+  if (!extra.empty()) ru["wavelet"] = extra;
   if (!run.refinement.is_null()) ru["refinement"] = run.refinement;
   for (const std::string& w : run.warnings) {
     (*report)["warnings"].push_back(w);

@@ -207,7 +207,7 @@ ReceiverRefinement parseRefine(const json& body, const std::string& ptr) {
 
 SceneEffects parseEffects(const json& e, const std::string& ptr, bool hero) {
   SceneEffects out;
-  expectObject(e, ptr, {"irradiance", "shadowed", "interreflected", "all-frequency"});
+  expectObject(e, ptr, {"irradiance", "shadowed", "interreflected", "all-frequency", "glossy"});
   const json empty = json::object();
   if (e.contains("irradiance")) {
     const std::string p = child(ptr, "irradiance");
@@ -258,6 +258,49 @@ SceneEffects parseEffects(const json& e, const std::string& ptr, bool hero) {
     s.bits = getInt(b, p, "bits", 6, 8, s.bits);
     s.raysPerTexel = getInt(b, p, "rays_per_texel", 1, 64, s.raysPerTexel);
     out.allFrequency = s;
+  }
+  if (e.contains("glossy")) {
+    const std::string p = child(ptr, "glossy");
+    if (!out.shadowed && !out.interreflected)
+      fail(p, "needs \"shadowed\" or \"interreflected\" on the same object (it is baked with "
+              "their rays)");
+    const json& b = effectBody(e["glossy"], p, empty);
+    expectObject(b, p,
+                 {"brdf", "exponent", "roughness", "specular", "order", "clusters", "vectors",
+                  "weights"});
+    GlossyEffect g;
+    g.brdf = getString(b, p, "brdf", false, g.brdf);
+    if (g.brdf != "phong" && g.brdf != "ggx") fail(child(p, "brdf"), "must be \"phong\" or \"ggx\"");
+    if (b.contains("exponent")) {
+      if (g.brdf != "phong") fail(child(p, "exponent"), "is for \"brdf\": \"phong\"");
+      g.exponent = getNumber(b["exponent"], child(p, "exponent"));
+      if (!(g.exponent >= 0 && g.exponent <= 1e5))
+        fail(child(p, "exponent"), "must be a number in [0, 100000]");
+    }
+    if (b.contains("roughness")) {
+      if (g.brdf != "ggx") fail(child(p, "roughness"), "is for \"brdf\": \"ggx\"");
+      g.roughness = getNumber(b["roughness"], child(p, "roughness"));
+      if (!(g.roughness >= 0.02 && g.roughness <= 1))
+        fail(child(p, "roughness"), "must be a number in [0.02, 1] (GGX alpha)");
+    }
+    if (b.contains("specular")) {
+      const std::string q = child(p, "specular");
+      const auto a = getNumbers(b["specular"], q, 3);
+      for (std::size_t k = 0; k < 3; ++k)
+        if (!(a[k] >= 0 && a[k] <= 1)) fail(child(q, k), "must lie in [0, 1] (linear)");
+      g.specular = glm::vec3(float(a[0]), float(a[1]), float(a[2]));
+    }
+    const int shOrder = out.interreflected ? out.interreflected->order : out.shadowed->order;
+    g.order = getInt(b, p, "order", 2, 6, std::min(shOrder, 6));
+    if (g.order > shOrder)
+      fail(child(p, "order"), "must not exceed the order of the object's SH effect (" +
+                                  std::to_string(shOrder) + "): the bounces are gathered at it");
+    g.clusters = getInt(b, p, "clusters", 0, 65536, g.clusters);
+    g.vectors = getInt(b, p, "vectors", 0, 64, g.vectors);
+    const std::string w = getString(b, p, "weights", false, "int16");
+    if (w != "int16" && w != "float32") fail(child(p, "weights"), "must be \"int16\" or \"float32\"");
+    g.int16Weights = w == "int16";
+    out.glossy = g;
   }
   return out;
 }

@@ -184,6 +184,7 @@ ScenePlan planScene(const SceneDesc& scene, const std::vector<LoadedObject>& loa
       u.analytic = analytic;
       u.refine = e.shadowed->refine;
       u.refine.enabled = u.refine.enabled && !analytic && !scene.objects[i].hero;
+      u.glossy = u.glossy || (e.glossy && !e.interreflected);
     }
     if (e.interreflected) {
       PlannedUnit& u = add(i, UnitKind::kInterreflected, effectsKey({{}, e.interreflected, {}}));
@@ -194,6 +195,7 @@ ScenePlan planScene(const SceneDesc& scene, const std::vector<LoadedObject>& loa
       u.analytic = analytic;
       u.refine = e.interreflected->refine;
       u.refine.enabled = u.refine.enabled && !analytic && !scene.objects[i].hero;
+      u.glossy = u.glossy || e.glossy.has_value();
     }
     if (e.allFrequency) {
       // Per hero: wavelet lighting cannot be rotated cheaply, so heroes never share a bake.

@@ -18,7 +18,7 @@ std::size_t targetVertices(const PlannedUnit& u, const std::vector<LoadedObject>
 }
 
 bool splitsByVertex(const PlannedUnit& u) {
-  return u.kind == UnitKind::kShadowed && !u.analytic && !u.refine.enabled;
+  return u.kind == UnitKind::kShadowed && !u.analytic && !u.refine.enabled && !u.glossy;
 }
 
 }  // namespace

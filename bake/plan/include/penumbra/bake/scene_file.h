@@ -61,12 +61,28 @@ struct AllFrequencyEffect {
   int raysPerTexel = 4;
 };
 
+// Glossy PRT (Sloan, Kautz & Snyder 2002 §6): per-vertex transfer matrices baked with the object's
+// shadowed or interreflected unit (its rays, its bounces as diffuse light arriving at the glossy
+// receiver), compressed by clustered PCA (Sloan, Hall, Hart & Snyder 2003) unless clusters is 0.
+// The runtime adds specular × the glossy term to the diffuse PRT term (docs/GLOSSY.md).
+struct GlossyEffect {
+  std::string brdf = "phong";  // "phong" (exponent) or "ggx" (roughness α, normal-incidence lobe)
+  double exponent = 32;        // Phong, 0..100000
+  double roughness = 0.3;      // GGX α, 0.02..1
+  glm::vec3 specular{0.5f};    // linear RGB in [0, 1]
+  int order = 0;               // 2..6 and at most the SH effect's order; 0: that order (max 6)
+  int clusters = 64;           // K, 0..65536 (0: whole matrices, no compression)
+  int vectors = 8;             // N, 0..64
+  bool int16Weights = true;    // "weights": "int16" or "float32"
+};
+
 struct SceneEffects {
   // An object with none of the three below is lit by SH irradiance only (nothing per-vertex is
   // baked beyond its mesh).
   std::optional<ShadowedEffect> shadowed;
   std::optional<InterreflectedEffect> interreflected;
   std::optional<AllFrequencyEffect> allFrequency;
+  std::optional<GlossyEffect> glossy;  // needs shadowed or interreflected
   bool irradianceOnly() const { return !shadowed && !interreflected && !allFrequency; }
 };
 

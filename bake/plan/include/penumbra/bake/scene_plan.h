@@ -64,6 +64,8 @@ struct PlannedUnit {
   double stopFraction = 0;
   ReceiverRefinement refine;   // kShadowed / kInterreflected; off for heroes and analytic units
   AllFrequencyEffect wavelet;  // kWavelet
+  bool glossy = false;  // kShadowed / kInterreflected: a target has the glossy effect (baked whole,
+                        // never in vertex blocks)
 };
 
 struct ObjectPlan {
