@@ -253,6 +253,9 @@ core::Status EditorApp::execute(const ScriptCommand& c, int* waitFrames, bool* q
     if (!scene_) return atLine(c, core::Status::usage("open a scene first"));
     return atLine(c, scene_->setPolicy(a[0]));
   }
+  if (c.name == "albedo") {
+    return atLine(c, setAlbedo(a[0], glm::vec3(std::stof(a[1]), std::stof(a[2]), std::stof(a[3]))));
+  }
   if (c.name == "rotate-y") {
     parseDouble(a[0], &settings_.rotateYDeg);
   } else if (c.name == "exposure") {

@@ -92,6 +92,13 @@ class EditorApp {
   void refreshWarnings();
   void drawObjectTable();
   void drawReferencePanel();
+  // material_panel.cpp: albedo pickers (parameterized re-shading) and the `albedo` command.
+  void drawMaterialPanel();
+  core::Status setAlbedo(const std::string& name, const glm::vec3& rho);
+  struct AlbedoEdit {
+    std::size_t rows = 0, terms = 0;
+    double ms = -1;
+  } lastAlbedoEdit_;
   void drawWarnings();
   PlotMarker markerFor(const std::string& object) const;
   gl::ToneMapSettings displayTone() const;

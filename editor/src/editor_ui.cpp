@@ -128,6 +128,7 @@ void EditorApp::drawUi() {
   }
 
   drawReferencePanel();
+  drawMaterialPanel();
   drawWarnings();
 
   if (ImGui::CollapsingHeader("Objects", ImGuiTreeNodeFlags_DefaultOpen) && scene_) {

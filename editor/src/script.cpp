@@ -39,6 +39,13 @@ std::string checkCommand(const ScriptCommand& c) {
     return n == 1 ? "" : "takes one baked environment NAME";
   } else if (c.name == "path") {
     return n == 1 && (c.args[0] == "auto" || c.args[0] == "baked") ? "" : "takes auto|baked";
+  } else if (c.name == "albedo") {
+    double g = 0, b = 0;
+    return n == 4 && parseDouble(c.args[1], &d) && parseDouble(c.args[2], &g) &&
+                   parseDouble(c.args[3], &b) && d >= 0 && d <= 1 && g >= 0 && g <= 1 &&
+                   b >= 0 && b <= 1
+               ? ""
+               : "takes NAME R G B, each in [0, 1]";
   } else if (c.name == "rotate-y" || c.name == "exposure") {
     return n == 1 && parseDouble(c.args[0], &d) ? "" : "takes one number";
   } else if (c.name == "camera") {

@@ -8,3 +8,9 @@ if(TARGET penumbra_wavelet_bake AND TARGET penumbra_env AND TARGET penumbra_impo
     LIBS penumbra_pack_writer penumbra_runtime penumbra_core LABELS unit)
   target_include_directories(wavelet_bake_pack_test PRIVATE "${PROJECT_SOURCE_DIR}/runtime/src")
 endif()
+# Reflectance fields (Masselus et al. 2003): synthetic capture, import, transport, relighting.
+if(TARGET penumbra_wavelet_bake AND TARGET penumbra_env)
+  penumbra_add_gtest(reflectance_field_test SOURCES ${PENUMBRA_TEST_DIR}/reflectance_field_test.cpp
+    LIBS penumbra_wavelet_bake penumbra_env penumbra_runtime penumbra_core
+         nlohmann_json::nlohmann_json LABELS unit)
+endif()
