@@ -25,6 +25,7 @@ packages=(
   python3 python3-matplotlib python3-pil
   blender-data assimp-testmodels
   libfilament-tools nodejs
+  munge slurm-wlm
 )
 
 # npm packages the export tests run as oracles (tests/cli/export_*_test.cpp, tools/oracles/), pinned,

@@ -1,7 +1,9 @@
 // `penumbra-bake scene`: bake exactly the effects a scene file declares (docs/SCENE.md) into an
 // output directory of packs, per-map SH, a manifest and a report; unchanged units are not re-baked.
+// With --shard or --slurm the work is split across processes (scene_distributed.h).
 #include "cli_common.h"
 #include "depfile.h"
+#include "scene_distributed.h"
 
 #include <penumbra/bake/input_file.h>
 #include <penumbra/bake/scene_bake.h>
@@ -24,6 +26,7 @@ struct SceneArgs {
   int threads = 0;
   std::string depfile;
   bool quiet = false;
+  DistributedArgs distributed;  // --shard, --slurm and its options
 };
 
 // What the scene names, before anything is baked: every mesh file (and a .gltf's buffers) and
@@ -69,6 +72,8 @@ int runScene(const SceneArgs& args) {
     options.log = [&](const std::string& line) {
       std::fprintf(stderr, "penumbra-bake scene: %6.1f s  %s\n", secondsSince(start), line.c_str());
     };
+  if (args.distributed.requested())
+    return runDistributed(args.distributed, *scene, options, args.depfile, args.quiet);
   core::Expected<bake::SceneBakeOutcome> out = bake::bakeScene(*scene, options);
   if (!out) return reportFailure(out.status());
   if (!args.depfile.empty())
@@ -96,9 +101,11 @@ Command registerScene(CLI::App& root) {
   app->add_flag("--force", args->force, "re-bake every unit even when up to date");
   app->add_option("--threads", args->threads, "worker threads (0: all cores)")
       ->check(CLI::Range(0, 1024));
-  app->add_option("--depfile", args->depfile,
-                  "write a Make-style dependency file (target: the manifest) listing every input");
+  CLI::Option* depfile = app->add_option(
+      "--depfile", args->depfile,
+      "write a Make-style dependency file (target: the manifest) listing every input");
   app->add_flag("--quiet", args->quiet, "no progress lines");
+  addDistributedOptions(app, &args->distributed, depfile);
   return {app, [args] { return runScene(*args); }};
 }
 
