@@ -1,20 +1,40 @@
-// Bad input through every command: truncated files of every format, wrong magic, NaN/Inf texels,
-// degenerate-only meshes, absurd sizes, directories instead of files, unwritable outputs and bad
-// option values. Each case asserts the exit-code class (1 usage, 2 I/O, 3 invalid input,
-// 4 internal), that stderr is exactly one line, and part of that line. Every command runs under
-// `timeout 60`, so a hang (exit 124) fails instead of stalling the suite.
+// Bad and hostile input through every command: truncated files of every format, wrong magic,
+// NaN/Inf texels, degenerate-only meshes, absurd sizes, directories instead of files, unwritable
+// outputs and bad option values; and the hostile-input classes of docs/RELIABILITY.md §3 — headers
+// that claim more than the file holds, JSON and node-graph bombs, devices and FIFOs as inputs,
+// values that crashed, silent wrong answers, documented ranges that hung, output paths that
+// replaced what they named, reads outside a confinement root.
+//
+// Each case asserts the exit-code class (1 usage, 2 I/O, 3 invalid input, 4 internal), that stderr
+// is exactly one line holding a given part of the message (or is empty where a case says so),
+// that stdout stays empty on failure, that the command ends within 20 s and — through
+// setrlimit(RLIMIT_DATA) in the child and its peak RSS — within 1 GiB (every input here is under
+// 1 MB but one, the 1.1 MB instance bomb), and that the case's own output directory holds nothing
+// afterwards but what a successful command wrote there.
 #include <ImfChannelList.h>
 #include <ImfFrameBuffer.h>
 #include <ImfHeader.h>
 #include <ImfOutputFile.h>
+#include <ImfTiledOutputFile.h>
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/resource.h>
+#include <sys/stat.h>
+#include <sys/sysmacros.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <limits>
 #include <map>
+#include <set>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "run_process.h"
@@ -29,9 +49,91 @@ struct Case {
   const char* name;
   const char* args;  // after the program; {name} is replaced by the fixture file of that name
   int exitCode;
-  const char* message;  // must appear in the one stderr line
+  const char* message;  // must appear in the one stderr line; "" : stderr must be empty
   bool render = false;  // penumbra-render instead of penumbra-bake
 };
+
+// Sanitizers reserve terabytes of shadow memory (no data limit possible) and run slower.
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+constexpr bool kSanitized = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer) || \
+    __has_feature(memory_sanitizer)
+constexpr bool kSanitized = true;
+#else
+constexpr bool kSanitized = false;
+#endif
+#else
+constexpr bool kSanitized = false;
+#endif
+
+constexpr double kSeconds = kSanitized ? 60.0 : 20.0;
+constexpr rlim_t kMemoryBytes = rlim_t(1) << 30;
+
+struct Limited {
+  int exitCode = -1;
+  std::string out, err;
+  double seconds = 0;
+  long maxRssKb = 0;
+  bool timedOut = false;
+};
+
+// Runs `command` (a shell command line, quoted with shellQuote) as its own process group with
+// RLIMIT_DATA = 1 GiB (setrlimit in the child, before exec), stdin from /dev/null, stdout and
+// stderr to files under `scratch`; kills the group after kSeconds.
+Limited runLimited(const std::string& command, const std::string& scratch) {
+  const std::string outPath = scratch + "/run.stdout.txt", errPath = scratch + "/run.stderr.txt";
+  const auto t0 = std::chrono::steady_clock::now();
+  const pid_t pid = fork();
+  if (pid == 0) {
+    setpgid(0, 0);
+    if (!kSanitized) {
+      const rlimit limit{kMemoryBytes, kMemoryBytes};
+      setrlimit(RLIMIT_DATA, &limit);
+    }
+    const int in = open("/dev/null", O_RDONLY);
+    const int out = open(outPath.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    const int err = open(errPath.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (in < 0 || out < 0 || err < 0) _exit(126);
+    dup2(in, 0);
+    dup2(out, 1);
+    dup2(err, 2);
+    const std::string line = "exec " + command;
+    execl("/bin/sh", "sh", "-c", line.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  Limited r;
+  int status = 0;
+  rusage usage{};
+  for (;;) {
+    const pid_t done = wait4(pid, &status, WNOHANG, &usage);
+    if (done == pid) break;
+    r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (r.seconds > kSeconds) {
+      r.timedOut = true;
+      kill(-pid, SIGKILL);
+      wait4(pid, &status, 0, &usage);
+      break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  r.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  r.maxRssKb = usage.ru_maxrss;
+  r.out = readWholeFile(outPath);
+  r.err = readWholeFile(errPath);
+  std::filesystem::remove(outPath);
+  std::filesystem::remove(errPath);
+  return r;
+}
+
+std::set<std::string> entriesOf(const std::filesystem::path& dir) {
+  std::set<std::string> names;
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator(dir, ec))
+    names.insert(e.path().filename().string());
+  return names;
+}
 
 std::string slurp(const std::string& p) { return readWholeFile(p); }
 void spit(const std::string& p, const std::string& bytes) {
@@ -73,6 +175,8 @@ class BadInput : public ::testing::TestWithParam<Case> {
     // Found by penumbra_fuzz_env_load: an attribute declaring a huge size (slow under ASan).
     f["exr_huge_attribute"] =
         std::string(PENUMBRA_SOURCE_DIR) + "/tests/fuzz/regressions/exr_huge_opaque_attribute.exr";
+    f["exr_slow_attribute"] =
+        std::string(PENUMBRA_SOURCE_DIR) + "/tests/fuzz/regressions/exr_opaque_attribute_slow.exr";
     f["teapot"] = data + "meshes/teapot.obj";
     put("hdr_third", "third.hdr", hdr.substr(0, hdr.size() / 3));
     put("hdr_header_cut", "header_cut.hdr", hdr.substr(0, 30));
@@ -121,6 +225,7 @@ class BadInput : public ::testing::TestWithParam<Case> {
     fs::create_directories(dir_->file("empty_dir"));
     f["empty_dir"] = dir_->file("empty_dir");
     f["dir_as_mesh"] = dir_->file("empty_dir");
+    makeHostileFixtures(put, data);
     // A real pack, and truncated copies of it.
     f["pack"] = dir_->file("teapot.pnb");
     const ProcessResult baked =
@@ -139,15 +244,172 @@ class BadInput : public ::testing::TestWithParam<Case> {
     dir_ = nullptr;
   }
 
-  static std::string expand(std::string args) {
+  // The hostile-input fixtures (docs/RELIABILITY.md §3), each named after what it does.
+  template <typename Put>
+  static void makeHostileFixtures(const Put& put, const std::string& data) {
+    auto& f = *files_;
+    const auto path = [&](const std::string& key, const std::string& name) {
+      return f[key] = dir_->file(name);
+    };
+    // ---- headers that claim more than the file holds ----
+    const std::string plyHead =
+        "ply\nformat binary_little_endian 1.0\nelement vertex %V\nproperty float x\n"
+        "property float y\nproperty float z\nelement face 1\nproperty list %L vertex_indices\n"
+        "end_header\n";
+    const auto ply = [&](const std::string& vertices, const std::string& list) {
+      std::string h = plyHead;
+      h.replace(h.find("%V"), 2, vertices);
+      h.replace(h.find("%L"), 2, list);
+      const float xyz[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+      return h + std::string(reinterpret_cast<const char*>(xyz), sizeof xyz);
+    };
+    {
+      // 2^62 + 1 vertices: the count × 12 bytes wraps to 12 in 64 bits; 261 bytes in all.
+      std::string b = ply("4611686018427387905", "uchar int");
+      b.push_back(3);
+      b += std::string(12, '\0');
+      put("ply_count_wraps", "count_wraps.ply", b);
+      for (const auto& [key, n] : {std::pair<std::string, std::int32_t>{"ply_list_minus5", -5},
+                                   {"ply_list_2g", std::numeric_limits<std::int32_t>::max()}}) {
+        std::string c = ply("3", "int int");
+        c.append(reinterpret_cast<const char*>(&n), 4);
+        c += std::string(12, '\0');
+        put(key, key + ".ply", c);
+      }
+    }
+    put("off_3e8_faces", "claims_faces.off", "OFF\n3 300000000 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
+    put("off_2e9_polygon", "huge_polygon.off",
+        "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n2000000000 0 1 2\n");
+    put("gltf_accessor_2g", "accessor_2g.gltf",
+        triangleGltf(R"({"mesh":0})", "[0]", R"("count":2147483648)"));
+    put("gltf_accessor_1m", "accessor_1m.gltf",
+        triangleGltf(R"({"mesh":0})", "[0]", R"("count":1000000)"));
+    {
+      const std::string p = path("exr_no_pixels", "no_pixels.exr");
+      Imf::Header h(16384, 16384);
+      for (const char* c : {"R", "G", "B"}) h.channels().insert(c, Imf::Channel(Imf::HALF));
+      h.setTileDescription(Imf::TileDescription(16384, 16384, Imf::ONE_LEVEL));
+      Imf::TiledOutputFile file(p.c_str(), h);  // no tile written: an offset table of zeros
+    }
+    put("hdr_claims", "claims.hdr",
+        "#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 8192 +X 16384\n" + std::string(4096, '\x02'));
+    // ---- stack and graph bombs ----
+    {
+      std::string deep = triangleGltf(R"({"mesh":0})", "[0]", "");
+      deep.pop_back();
+      put("gltf_nested_extras", "nested_extras.gltf",
+          deep + ",\"extras\":" + std::string(30000, '[') + std::string(30000, ']') + "}");
+      std::string nodes = R"({"mesh":0})";
+      for (int i = 0; i < 40; ++i)
+        nodes += ",{\"children\":[" + std::to_string(i) + "," + std::to_string(i) + "]}";
+      put("gltf_dag", "dag.gltf", triangleGltf(nodes, "[40]", ""));
+      std::string many, roots;
+      for (int i = 0; i <= 100000; ++i) {
+        many += std::string(i ? "," : "") + R"({"mesh":0})";
+        roots += std::string(i ? "," : "") + std::to_string(i);
+      }
+      put("gltf_instances", "instances.gltf", triangleGltf(many, "[" + roots + "]", ""));
+    }
+    // ---- devices, FIFOs, directories ----
+    for (const auto& [key, name] :
+         std::vector<std::pair<std::string, std::string>>{{"fifo_hdr", "fifo.hdr"},
+                                                          {"fifo_obj", "fifo.obj"},
+                                                          {"fifo_scene", "fifo_scene.json"},
+                                                          {"fifo_pnb", "fifo.pnb"},
+                                                          {"fifo_bin", "fifo.bin"}}) {
+      ASSERT_EQ(mkfifo(path(key, name).c_str(), 0600), 0) << name;
+    }
+    fs::create_symlink("/dev/zero", path("zero_hdr", "link_to_dev_zero.hdr"));
+    fs::create_symlink("/dev/zero", path("zero_bin", "zero.bin"));
+    fs::create_directories(path("faces_fifo", "faces_fifo"));
+    ASSERT_EQ(mkfifo(dir_->file("faces_fifo/px.hdr").c_str(), 0600), 0);
+    put("gltf_buffer_zero", "buffer_zero.gltf",
+        triangleGltf(R"({"mesh":0})", "[0]", "", R"("uri":"zero.bin")"));
+    put("gltf_buffer_fifo", "buffer_fifo.gltf",
+        triangleGltf(R"({"mesh":0})", "[0]", "", R"("uri":"fifo.bin")"));
+    // ---- silent wrong answers ----
+    put("gltf_scale0", "scale0.gltf", triangleGltf(R"({"mesh":0,"scale":[0,0,0]})", "[0]", ""));
+    put("gltf_zero_matrix", "zero_matrix.gltf",
+        triangleGltf(R"({"mesh":0,"matrix":[0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0]})", "[0]", ""));
+    fs::copy_file(data + "meshes/teapot.obj", path("teapot_copy", "teapot_copy.obj"));
+    const std::string map = data + "envmaps/royal_esplanade_1k.hdr";
+    put("scene_scale_tiny", "scale_tiny_scene.json",
+        R"({"version":1,"environments":[{"map":")" + map +
+            R"("}],"objects":[{"name":"t","mesh":"teapot_copy.obj","transform":{"scale":)"
+            R"([1e-300,1e-300,1e-300]},"effects":{"shadowed":{"rays":16}}}]})");
+    {
+      std::vector<float> rgb(64 * 32 * 3, 3.0e38f);
+      f["exr_flt_max"] = dir_->file("flt_max.exr");
+      writeFloatExr(f["exr_flt_max"], 64, 32, rgb);
+    }
+    put("hdr_rgbe_max", "rgbe_max.hdr",
+        "#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 4 +X 8\n" + std::string(128, '\xff'));
+    put("obj_dropped", "dropped.obj",
+        "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 2 3\nf 1 3 4\nf 1 2 99\nf 2 3 4\n");
+    // ---- a documented range that hung: a 512-triangle grid subdivided to 10^6 vertices ----
+    {
+      std::string grid;
+      const int n = 16;
+      for (int j = 0; j <= n; ++j)
+        for (int i = 0; i <= n; ++i)
+          grid += "v " + std::to_string(double(i) / n) + " " + std::to_string(double(j) / n) + " " +
+                  std::to_string(0.3 * i / n + 0.2 * j / n) + "\n";
+      for (int j = 0; j < n; ++j)
+        for (int i = 0; i < n; ++i) {
+          const int a = j * (n + 1) + i + 1, b = a + 1, c = a + n + 2, d = a + n + 1;
+          grid += "f " + std::to_string(a) + " " + std::to_string(b) + " " + std::to_string(c) +
+                  "\nf " + std::to_string(a) + " " + std::to_string(c) + " " + std::to_string(d) +
+                  "\n";
+        }
+      put("grid", "grid.obj", grid);
+      put("scene_grid", "grid_scene.json",
+          R"({"version":1,"environments":[{"map":")" + map +
+              R"("}],"objects":[{"name":"grid","mesh":"grid.obj","subdivide_to":1000000}]})");
+    }
+    // ---- reads outside a confinement root ----
+    fs::create_directories(path("confined", "confined"));
+    put("confined_gltf", "confined/up.gltf",
+        triangleGltf(R"({"mesh":0})", "[0]", "", R"("uri":"../shared.bin")"));
+    {
+      const float xyz[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+      put("shared_bin", "shared.bin", std::string(reinterpret_cast<const char*>(xyz), 36));
+    }
+    put("confined_scene", "confined/scene.json",
+        R"({"version":1,"environments":[{"map":")" + map +
+            R"("}],"objects":[{"name":"t","mesh":"../teapot_copy.obj"}]})");
+  }
+
+  // One triangle in glTF JSON: nodes and roots as given, extra accessor members, and the buffer's
+  // uri (default: the positions in a data URI).
+  static std::string triangleGltf(const std::string& nodes, const std::string& roots,
+                                  const std::string& accessorExtra,
+                                  const std::string& bufferUri = "") {
+    const std::string uri =
+        bufferUri.empty() ? std::string(R"("uri":"data:application/octet-stream;base64,)"
+                                        R"(AAAAAAAAAAAAAAAAAACAPwAAAAAAAAAAAAAAAAAAgD8AAAAA")")
+                          : bufferUri;
+    const std::string count = accessorExtra.empty() ? R"("count":3)" : accessorExtra;
+    return R"({"asset":{"version":"2.0"},"buffers":[{"byteLength":36,)" + uri +
+           R"(}],"bufferViews":[{"buffer":0,"byteLength":36}],"accessors":[{"bufferView":0,)"
+           R"("componentType":5126,)" +
+           count +
+           R"(,"type":"VEC3"}],"meshes":[{"primitives":[{"attributes":{"POSITION":0}}]}],)"
+           R"("nodes":[)" +
+           nodes + R"(],"scenes":[{"nodes":)" + roots + R"(}],"scene":0})";
+  }
+
+  // {out}, {out2}, {nodir} live in the case's own directory (its leftovers are checked).
+  static std::string expand(std::string args, const std::string& caseDir) {
     for (std::size_t open; (open = args.find('{')) != std::string::npos;) {
       const std::size_t close = args.find('}', open);
       const std::string key = args.substr(open + 1, close - open - 1);
       std::string value;
-      if (key == "out")
-        value = dir_->file("out");
+      if (key == "out" || key == "out2")
+        value = caseDir + "/" + key;
+      else if (key == "casedir")
+        value = caseDir;
       else if (key == "nodir")
-        value = dir_->file("no/such/dir/out");
+        value = caseDir + "/no/such/dir/out";
       else if (key == "under_file")
         value = dir_->file("plain_file/out");
       else if (key == "missing")
@@ -175,20 +437,38 @@ TEST_P(BadInput, ExitCodeAndOneLineMessage) {
 #else
   const char* program = c.render ? PENUMBRA_RENDER : PENUMBRA_BAKE;
 #endif
-  const std::string cmd = "timeout 60 " + shellQuote(program) + " " + expand(c.args);
-  const auto t0 = std::chrono::steady_clock::now();
-  const ProcessResult r = runCommand(cmd);
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const std::string caseDir = dir_->file(std::string("cases/") + c.name);
+  fs::create_directories(caseDir);
+  const std::string cmd = shellQuote(program) + " " + expand(c.args, caseDir);
+  const Limited r = runLimited(cmd, dir_->path().string());
+  EXPECT_FALSE(r.timedOut) << cmd << ": killed after " << kSeconds << " s";
   EXPECT_EQ(r.exitCode, c.exitCode) << cmd << "\nstderr: " << r.err;
-  // One line: the message and its newline, nothing else (no stack trace, no sanitizer report).
-  ASSERT_FALSE(r.err.empty()) << cmd;
-  EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << "more than one line:\n" << r.err;
-  EXPECT_NE(r.err.find(c.message), std::string::npos)
-      << "expected '" << c.message << "' in: " << r.err;
+  if (std::string(c.message).empty()) {
+    EXPECT_TRUE(r.err.empty()) << cmd << "\nstderr: " << r.err;
+  } else {
+    // One line: the message and its newline, nothing else (no stack trace, no sanitizer report).
+    ASSERT_FALSE(r.err.empty()) << cmd;
+    EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << "more than one line:\n" << r.err;
+    EXPECT_NE(r.err.find(c.message), std::string::npos)
+        << "expected '" << c.message << "' in: " << r.err;
+  }
   EXPECT_TRUE(r.out.empty() || c.exitCode == 0) << "stdout on failure: " << r.out.substr(0, 200);
-  // Bad input is rejected quickly (the truncated-.hdr hang spun for minutes): 20 s at most.
-  EXPECT_LT(seconds, 20.0) << cmd;
+  // Bad input is rejected quickly (the truncated-.hdr hang spun for minutes), in bounded memory.
+  EXPECT_LT(r.seconds, kSeconds) << cmd;
+  if (!kSanitized) {
+    EXPECT_LT(r.maxRssKb, long(kMemoryBytes / 1024)) << cmd;
+  }
+  // Nothing beside the output: no temporary, no partial file; a failure writes nothing at all.
+  // (A scene bake's output is a directory that keeps the units it completed, by design.)
+  for (const std::string& name : entriesOf(caseDir)) {
+    const bool output = name == "out" || name == "out2";
+    EXPECT_TRUE(output && (c.exitCode == 0 || fs::is_directory(caseDir + "/" + name)))
+        << cmd << ": left '" << name << "' in its output directory";
+  }
+  for (const auto& e : fs::recursive_directory_iterator(caseDir))
+    EXPECT_EQ(e.path().filename().string().find(".tmp."), std::string::npos)
+        << cmd << ": left a temporary " << e.path();
+  fs::remove_all(caseDir);
 }
 
 // clang-format off
@@ -208,6 +488,8 @@ const Case kCases[] = {
   {"irr_truncated_tiled_exr", "irradiance {exr_tiled_cut}", 3, "tiled_cut.exr"},
   {"irr_truncated_exr_header", "irradiance {exr_header_cut}", 3, "exr_header_cut.exr"},
   {"irr_exr_huge_attribute_fuzz_regression", "irradiance {exr_huge_attribute}", 3,
+   "corrupt or truncated OpenEXR"},
+  {"irr_exr_slow_attribute_fuzz_regression", "irradiance {exr_slow_attribute}", 3,
    "corrupt or truncated OpenEXR"},
   {"irr_png_is_not_hdr", "irradiance {png}", 3, "not an HDR image"},
   {"irr_wrong_magic", "irradiance {garbage}", 3, "not an HDR image"},
@@ -308,8 +590,149 @@ const Case kCases[] = {
   {"render_truncated_mesh", "--mesh {glb_third} --env {hdr} -o {out}", 3, "suzi_third.glb", true},
   {"render_degenerate_mesh", "--mesh {obj_degenerate} --env {hdr} -o {out}", 3, "flat.obj", true},
   {"render_garbage_pack", "--pack {pnb_garbage} --env {hdr} -o {out}", 3, "garbage.pnb", true},
+
+  // ==== hostile input (docs/RELIABILITY.md §3), one or more cases per class ====
+  // ---- headers are trusted: counts checked against the bytes present before allocating ----
+  {"hostile_ply_vertex_count_wraps", "prt {ply_count_wraps} -o {out}", 3, "truncated PLY"},
+  {"hostile_ply_face_list_minus5", "prt {ply_list_minus5} -o {out}", 3, "list of -5"},
+  {"hostile_ply_face_list_2g", "prt {ply_list_2g} -o {out}", 3, "more than the file holds"},
+  {"hostile_off_claims_3e8_faces", "prt {off_3e8_faces} -o {out}", 3, "truncated OFF"},
+  {"hostile_off_2e9_vertex_polygon", "prt {off_2e9_polygon} -o {out}", 3, "more than the file"},
+  {"hostile_gltf_accessor_count_2g", "prt {gltf_accessor_2g} -o {out}", 3, "a bake's limit"},
+  {"hostile_gltf_accessor_beyond_its_buffer", "prt {gltf_accessor_1m} -o {out}", 3, "run past"},
+  {"hostile_exr_data_window_without_pixels", "irradiance {exr_no_pixels}", 3, "truncated OpenEXR"},
+  {"hostile_hdr_size_beyond_its_bytes", "irradiance {hdr_claims}", 3, "truncated Radiance"},
+  {"hostile_render_exr_without_pixels", "--mesh {teapot} --env {exr_no_pixels} -o {out}", 3,
+   "truncated OpenEXR", true},
+  // ---- stack and graph bombs in glTF ----
+  {"hostile_gltf_30000_nested_arrays", "prt {gltf_nested_extras} -o {out}", 3, "nests deeper"},
+  {"hostile_gltf_node_dag_40_levels", "prt {gltf_dag} -o {out}", 3, "reached twice"},
+  {"hostile_gltf_100001_instances", "prt {gltf_instances} -o {out}", 3, "mesh primitive instances"},
+  // ---- special files: refused before they are opened or read ----
+  {"hostile_irradiance_dev_zero", "irradiance /dev/zero", 2, "character device"},
+  {"hostile_irradiance_dev_urandom", "irradiance /dev/urandom", 2, "character device"},
+  {"hostile_irradiance_fifo", "irradiance {fifo_hdr}", 2, "FIFO"},
+  {"hostile_irradiance_link_to_dev_zero", "irradiance {zero_hdr}", 2, "character device"},
+  {"hostile_cube_face_fifo", "irradiance {faces_fifo}", 2, "FIFO"},
+  {"hostile_relight_env_dev_urandom", "relight {pack} --env /dev/urandom", 2, "character device"},
+  {"hostile_prt_mesh_fifo", "prt {fifo_obj} -o {out}", 2, "FIFO"},
+  {"hostile_prt_mesh_dev_zero", "prt /dev/zero -o {out}", 2, "character device"},
+  {"hostile_gltf_buffer_dev_zero", "prt {gltf_buffer_zero} -o {out}", 2, "character device"},
+  {"hostile_gltf_buffer_fifo", "prt {gltf_buffer_fifo} -o {out}", 2, "FIFO"},
+  {"hostile_scene_file_fifo", "scene {fifo_scene} -o {out}", 2, "FIFO"},
+  {"hostile_scene_file_directory", "scene {empty_dir} -o {out}", 2, "directory"},
+  {"hostile_info_fifo", "info {fifo_pnb}", 2, "FIFO"},
+  {"hostile_info_dev_zero", "info /dev/zero", 2, "character device"},
+  {"hostile_render_env_dev_zero", "--mesh builtin:sphere --env /dev/zero -o {out}", 2,
+   "character device", true},
+  {"hostile_render_mesh_fifo", "--mesh {fifo_obj} --env {hdr} -o {out}", 2, "FIFO", true},
+  // ---- crashes: floats the tracer sees as floats ----
+  {"hostile_wavelet_view_eye_1e39",
+   "wavelet {teapot} --cube 8 --view 'eye=1e39,0,0;target=0,0,0;fov=40;size=8x8' -o {out}", 1,
+   "magnitude at most 1e18"},
+  // ---- silent wrong output with exit 0 ----
+  {"hostile_gltf_scale_zero", "prt {gltf_scale0} -o {out}", 3, "singular"},
+  {"hostile_gltf_all_zero_matrix", "prt {gltf_zero_matrix} -o {out}", 3, "singular"},
+  {"hostile_scene_object_scaled_1e_minus300", "scene {scene_scale_tiny} -o {out} --quiet", 3,
+   "scales by 1e-300"},
+  {"hostile_relight_map_near_flt_max", "relight {pack} --env {exr_flt_max}", 3,
+   "overflows float"},
+  {"hostile_relight_rgbe_255", "relight {pack} --env {hdr_rgbe_max} --layout equirect", 3,
+   "overflows float"},
+  {"hostile_dropped_faces_are_reported", "prt {obj_dropped} --mode unshadowed --quiet -o {out}", 0,
+   "1 faces dropped"},
+  // ---- values inside the documented ranges that hung ----
+  {"hostile_scene_grid_subdivided_to_1e6_vertices", "scene {scene_grid} -o {out} --quiet", 0, ""},
+  // ---- output paths ----
+  {"hostile_output_is_the_input", "prt {teapot_copy} --mode unshadowed -o {teapot_copy}", 1,
+   "names an input"},
+  {"hostile_irradiance_output_is_the_map", "irradiance {hdr_claims} -o {hdr_claims}", 1,
+   "names an input"},
+  {"hostile_report_equals_output", "prt {teapot} --mode unshadowed -o {out} --report {out}", 1,
+   "same file as -o"},
+  {"hostile_depfile_equals_output", "prt {teapot} --mode unshadowed -o {out} --depfile {out}", 1,
+   "same file as -o"},
+  {"hostile_two_outputs_on_stdout", "prt {teapot} --mode unshadowed -o - --report -", 1,
+   "both write to standard output"},
+  {"hostile_render_exr_equals_png", "--mesh {teapot} --env {hdr} -o {out} --exr {out}", 1,
+   "same file as -o", true},
+  {"hostile_output_checked_before_the_bake", "prt {teapot} --rays 65536 -o {nodir}", 2,
+   "no/such/dir"},
+  // ---- reads outside a confinement root ----
+  {"hostile_confined_gltf_buffer_above_root", "--confine {confined} prt {confined_gltf} -o {out}", 3,
+   "outside the confinement root"},
+  {"hostile_confined_scene_mesh_outside", "scene {confined_scene} --confine {confined} -o {out}", 3,
+   "outside the confinement root"},
+  {"hostile_confined_map_outside", "irradiance {hdr} --confine {confined}", 3,
+   "outside the confinement root"},
+  {"hostile_confine_not_a_directory", "--confine {teapot} irradiance {hdr}", 1, "--confine"},
 };
 // clang-format on
+
+// ---- output paths that are not regular files (a table case cannot make a device node) ----
+
+// A copy of /dev/full as -o became a JSON file with exit 0; now the device is written in place
+// and the full disk is an I/O error, the node left as it was.
+TEST(HostileOutput, DeviceNodeAsOutputIsWrittenInPlaceAndFullIsAnIoError) {
+  TempDir dir;
+  const std::string full = dir.file("full");
+  if (mknod(full.c_str(), S_IFCHR | 0666, makedev(1, 7)) != 0)
+    GTEST_SKIP() << "cannot create a device node here (needs CAP_MKNOD)";
+  const std::string hdr = std::string(PENUMBRA_DATA_DIR) + "/envmaps/royal_esplanade_1k.hdr";
+  const Limited r = runLimited(
+      shellQuote(PENUMBRA_BAKE) + " irradiance " + shellQuote(hdr) + " -o " + shellQuote(full),
+      dir.path().string());
+  EXPECT_EQ(r.exitCode, 2) << r.err;
+  EXPECT_NE(r.err.find("No space left on device"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << r.err;
+  struct stat st {};
+  ASSERT_EQ(lstat(full.c_str(), &st), 0);
+  EXPECT_TRUE(S_ISCHR(st.st_mode)) << "the device node was replaced by a file";
+  EXPECT_EQ(entriesOf(dir.path()), std::set<std::string>{"full"});
+}
+
+// "-o /dev/stdout" as root replaced the system's /dev/stdout link by a file; a link into
+// /proc/self/fd is written through, and "-" means standard output for every JSON output.
+TEST(HostileOutput, StdoutAliasesWriteThroughAndKeepTheLink) {
+  TempDir dir;
+  const std::string hdr = std::string(PENUMBRA_DATA_DIR) + "/envmaps/royal_esplanade_1k.hdr";
+  const std::string link = dir.file("link_to_stdout");
+  fs::create_symlink("/proc/self/fd/1", link);
+  const Limited viaLink = runLimited(
+      shellQuote(PENUMBRA_BAKE) + " irradiance " + shellQuote(hdr) + " -o " + shellQuote(link),
+      dir.path().string());
+  EXPECT_EQ(viaLink.exitCode, 0) << viaLink.err;
+  EXPECT_TRUE(fs::is_symlink(link));
+  const Limited dash = runLimited(
+      shellQuote(PENUMBRA_BAKE) + " irradiance " + shellQuote(hdr) + " -o -", dir.path().string());
+  EXPECT_EQ(dash.exitCode, 0) << dash.err;
+  EXPECT_FALSE(dash.out.empty());
+  EXPECT_EQ(viaLink.out, dash.out);
+  EXPECT_EQ(entriesOf(dir.path()), std::set<std::string>{"link_to_stdout"});
+  const std::string teapot = std::string(PENUMBRA_DATA_DIR) + "/meshes/teapot.obj";
+  const Limited report =
+      runLimited(shellQuote(PENUMBRA_BAKE) + " prt " + shellQuote(teapot) +
+                     " --mode unshadowed --quiet --report - -o " + shellQuote(dir.file("t.pnb")),
+                 dir.path().string());
+  EXPECT_EQ(report.exitCode, 0) << report.err;
+  EXPECT_NE(report.out.find("\"rays_cast\""), std::string::npos) << report.out.substr(0, 200);
+}
+
+// An output naming the input is refused before the work starts: the input is left as it was.
+TEST(HostileOutput, OutputNamingTheInputLeavesTheInputAlone) {
+  TempDir dir;
+  const std::string mesh = dir.file("teapot.obj");
+  fs::copy_file(std::string(PENUMBRA_DATA_DIR) + "/meshes/teapot.obj", mesh);
+  const std::string before = readWholeFile(mesh);
+  fs::create_symlink("teapot.obj", dir.file("alias.obj"));
+  const Limited r =
+      runLimited(shellQuote(PENUMBRA_BAKE) + " prt " + shellQuote(mesh) +
+                     " --mode unshadowed --quiet -o " + shellQuote(dir.file("alias.obj")),
+                 dir.path().string());
+  EXPECT_EQ(r.exitCode, 1) << r.err;
+  EXPECT_NE(r.err.find("names an input"), std::string::npos) << r.err;
+  EXPECT_EQ(readWholeFile(mesh), before);
+}
 
 INSTANTIATE_TEST_SUITE_P(Cli, BadInput, ::testing::ValuesIn(kCases),
                          [](const ::testing::TestParamInfo<Case>& i) {
