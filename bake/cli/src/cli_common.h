@@ -30,8 +30,12 @@ Command registerPrt(CLI::App& root);
 Command registerInfo(CLI::App& root);
 Command registerRelight(CLI::App& root);
 Command registerScene(CLI::App& root);
+Command registerMerge(CLI::App& root);
 Command registerWavelet(CLI::App& root);
 Command registerExportGltf(CLI::App& root);
+Command registerInverseLighting(CLI::App& root);
+Command registerReshade(CLI::App& root);
+Command registerReflectanceField(CLI::App& root);
 
 // Prints "penumbra-bake: <message>" on stderr and returns the status's exit code.
 int reportFailure(const core::Status& status);

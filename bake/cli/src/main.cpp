@@ -63,8 +63,12 @@ int main(int argc, char** argv) {
   commands.push_back(cli::registerInfo(app));
   commands.push_back(cli::registerRelight(app));
   commands.push_back(cli::registerScene(app));
+  commands.push_back(cli::registerMerge(app));
   commands.push_back(cli::registerWavelet(app));
   commands.push_back(cli::registerExportGltf(app));
+  commands.push_back(cli::registerInverseLighting(app));
+  commands.push_back(cli::registerReshade(app));
+  commands.push_back(cli::registerReflectanceField(app));
 
   try {
     app.parse(argc, argv);
