@@ -28,6 +28,7 @@ penumbra_glob_library(penumbra_gl gl gl)
 target_link_libraries(penumbra_gl PUBLIC penumbra_core penumbra_runtime PkgConfig::EPOXY)
 file(GLOB shaders CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/gl/shaders/*.vert"
                                     "${CMAKE_CURRENT_SOURCE_DIR}/src/gl/shaders/*.frag"
+                                    "${CMAKE_CURRENT_SOURCE_DIR}/src/gl/shaders/*.comp"
                                     "${CMAKE_CURRENT_SOURCE_DIR}/include/penumbra/gl/*.glsl")
 penumbra_embed_shaders(penumbra_gl "penumbra::gl::shaders" ${shaders})
 

@@ -11,7 +11,17 @@
 namespace penumbra::gl {
 namespace {
 
-const char* stageName(ShaderStage s) { return s == ShaderStage::kVertex ? "vertex" : "fragment"; }
+const char* stageName(ShaderStage s) {
+  return s == ShaderStage::kVertex     ? "vertex"
+         : s == ShaderStage::kFragment ? "fragment"
+                                       : "compute";
+}
+
+GLenum stageEnum(ShaderStage s) {
+  return s == ShaderStage::kVertex     ? GL_VERTEX_SHADER
+         : s == ShaderStage::kFragment ? GL_FRAGMENT_SHADER
+                                       : GL_COMPUTE_SHADER;
+}
 
 std::string shaderLog(GLuint shader) {
   GLint len = 0;
@@ -74,8 +84,7 @@ core::Expected<Program> Program::link(const std::string& name,
     for (GLuint s : shaders) glDeleteShader(s);
   };
   for (const ShaderSource& src : sources) {
-    const GLuint s =
-        glCreateShader(src.stage == ShaderStage::kVertex ? GL_VERTEX_SHADER : GL_FRAGMENT_SHADER);
+    const GLuint s = glCreateShader(stageEnum(src.stage));
     if (s == 0) {
       cleanup();
       return core::Status::internal("GL program '" + name + "': glCreateShader failed (is a GL " +

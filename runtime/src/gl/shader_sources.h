@@ -16,5 +16,6 @@ extern const char* const k_vertex_color_vert;
 extern const char* const k_vertex_radiance_frag;   // PRT and streamed colours
 extern const char* const k_surface_material_frag;  // function library, no main(), every program
 extern const char* const k_glossy_transfer_vert;   // glossy PRT (glossy_shading.h)
+extern const char* const k_wavelet_product_comp;   // GL 4.3 (wavelet_compute.h)
 
 }  // namespace penumbra::gl::shaders

@@ -9,7 +9,8 @@
 
 namespace penumbra::gl {
 
-enum class ShaderStage { kVertex, kFragment };
+// kCompute needs OpenGL 4.3 (or GL_ARB_compute_shader); a compute program links one compute stage.
+enum class ShaderStage { kVertex, kFragment, kCompute };
 
 struct ShaderSource {
   ShaderStage stage = ShaderStage::kVertex;
