@@ -61,6 +61,10 @@ const char* lightingPathName(LightingPath p) {
                                        : "triple";
 }
 
+const char* waveletProductDeviceName(WaveletProductDevice d) {
+  return d == WaveletProductDevice::kGpu ? "gpu" : "cpu";
+}
+
 TripleObjectInfo describeTripleProduct(const core::HaarRowsView& visibility,
                                        const TripleMaterialView& material) {
   TripleObjectInfo info;
@@ -110,7 +114,8 @@ core::Expected<PathChooser> PathChooser::Builder::build() const {
   if (!(c.errorBudget > 0) || !std::isfinite(c.errorBudget))
     return bad("error budget must be a positive relative L2 error");
   if (!(c.shMsPerMillionVertexCoefficients >= 0) || !(c.waveletMsPerMillionNonZeros >= 0) ||
-      !(c.waveletFixedMs >= 0))
+      !(c.waveletFixedMs >= 0) || !(c.waveletGpuMsPerMillionNonZeros >= 0) ||
+      !(c.waveletGpuFixedMs >= 0))
     return bad("costs must be >= 0 ms");
   if (c.maxTerms == 0) return bad("maxTerms must be >= 1");
   if (!(c.waveletMinPixels >= 0)) return bad("waveletMinPixels must be >= 0");
@@ -209,8 +214,10 @@ double PathChooser::waveletError(const ObjectCapabilities& object, const Lightin
 double PathChooser::waveletCostMs(const ObjectCapabilities& object, const LightingSpectrum& s,
                                   std::size_t k, PathState* st) const {
   refresh(object, s, st);
-  return config_.waveletFixedMs +
-         config_.waveletMsPerMillionNonZeros * st->nonZerosPrefix[std::min(k, s.maxTerms())] * 1e-6;
+  const bool gpu = config_.waveletDevice == WaveletProductDevice::kGpu;
+  return (gpu ? config_.waveletGpuFixedMs : config_.waveletFixedMs) +
+         (gpu ? config_.waveletGpuMsPerMillionNonZeros : config_.waveletMsPerMillionNonZeros) *
+             st->nonZerosPrefix[std::min(k, s.maxTerms())] * 1e-6;
 }
 
 Decision PathChooser::choose(const ObjectCapabilities& object, double px, const LightingSpectrum& s,

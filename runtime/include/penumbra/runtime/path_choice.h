@@ -10,6 +10,9 @@
 // Costs (milliseconds per frame):
 //   SH        shMsPerMillionVertexCoefficients · vertices · n² / 10⁶     (GPU; ≈ free)
 //   wavelets  waveletFixedMs + waveletMsPerMillionNonZeros · (non-zeros of the k terms) / 10⁶
+//             (CPU: runtime::WaveletRelighter), or with waveletDevice = kGpu the same form with
+//             waveletGpuFixedMs and waveletGpuMsPerMillionNonZeros (gl::WaveletComputeRelighter:
+//             one compute dispatch, measured by penumbra-benchmark-wavelet-compute on the device)
 //   glossy    glossyMsPerMillionMultiplyAdds · (matrix rows applied to the lighting: vertices, or
 //             clusters·(N+1) with CPCA) · n⁴ · 3 / 10⁶  (CPU)  +  SH cost of vertices · n²·(N+2)
 //             coefficients (GPU: reconstruction and the lobe at R)
@@ -124,11 +127,21 @@ struct PathState {
   Decision last;
 };
 
+// Where the wavelet product runs, so the cost model charges the path that actually runs.
+enum class WaveletProductDevice { kCpu, kGpu };
+const char* waveletProductDeviceName(WaveletProductDevice d);  // "cpu", "gpu"
+
 struct PathChooserConfig {
   double errorBudget = 0.01;  // relative L2 of exit radiance
   double shMsPerMillionVertexCoefficients = 0.02;
   double waveletMsPerMillionNonZeros = 1.0;  // measured CPU product speed (bench)
   double waveletFixedMs = 0.05;              // selection + upload per frame
+  // The GPU path's costs, used when waveletDevice is kGpu. The defaults equal the CPU's, so that
+  // naming the device alone changes no decision: set them from the benchmark on the game's GPU
+  // (llvmpipe, a CPU running the shader, measured ~150 ms per million; docs/PERFORMANCE.md).
+  WaveletProductDevice waveletDevice = WaveletProductDevice::kCpu;
+  double waveletGpuMsPerMillionNonZeros = 1.0;
+  double waveletGpuFixedMs = 0.05;  // selection + the terms' upload + the dispatch
   std::size_t maxTerms = 1000;
   double waveletMinPixels = 64;  // smaller (diameter on screen) never takes the wavelet path
   // SH order cap by screen size: below shOrderPixels[i] pixels the order is at most i+1
