@@ -9,6 +9,8 @@
 #include <penumbra/core/environment_lighting.h>
 #include <penumbra/core/rotation.h>
 #include <penumbra/core/wavelet_cube.h>
+#include <penumbra/gl/framebuffer.h>
+#include <penumbra/gl/wavelet_compute.h>
 #include <penumbra/runtime/baked_scene.h>
 #include <penumbra/runtime/lighting_spectrum.h>
 #include <penumbra/runtime/pack.h>
@@ -22,6 +24,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <memory>
 
 using namespace penumbra;
 
@@ -120,5 +123,86 @@ TEST_F(SceneCapture, CapturedCubeRelightsAsThePublicRoutines) {
     double sum = 0;
     for (float v : want) sum += v;
     EXPECT_GT(sum, 0.0);
+  }
+}
+
+// SceneOptions::gpuWavelets: the hero relit by the compute shader (gl/wavelet_compute.h) and its
+// colours handed to the draw by a GPU copy. Against the CPU relighter of a second scene (an
+// independent implementation of the same sum): the colours read back and the drawn pixels are
+// the same bytes, frame after frame, and the chooser's cost model names the GPU.
+TEST_F(SceneCapture, GpuWaveletsDrawTheCpuRelightersColours) {
+  if (!context_) return;
+  if (!gl::waveletComputeAvailable()) {
+    // llvmpipe offers OpenGL 4.5: under CI a context without compute shaders is a failure.
+    if (test::ciRequiresGl()) FAIL() << "no compute shaders in this context";
+    GTEST_SKIP() << "no compute shaders in this context";
+  }
+  PENUMBRA_REQUIRE_DATA(path, "envmaps/pedestrian_overpass_1k.hdr");
+  auto eq = bake::loadEnvironment(path, {});
+  ASSERT_TRUE(eq) << eq.status().message();
+  const core::EnvironmentMap sky = core::equirectToCube(*eq, 64, 2);
+
+  bake::PackObject o;
+  o.name = "hero";
+  const core::WaveletTransport transport = heroTransport(&o);
+  o.hasWavelet = true;
+  o.wavelet = transport;
+  bake::PackBuilder pack;
+  ASSERT_TRUE(pack.addObject(std::move(o)));
+  auto bytes = pack.serialize();
+  ASSERT_TRUE(bytes);
+  std::unique_ptr<scene::Scene> scenes[2];
+  for (int gpu = 0; gpu < 2; ++gpu) {
+    auto file = runtime::PackFile::fromMemory(bytes->data(), bytes->size(), "hero.pnb");
+    ASSERT_TRUE(file) << file.status().message();
+    auto baked = runtime::BakedScene::fromPack(std::move(*file));
+    ASSERT_TRUE(baked) << baked.status().message();
+    scene::SceneOptions so;
+    so.jobs = &core::serialJobSystem();
+    so.gpuWavelets = gpu == 1;
+    auto created = scene::Scene::create(std::move(*baked), so);
+    ASSERT_TRUE(created) << created.status().message();
+    scenes[gpu] = std::move(*created);
+    scene::PathOverride wavelet;
+    wavelet.mode = scene::PathOverride::Mode::kWavelet;
+    wavelet.terms = 60;
+    ASSERT_TRUE(scenes[gpu]->setPathOverride(0, wavelet));
+  }
+  EXPECT_FALSE(scenes[0]->drawable(0).waveletOnGpu);
+  EXPECT_TRUE(scenes[1]->drawable(0).waveletOnGpu);
+  EXPECT_EQ(scenes[0]->chooserConfig().waveletDevice, runtime::WaveletProductDevice::kCpu);
+  EXPECT_EQ(scenes[1]->chooserConfig().waveletDevice, runtime::WaveletProductDevice::kGpu);
+
+  auto fb = gl::Framebuffer::create(96, 64);
+  ASSERT_TRUE(fb) << fb.status().message();
+  scene::Camera camera;
+  camera.eye = {1.5, 4.0, 5.5};
+  camera.target = {1.5, 0.0, 1.5};
+  for (double degrees : {0.0, 90.0, 250.0}) {
+    const core::EnvironmentMap cube = core::lightingCube(sky, 32, core::rotationAboutY(degrees));
+    gl::RgbaImage image[2];
+    std::vector<float> colours[2];
+    for (int gpu = 0; gpu < 2; ++gpu) {
+      scene::Scene& s = *scenes[gpu];
+      ASSERT_TRUE(s.setEnvironmentCube(cube));
+      s.setCamera(camera, 96, 64);
+      ASSERT_TRUE(s.update());
+      fb->bind();
+      fb->clear(glm::vec4(0, 0, 0, 1));
+      s.draw();
+      image[gpu] = fb->readColor();
+      const std::vector<float>* got = s.waveletColors(0);
+      ASSERT_NE(got, nullptr);
+      colours[gpu] = *got;
+    }
+    ASSERT_EQ(colours[0].size(), colours[1].size());
+    EXPECT_EQ(std::memcmp(colours[0].data(), colours[1].data(), colours[0].size() * sizeof(float)),
+              0)
+        << "at " << degrees << " degrees";
+    ASSERT_EQ(image[0].rgba.size(), image[1].rgba.size());
+    EXPECT_EQ(image[0].rgba, image[1].rgba) << "at " << degrees << " degrees";
+    std::size_t lit = 0;
+    for (std::size_t p = 0; p < image[1].rgba.size(); p += 4) lit += image[1].rgba[p] > 0.0f;
+    EXPECT_GT(lit, 200u) << "the hero covers part of the view";
   }
 }

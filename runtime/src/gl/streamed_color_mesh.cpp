@@ -142,6 +142,43 @@ core::Status StreamedColorMesh::updateColors(const float* rgb, std::size_t float
   return core::Status::ok();
 }
 
+core::Status StreamedColorMesh::copyColors(unsigned sourceBuffer) {
+  if (sourceBuffer == 0) return core::Status::invalid("streamed colours: no source buffer");
+  const std::size_t regionBytes = vertexCount_ * sizeof(glm::vec3);
+  std::size_t offset = 0;
+  if (mode_ == StreamMode::kOrphan) {
+    glBindBuffer(GL_COPY_WRITE_BUFFER, colors_);
+    glBufferData(GL_COPY_WRITE_BUFFER, GLsizeiptr(regionBytes), nullptr, GL_STREAM_DRAW);
+  } else {
+    const int next = (region_ + 1) % kRegions;
+    if (fences_[next]) {
+      // As updateColors: the draw two frames ago must be done with the region before the copy
+      // (the copy is ordered after it on the GPU anyway; the fence is only the CPU's bookkeeping).
+      glDeleteSync(static_cast<GLsync>(fences_[next]));
+      fences_[next] = nullptr;
+    }
+    region_ = next;
+    offset = std::size_t(next) * regionBytes;
+    glBindBuffer(GL_COPY_WRITE_BUFFER, colors_);
+  }
+  glBindBuffer(GL_COPY_READ_BUFFER, sourceBuffer);
+  glCopyBufferSubData(GL_COPY_READ_BUFFER, GL_COPY_WRITE_BUFFER, 0, GLintptr(offset),
+                      GLsizeiptr(regionBytes));
+  glBindBuffer(GL_COPY_READ_BUFFER, 0);
+  glBindBuffer(GL_COPY_WRITE_BUFFER, 0);
+  if (mode_ == StreamMode::kPersistent) {
+    glBindVertexArray(vao_);
+    glBindBuffer(GL_ARRAY_BUFFER, colors_);
+    glVertexAttribPointer(kColorAttribute, 3, GL_FLOAT, GL_FALSE, sizeof(glm::vec3),
+                          reinterpret_cast<const void*>(offset));
+    glBindVertexArray(0);
+    glBindBuffer(GL_ARRAY_BUFFER, 0);
+  }
+  if (glGetError() == GL_OUT_OF_MEMORY)
+    return core::Status::internal("streamed colours: out of GPU memory for the copy");
+  return core::Status::ok();
+}
+
 void StreamedColorMesh::draw() {
   glBindVertexArray(vao_);
   glDrawElements(GL_TRIANGLES, GLsizei(indexCount_), GL_UNSIGNED_INT, nullptr);

@@ -98,6 +98,13 @@ core::Status Scene::Impl::upload() {
         d->waveletInfo = runtime::describeWaveletTransport(d->transport);
         d->caps.wavelet = &d->waveletInfo;
         d->relighter = std::make_unique<runtime::WaveletRelighter>(d->transport, options.jobs);
+        if (options.gpuWavelets && gl::waveletComputeAvailable()) {
+          // A transport the device cannot hold (storage-buffer or dispatch limits) stays on
+          // the CPU: the same colours, only slower; DrawableInfo::waveletOnGpu says which.
+          auto gpu = gl::WaveletComputeRelighter::create(d->transport);
+          if (gpu) d->gpu.emplace(std::move(*gpu));
+          info.waveletOnGpu = d->gpu.has_value();
+        }
         auto stream = gl::StreamedColorMesh::create(
             v.positions(part.wavelet).data(), d->transport.rows, v.indices(part.wavelet).data(),
             v.indices(part.wavelet).size(), gl::StreamMode::kAuto, d->texcoords);
@@ -189,6 +196,15 @@ core::Expected<std::unique_ptr<Scene>> Scene::create(runtime::BakedScene baked,
           "environment '" + l.name + "': its cube has " + std::to_string(l.cubeFaceSize()) +
           "-texel faces, fewer than the heroes' " + std::to_string(impl->maxFaceSize));
   std::unique_ptr<Scene> scene(new Scene(std::move(impl)));
+  // The chooser's wavelet cost describes the device that relights (the GPU's cost terms of the
+  // config, set by the game from its benchmark) when the heroes went to the GPU.
+  bool anyGpu = false;
+  for (const auto& d : scene->impl_->drawables) anyGpu = anyGpu || d->gpu.has_value();
+  if (anyGpu && options.chooser.waveletDevice != runtime::WaveletProductDevice::kGpu) {
+    runtime::PathChooserConfig c = options.chooser;
+    c.waveletDevice = runtime::WaveletProductDevice::kGpu;
+    if (core::Status st = scene->setChooserConfig(c); !st) return st;
+  }
   if (!scene->impl_->environments.empty())
     if (core::Status st = scene->setEnvironment(scene->impl_->environments[0].name); !st) return st;
   return scene;
@@ -358,9 +374,17 @@ const runtime::LightingSpectrum* Scene::spectrum(int faceSize) const {
   return s && s->spectrum ? &*s->spectrum : nullptr;
 }
 
+core::Status Drawable::syncColors() const {
+  if (!rgbStale) return core::Status::ok();
+  if (core::Status st = gpu->readColors(rgb.data(), rgb.size()); !st) return st;
+  rgbStale = false;
+  return core::Status::ok();
+}
+
 const std::vector<float>* Scene::waveletColors(std::size_t i) const {
   const Drawable& d = *impl_->drawables[i];
-  return d.relighter ? &d.rgb : nullptr;
+  if (!d.relighter || !d.syncColors()) return nullptr;
+  return &d.rgb;
 }
 
 const runtime::BakedScene& Scene::baked() const { return impl_->baked; }

@@ -176,6 +176,25 @@ core::Status Scene::Impl::prepare(Drawable& d, DrawableInfo& info) {
           const double selectMs =
               std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
                   .count();
+          if (d.gpu) {
+            // The colours stay on the GPU: the dispatch writes them, a GPU copy hands them to
+            // the draw's stream (no CPU round trip; the product's time is the GPU's).
+            const auto t1 = std::chrono::steady_clock::now();
+            if (core::Status st = d.gpu->relight(d.terms, d.relighter->lightingWavelets()); !st)
+              return st;
+            if (core::Status st = d.stream->copyColors(d.gpu->colorBuffer()); !st) return st;
+            d.rgbStale = true;
+            info.relight = runtime::WaveletFrameStats();
+            info.relight.terms = d.terms.size();
+            info.relight.productMilliseconds =
+                std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t1)
+                    .count();
+            info.relight.selectMilliseconds = selectMs;
+            info.relight.milliseconds = selectMs + info.relight.productMilliseconds;
+            d.waveletLitGeneration = generation;
+            d.waveletLitTerms = info.terms;
+            return core::Status::ok();
+          }
           info.relight = d.relighter->relightTerms(d.terms, d.rgb.data());
           info.relight.selectMilliseconds = selectMs;
           info.relight.milliseconds = selectMs + info.relight.productMilliseconds;
@@ -186,6 +205,7 @@ core::Status Scene::Impl::prepare(Drawable& d, DrawableInfo& info) {
           info.relight = d.relighter->relight(o, d.rgb.data());
         }
         if (core::Status st = d.stream->updateColors(d.rgb.data(), d.rgb.size()); !st) return st;
+        d.rgbStale = false;
         d.waveletLitGeneration = generation;
         d.waveletLitTerms = info.terms;
       }

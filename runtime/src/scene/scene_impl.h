@@ -11,6 +11,7 @@
 #include <penumbra/gl/prt_shading.h>
 #include <penumbra/gl/streamed_color_mesh.h>
 #include <penumbra/gl/vertex_color_shading.h>
+#include <penumbra/gl/wavelet_compute.h>
 #include <penumbra/runtime/lighting.h>
 #include <penumbra/runtime/lighting_spectrum.h>
 #include <penumbra/runtime/wavelet_relight.h>
@@ -48,8 +49,14 @@ struct Drawable {
   runtime::WaveletObjectInfo waveletInfo;
   std::unique_ptr<runtime::WaveletRelighter> relighter;
   std::optional<gl::StreamedColorMesh> stream;
-  std::vector<float> rgb;                // rows × 3, the relighter's output
-  std::optional<gl::MeshBuffers> plain;  // irradiance: mesh-only parts, or as a fallback
+  mutable std::vector<float> rgb;  // rows × 3, the relighter's output
+  // SceneOptions::gpuWavelets: the compute relighter; rgb is then read back only when asked
+  // (waveletColors, vertexRadiance), rgbStale saying it must be.
+  std::optional<gl::WaveletComputeRelighter> gpu;
+  mutable bool rgbStale = false;
+  // The CPU copy of the colours (reads the GPU's back when they are newer).
+  core::Status syncColors() const;
+  std::optional<gl::MeshBuffers> plain;    // irradiance: mesh-only parts, or as a fallback
   std::unique_ptr<GlossyDrawable> glossy;  // glossy PRT (scene_glossy.cpp), or null
 
   runtime::ObjectCapabilities caps;
@@ -64,7 +71,7 @@ struct Drawable {
   std::uint64_t waveletLitGeneration = 0;
   std::size_t waveletLitTerms = 0;
   std::vector<std::uint32_t> terms;  // the K lights relit (increasing), reused every frame
-  gl::GpuTimer timer;  // setDrawTiming
+  gl::GpuTimer timer;                // setDrawTiming
 };
 
 // Spectrum of the current lighting for drawables of one wavelet face size (0: SH only).
@@ -102,7 +109,7 @@ struct Scene::Impl {
   gl::VertexColorShading vertexColors;
   gl::IrradianceShading irradiance;
   runtime::PathChooser chooser;
-  std::optional<gl::GlossyShading> glossyShading;  // created with the first glossy drawable
+  std::optional<gl::GlossyShading> glossyShading;    // created with the first glossy drawable
   std::vector<std::unique_ptr<Drawable>> drawables;  // stable: caps.wavelet points into them
   std::vector<DrawableInfo> infos;
   int lightingOrder = 3;

@@ -24,6 +24,7 @@ core::Status Scene::vertexRadiance(std::size_t i, std::vector<glm::vec3>* out) c
       return core::Status::ok();
     }
     case DrawnPath::kWavelet: {
+      if (core::Status st = d.syncColors(); !st) return st;
       out->resize(d.rgb.size() / 3);
       for (std::size_t v = 0; v < out->size(); ++v)
         (*out)[v] = glm::vec3(d.rgb[3 * v], d.rgb[3 * v + 1], d.rgb[3 * v + 2]);

@@ -55,6 +55,10 @@ class StreamedColorMesh {
   // This frame's colours: `rgb` holds vertexCount()·3 floats (r g b per vertex, linear). Invalid
   // input for another count; internal when a fence wait fails (lost context).
   core::Status updateColors(const float* rgb, std::size_t floatCount);
+  // The same from a GL buffer holding vertexCount()·3 floats at offset 0 (the GPU relighter's
+  // colour buffer, gl/wavelet_compute.h): a GPU-side copy, so the colours never reach the CPU.
+  // Invalid input for a zero buffer name.
+  core::Status copyColors(unsigned sourceBuffer);
   // glDrawElements with the latest colours (the caller has bound a program, e.g.
   // VertexColorShading), then fences the region it read.
   void draw();

@@ -72,6 +72,11 @@ struct SceneOptions {
   runtime::PathChooserConfig chooser;
   core::WaveletPriority waveletPriority = core::WaveletPriority::kArea;
   bool perVertexIrradiance = false;  // irradiance evaluated per vertex (else per fragment)
+  // Heroes relit by the GPU's compute shader (gl/wavelet_compute.h) where the context has one
+  // (OpenGL 4.3): the colours go from the dispatch to the draw without reaching the CPU, and the
+  // chooser's cost model takes the GPU terms (PathChooserConfig::waveletDevice). A hero whose
+  // transport does not fit the device's storage buffers stays on the CPU; DrawableInfo says which.
+  bool gpuWavelets = false;
   runtime::BakedSceneOptions baked;  // pack checks
 };
 
@@ -100,10 +105,10 @@ struct DrawableInfo {
   std::string name;  // the object's name, "object/part" when it has several parts
   std::size_t object = 0, part = 0;
   std::size_t vertices = 0, triangles = 0;
-  int bakedOrder = 0;       // SH transfer order, 0 when none
-  std::size_t lights = 0;   // wavelet lights 6·N², 0 when none
-  int waveletFaceSize = 0;  // N, 0 when none
-  int glossyOrder = 0;      // glossy transfer order, 0 when none
+  int bakedOrder = 0;                                 // SH transfer order, 0 when none
+  std::size_t lights = 0;                             // wavelet lights 6·N², 0 when none
+  int waveletFaceSize = 0;                            // N, 0 when none
+  int glossyOrder = 0;                                // glossy transfer order, 0 when none
   std::size_t glossyClusters = 0, glossyVectors = 0;  // CPCA K and N (0: whole matrices)
   glm::dvec3 worldMin{0.0}, worldMax{0.0};
   double screenPixels = 0;     // projected diameter at the last update
@@ -114,7 +119,9 @@ struct DrawableInfo {
   std::size_t terms = 0;      // kWavelet: K drawn
   double estimatedError = 0;  // of the drawn path (the chooser's model)
   double estimatedCostMs = 0;
-  runtime::WaveletFrameStats relight;  // the last CPU relighting (kWavelet)
+  runtime::WaveletFrameStats relight;  // the last relighting (kWavelet; on the GPU: the CPU's
+                                       // share, selection and issuing the dispatch)
+  bool waveletOnGpu = false;           // relit by the compute shader (SceneOptions::gpuWavelets)
   // With setDrawTiming(true): the GPU time of its latest timed draw (gl/gpu_timer.h: a few
   // frames late), −1 until one came back.
   double gpuMs = -1;
