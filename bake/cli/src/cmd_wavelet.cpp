@@ -78,7 +78,8 @@ nlohmann::json rowsJson(const core::HaarRows& r) {
 core::Status bakeGlossy(const WaveletArgs& args, bake::WaveletBakeSettings settings,
                         const bake::ImportedScene& scene, bake::WaveletBakeStats& stats,
                         const bake::WaveletProgress& progress, bake::PackBuilder& pack,
-                        nlohmann::json& objects, nlohmann::json& glossyJson) {
+                        nlohmann::json& objects, nlohmann::json& glossyJson,
+                        nlohmann::json& glossySeconds) {
   core::Expected<core::BrdfModel> model = glossyModel(args.glossy);
   if (!model) return model.status();
   settings.maxTermsPerRow = args.visibilityTerms;
@@ -158,9 +159,9 @@ core::Status bakeGlossy(const WaveletArgs& args, bake::WaveletBakeSettings setti
                 {"materials", materials.size()},
                 {"table_entries", tableEntries},
                 {"table_non_zeros", tableNonZeros},
-                {"table_bytes", tableBytes},
-                {"visibility_seconds", visibilitySeconds},
-                {"table_seconds", secondsSince(t1)}};
+                {"table_bytes", tableBytes}};
+  // Timings go to the report only: the pack's bytes must not depend on the run.
+  glossySeconds = {{"glossy_visibility", visibilitySeconds}, {"glossy_tables", secondsSince(t1)}};
   return core::Status::ok();
 }
 
@@ -213,7 +214,7 @@ int runWavelet(const WaveletArgs& args) {
   bake::WaveletBakeStats stats;
   bake::PackBuilder pack;
   nlohmann::json objects = nlohmann::json::array();
-  nlohmann::json glossyJson;
+  nlohmann::json glossyJson, glossySeconds;
   if (image) {
     bake::WaveletMaterial material;
     material.kd = args.kd;
@@ -235,8 +236,8 @@ int runWavelet(const WaveletArgs& args) {
     o.waveletDithered = args.dither && args.bits != 0;
     if (core::Status s = pack.addObject(std::move(o)); !s) return reportFailure(s);
   } else if (!args.glossy.empty()) {
-    if (core::Status s =
-            bakeGlossy(args, settings, *scene, stats, progress, pack, objects, glossyJson);
+    if (core::Status s = bakeGlossy(args, settings, *scene, stats, progress, pack, objects,
+                                    glossyJson, glossySeconds);
         !s)
       return reportFailure(s);
   } else {
@@ -326,6 +327,9 @@ int runWavelet(const WaveletArgs& args) {
           {"trace", stats.secondsTrace},
           {"compress", stats.secondsCompress},
           {"total", secondsSince(start)}}}};
+    for (auto it = glossySeconds.begin(); glossySeconds.is_object() && it != glossySeconds.end();
+         ++it)
+      report["seconds"][it.key()] = *it;
     if (core::Status s = writeJson(report, args.report); !s) return reportFailure(s);
   }
   warnDroppedFaces(*scene);
