@@ -168,7 +168,9 @@ TEST(AtomicOutput, KilledTheMomentATemporaryAppears) {
     EXPECT_EQ(entries(work.path()), std::vector<std::string>{"out.bin"}) << "trial " << trial;
     for (const auto& e : entries(work.path()))
       if (e != "out.bin") fs::remove(work.path() / e);
-    if (now == after) ASSERT_TRUE(runBake(args(out, "7"), -1));  // back to the old output
+    if (now == after) {  // back to the old output
+      ASSERT_TRUE(runBake(args(out, "7"), -1));
+    }
   }
   std::printf("temporary seen (and the bake killed) in %d of 3 trials\n", seen);
 }

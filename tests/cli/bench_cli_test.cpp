@@ -150,7 +150,9 @@ TEST(BenchCli, SceneBenchesItsObjectsHeroesAndMaps) {
   // The box stands on the slab (one planner component): the slab shadows the box's bottom, so
   // PRT at 4096 rays is within a few percent of the reference on both.
   for (const auto& f : csvRows(out / "prt_rays.csv"))
-    if (f[1] == "4096") EXPECT_LT(std::stod(f[2]), 0.05) << f[9];
+    if (f[1] == "4096") {
+      EXPECT_LT(std::stod(f[2]), 0.05) << f[9];
+    }
   fs::remove_all(out);
   fs::remove_all(scene.parent_path());
 }

@@ -126,7 +126,9 @@ std::string asFloatExr(const TempDir& dir, const std::string& map, const std::st
       penumbra::bake::loadEnvironment(map, {}, nullptr);
   EXPECT_TRUE(env) << env.status().message();
   const std::string out = dir.file(name);
-  if (env) EXPECT_TRUE(penumbra::bake::writeExrRgb(out, env->equirect));
+  if (env) {
+    EXPECT_TRUE(penumbra::bake::writeExrRgb(out, env->equirect));
+  }
   return out;
 }
 

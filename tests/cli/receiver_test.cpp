@@ -103,7 +103,9 @@ TEST(ReceiverRefinement, ResolvesTheContactShadowOfABoxOnACoarsePlane) {
   for (std::size_t i = 0; i < fine.positions.size(); ++i) {
     const glm::vec3& p = fine.positions[i];
     const float dx = std::abs(p.x), dz = std::abs(p.z);
-    if (std::max(dx, dz) > 1.9f) EXPECT_NEAR(fine.dc[i], kRho * kY00, 0.05 * kRho * kY00);
+    if (std::max(dx, dz) > 1.9f) {
+      EXPECT_NEAR(fine.dc[i], kRho * kY00, 0.05 * kRho * kY00);
+    }
     // Just outside the middle of a wall: that wall hides half the hemisphere (its cosine-weighted
     // half: ½), the box's top edge a little less — at most 0.6 of the open sky, at least 0.4.
     if (std::max(dx, dz) > 0.25f && std::max(dx, dz) < 0.3f && std::min(dx, dz) < 0.05f) {

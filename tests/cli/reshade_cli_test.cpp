@@ -83,10 +83,9 @@ TEST(ReshadeCli, BadArgumentsAreUsageErrors) {
   writeRoom(boxRoom(1, 2, false), dir.file("room.gltf"));
   const std::string in = shellQuote(dir.file("room.gltf"));
   const std::string out = " -o " + shellQuote(dir.file("x.pnb"));
-  for (const std::string& args :
-       {"--editable nosuch", "--editable box0 --set wall=0.5,0.5,0.5",
-        "--editable box0 --set box0=2,0,0", "--editable box0 --set box0=0.5",
-        "--editable box0,box0", "--editable box0,floor --max-editable 1"}) {
+  for (const char* args : {"--editable nosuch", "--editable box0 --set wall=0.5,0.5,0.5",
+                           "--editable box0 --set box0=2,0,0", "--editable box0 --set box0=0.5",
+                           "--editable box0,box0", "--editable box0,floor --max-editable 1"}) {
     const ProcessResult r = runCommand(bake("reshade " + in + " " + args + " --quiet" + out));
     EXPECT_EQ(r.exitCode, 1) << args << ": " << r.err;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << args << ": " << r.err;

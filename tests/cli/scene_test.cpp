@@ -89,7 +89,9 @@ TEST(SceneCli, ConvexObjectCastsNoRaysAndOnlyTheHeroGetsWavelets) {
   EXPECT_FALSE(pot["convex"].get<bool>());
   bool potWavelet = false;
   for (const json& c : pot["computed"]) {
-    if (c["effect"] == "shadowed") EXPECT_GT(c["rays_cast"].get<long>(), 0);
+    if (c["effect"] == "shadowed") {
+      EXPECT_GT(c["rays_cast"].get<long>(), 0);
+    }
     if (c["effect"] == "wavelet") {
       potWavelet = true;
       EXPECT_GT(c["rays_cast"].get<long>(), 0);
@@ -98,7 +100,9 @@ TEST(SceneCli, ConvexObjectCastsNoRaysAndOnlyTheHeroGetsWavelets) {
   EXPECT_TRUE(potWavelet);
   // Wavelet units exist for the hero only.
   for (const json& u : report["units"])
-    if (u["kind"] == "wavelet") EXPECT_EQ(u["targets"], json::array({"pot"}));
+    if (u["kind"] == "wavelet") {
+      EXPECT_EQ(u["targets"], json::array({"pot"}));
+    }
   EXPECT_TRUE(fs::exists(dir / "out/pot.wavelet.pnb"));
   EXPECT_FALSE(fs::exists(dir / "out/box.wavelet.pnb"));
   const std::string dep = readWholeFile((dir / "d").string());

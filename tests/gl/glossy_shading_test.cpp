@@ -108,8 +108,9 @@ class GlossyShadingTest : public test::GlDrawTest {
     }
     for (std::uint32_t v = 0; v < kVertices; ++v)
       runtime::glossyTransferredRadiance(view, v, lighting.data(), projected.data(), &t[v * n2]);
-    if (view.storage == runtime::GlossyStorage::kMatrices)
+    if (view.storage == runtime::GlossyStorage::kMatrices) {
       EXPECT_TRUE(mesh->updateTransferred(t.data(), t.size()));
+    }
     const std::vector<double> lobe = runtime::glossyLobe(view);
     const glm::dvec3 eye(0.3, -0.2, 3.0);
     EXPECT_TRUE(

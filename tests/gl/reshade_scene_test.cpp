@@ -43,7 +43,9 @@ std::string writePack(const std::vector<bake::MeshObject>& objects,
     p.transfer = transfer[o];
     EXPECT_TRUE(b.addObject(std::move(p)));
   }
-  if (reshade) EXPECT_TRUE(b.setReshade(*reshade));
+  if (reshade) {
+    EXPECT_TRUE(b.setReshade(*reshade));
+  }
   EXPECT_TRUE(b.write(path));
   return path;
 }

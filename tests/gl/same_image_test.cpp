@@ -79,7 +79,9 @@ TEST(SameImage, GameLoopRenderAndEditorDrawTheSamePixels) {
       runCommand(shellQuote(PENUMBRA_XVFB_WRAPPER) + " " + shellQuote(PENUMBRA_EDITOR_EXE) + " " +
                  shellQuote(out) + " --script " + shellQuote(script));
   const bool haveEditor = e.exitCode != 77;
-  if (haveEditor) ASSERT_EQ(e.exitCode, 0) << e.out << e.err;
+  if (haveEditor) {
+    ASSERT_EQ(e.exitCode, 0) << e.out << e.err;
+  }
 
   const Png gamePng = loadPng(dir.file("game.png")), renderPng = loadPng(dir.file("render.png"));
   const Png turned = loadPng(dir.file("game_turned.png"));

@@ -40,9 +40,10 @@ void expectFailure(const std::string& path, ErrorClass cls, const std::string& w
   ASSERT_FALSE(env) << path << " loaded";
   EXPECT_EQ(env.status().errorClass(), cls) << env.status().message();
   EXPECT_NE(env.status().message().find(words), std::string::npos) << env.status().message();
-  if (path.find("%s") == std::string::npos)  // a pattern's message names the face file
+  if (path.find("%s") == std::string::npos) {  // a pattern's message names the face file
     EXPECT_NE(env.status().message().find(fs::path(path).filename().string()), std::string::npos)
         << env.status().message();
+  }
   EXPECT_LT(took, 2.0) << path;
 }
 

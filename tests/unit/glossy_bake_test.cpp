@@ -142,8 +142,9 @@ TEST(GlossyBake, ShadowedMatchesMonteCarloWithAnalyticVisibility) {
       fromUnshadowed += (open[std::size_t(e)] - rv) * (open[std::size_t(e)] - rv);
     }
     EXPECT_LT(std::sqrt(diff / norm), 0.012) << "vertex " << v;
-    if (v != 31)
+    if (v != 31) {
       EXPECT_GT(std::sqrt(fromUnshadowed / norm), 0.05) << "vertex " << v << " is shadowed";
+    }
   }
 }
 

@@ -244,7 +244,9 @@ TEST(PackRoundTrip, LayoutMatchesTheDocumentedOffsets) {
     }
   }
   for (std::size_t b = 0; b < s.size(); ++b) {
-    if (!covered[b]) ASSERT_EQ(s[b], 0) << "padding byte " << b << " not zero";
+    if (!covered[b]) {
+      ASSERT_EQ(s[b], 0) << "padding byte " << b << " not zero";
+    }
   }
   // The first object record (OBJS is chunk 2) by hand: vertex count at +8, order at +16, albedo at
   // +160.

@@ -141,7 +141,9 @@ TEST_P(ReshadeMatchesRebake, EditedAlbedosEqualAFullRebake) {
       ASSERT_EQ(eval.transfer()[k], full.transfer()[k]) << "value " << k;
     }
     EXPECT_EQ(unchangedDiffer, 0u);
-    if (k == 0 && c.bounces == 1) EXPECT_LT(st.rowsEvaluated, baked->data.rowSignature.size() / 2);
+    if (k == 0 && c.bounces == 1) {
+      EXPECT_LT(st.rowsEvaluated, baked->data.rowSignature.size() / 2);
+    }
   }
 }
 

@@ -188,7 +188,9 @@ TEST(ShardPlan, ParsesShardSpecs) {
                           "1/200000", "1.0/2"}) {
     const core::Status st = parseShardSpec(bad, &i, &n);
     EXPECT_FALSE(st) << bad;
-    if (!st) EXPECT_NE(st.message().find("I/N"), std::string::npos) << st.message();
+    if (!st) {
+      EXPECT_NE(st.message().find("I/N"), std::string::npos) << st.message();
+    }
   }
 }
 

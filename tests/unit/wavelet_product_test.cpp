@@ -221,11 +221,15 @@ TEST(WaveletProduct, LayoutIsTwoBytesPerNonZero) {
   // no stored zero.
   for (std::size_t j = 0; j < t.lights(); ++j)
     for (std::uint64_t h = t.lightRunBegin[j]; h < t.lightRunBegin[j + 1]; ++h) {
-      if (h > t.lightRunBegin[j]) ASSERT_LT(t.runBlock[h - 1], t.runBlock[h]);
+      if (h > t.lightRunBegin[j]) {
+        ASSERT_LT(t.runBlock[h - 1], t.runBlock[h]);
+      }
       ASSERT_LT(t.runNnzBegin[h], t.runNnzBegin[h + 1]);
       for (std::uint64_t e = t.runNnzBegin[h]; e < t.runNnzBegin[h + 1]; ++e) {
         ASSERT_NE(t.qvalue[e], 0);
-        if (e > t.runNnzBegin[h]) ASSERT_LT(t.rowInBlock[e - 1], t.rowInBlock[e]);
+        if (e > t.runNnzBegin[h]) {
+          ASSERT_LT(t.rowInBlock[e - 1], t.rowInBlock[e]);
+        }
       }
     }
 }
@@ -285,7 +289,9 @@ TEST(WaveletProduct, ErrorFallsAsTermsGrow) {
       const double err = std::sqrt(double(e2 / r2));
       EXPECT_LE(err, last * 1.001 + 1e-6) << "priority " << int(prio) << " terms " << k;
       last = err;
-      if (k == 1536) EXPECT_LT(err, 1e-5);
+      if (k == 1536) {
+        EXPECT_LT(err, 1e-5);
+      }
     }
   }
 }

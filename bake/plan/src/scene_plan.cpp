@@ -178,7 +178,7 @@ ScenePlan planScene(const SceneDesc& scene, const std::vector<LoadedObject>& loa
     const bool analytic = plan.objects[i].isolated && plan.objects[i].convex;
     if (e.irradianceOnly()) add(i, UnitKind::kMesh, "");
     if (e.shadowed) {
-      PlannedUnit& u = add(i, UnitKind::kShadowed, effectsKey({e.shadowed, {}, {}}));
+      PlannedUnit& u = add(i, UnitKind::kShadowed, effectsKey({e.shadowed, {}, {}, {}}));
       u.order = e.shadowed->order;
       u.rays = e.shadowed->rays;
       u.analytic = analytic;
@@ -187,7 +187,8 @@ ScenePlan planScene(const SceneDesc& scene, const std::vector<LoadedObject>& loa
       u.glossy = u.glossy || (e.glossy && !e.interreflected);
     }
     if (e.interreflected) {
-      PlannedUnit& u = add(i, UnitKind::kInterreflected, effectsKey({{}, e.interreflected, {}}));
+      PlannedUnit& u =
+          add(i, UnitKind::kInterreflected, effectsKey({{}, e.interreflected, {}, {}}));
       u.order = e.interreflected->order;
       u.rays = e.interreflected->rays;
       u.maxBounces = e.interreflected->bounces;
