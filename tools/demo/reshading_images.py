@@ -110,13 +110,13 @@ def main():
     os.makedirs(out, exist_ok=True)
     green = (0.1, 0.7, 0.15)
     common = ["--order", "4", "--bounces", "2", "--rays", "512", "--quiet"]
-    view = ["--env", env, "--width", "320", "--height", "240", "--background", "black",
+    view = ["--env", env, "--width", "320", "--height", "240", "--background", "grey",
             "--camera", "eye=2.2,3.2,6.5;target=0,0.8,-0.6;fov=45"]
     with tempfile.TemporaryDirectory() as tmp:
         write_gltf(os.path.join(tmp, "room.gltf"), room((0.8, 0.1, 0.08)))
         write_gltf(os.path.join(tmp, "green.gltf"), room(green))
         run([bake, "reshade", os.path.join(tmp, "room.gltf"), "--editable", "red_box,floor",
-             "-o", os.path.join(tmp, "room.pnb"), "--report", os.path.join(out, "report.json")]
+             "-o", os.path.join(tmp, "room.pnb"), "--report", os.path.join(tmp, "report.json")]
             + common)
         run([bake, "prt", os.path.join(tmp, "green.gltf"), "--mode", "interreflected", "--rgb",
              "-o", os.path.join(tmp, "green.pnb")] + common)
