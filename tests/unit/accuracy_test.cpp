@@ -14,6 +14,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
 #include <sstream>
 
 namespace {
@@ -311,6 +312,48 @@ TEST(AccuracyInverse, NoiseFreeConvexRecoveryAndNoiseCost) {
   // The observations are the vertices the camera sees: a little over half of the sphere's 600.
   EXPECT_GT((*rows)[0].vertices, 250u);
   EXPECT_LT((*rows)[0].vertices, 600u);
+}
+
+// Glossy PRT's curves on the small teapot: CPCA's guarantees (cpca.h: clusters independent of N,
+// K+1 clusters refine K) make the error non-increasing in N and K with float32 weights, N at the
+// clusters' full rank reproduces the whole matrices, and order approaches the order-6 reference.
+class AccuracyGlossy : public AccuracySmall {};
+
+TEST_F(AccuracyGlossy, ErrorFallsWithClustersVectorsAndOrder) {
+  const bench::VertexImage image(mesh_.mesh, 48, 48);
+  bench::GlossySweep s;
+  s.rays = 64;
+  s.weights = bake::CpcaWeights::kFloat32;
+  s.clusters = {1, 4, 16, 64};
+  // 250 vertices in 64 clusters: no cluster reaches 65 points, so N = 64 is every cluster's rank.
+  s.vectors = {0, 1, 2, 4, 8, 16, 64};
+  auto rows = bench::sweepGlossy(map_, mesh_, image, s, 1, 1);
+  ASSERT_TRUE(rows.hasValue()) << rows.status().message();
+  std::map<std::string, std::vector<bench::AccuracyRow>> curves;
+  for (const auto& r : *rows) {
+    std::printf("%s %s: %.4g (frame %.3g ms)\n", r.knob.c_str(), r.value.c_str(), r.errorVertex,
+                r.frameMs);
+    curves[r.knob].push_back(r);
+  }
+  ASSERT_EQ(curves["glossy_order"].size(), 4u);
+  ASSERT_EQ(curves["glossy_clusters"].size(), 4u);
+  ASSERT_EQ(curves["glossy_vectors"].size(), 7u);
+  const auto& order = curves["glossy_order"];
+  for (std::size_t i = 1; i < order.size(); ++i)
+    EXPECT_LT(order[i].errorVertex, order[i - 1].errorVertex) << order[i].value;
+  EXPECT_GT(order.front().errorVertex, 1e-3);
+  EXPECT_EQ(order.back().errorVertex, 0.0);  // order 6 is the reference itself
+  // Float rounding of the reconstruction only: a hair of slack.
+  expectNonIncreasing(curves["glossy_clusters"], 1e-6);
+  expectNonIncreasing(curves["glossy_vectors"], 1e-6);
+  EXPECT_LT(curves["glossy_vectors"].back().errorVertex, 1e-5);
+  EXPECT_GT(curves["glossy_vectors"].front().errorVertex, 1e-3);
+  for (const char* knob : {"glossy_clusters", "glossy_vectors"})
+    for (const auto& r : curves[knob]) {
+      EXPECT_GT(r.frameMs, 0.0) << knob << " " << r.value;
+      EXPECT_GT(r.bakeSeconds, 0.0) << knob << " " << r.value;
+      EXPECT_GT(r.vertices, 50u);
+    }
 }
 
 }  // namespace

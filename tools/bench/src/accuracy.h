@@ -9,6 +9,8 @@
 // knob changes) and frame milliseconds (the per-frame CPU runtime work the knob changes).
 #pragma once
 
+#include <penumbra/bake/cpca.h>
+#include <penumbra/bake/glossy_bake.h>
 #include <penumbra/bake/prt_bake.h>
 #include <penumbra/bake/scene_mesh.h>
 #include <penumbra/bake/wavelet_bake.h>
@@ -16,6 +18,7 @@
 #include <penumbra/core/sh_irradiance.h>
 #include <penumbra/core/status.h>
 #include <penumbra/core/wavelet_select.h>
+#include <penumbra/runtime/glossy_transfer.h>
 
 #include <glm/mat3x3.hpp>
 #include <glm/vec3.hpp>
@@ -67,6 +70,9 @@ class VertexImage {
   VertexImage(const bake::MeshObject& mesh, int width, int height);
   std::vector<double> shade(const std::vector<double>& vertexRgb) const;
   std::size_t coveredPixels() const { return covered_; }
+  // World to view rotation of the fixed view (the viewer looks along −Z of the view frame): the
+  // glossy sweep takes its eye direction from it so that its image error is of the view it shades.
+  static glm::dmat3 viewRotation();
 
  private:
   int width_, height_;
@@ -146,7 +152,7 @@ struct AccuracyConfig {
 
 // Every knob, grouped by CSV file stem ("sh_order", "sh_window", "prt_rays", "prt_bounces",
 // "wavelet_terms", "wavelet_bits", "wavelet_cube", "wavelet_rays_per_texel",
-// "ng2003_sh_vs_wavelet", "inverse_lighting").
+// "ng2003_sh_vs_wavelet", "inverse_lighting", "glossy").
 struct KnobTable {
   std::string file;
   std::vector<AccuracyRow> rows;
@@ -206,6 +212,41 @@ core::Expected<std::vector<AccuracyRow>> sweepInverseLighting(const BenchMap& ma
                                                               const BenchMeshEntry& mesh,
                                                               const InverseSweep& sweep, int runs,
                                                               int threads);
+
+// Glossy PRT (bake/glossy_bake.h, bake/cpca.h, runtime/glossy_transfer.h): shadowed transfer
+// matrices at SH order n, whole or as clustered PCA with K clusters and N vectors. The error is
+// of the glossy exit radiance specular ⊙ Σ λ_l t_i Y_i(R) (glossyExitRadiance, the material's
+// zonal lobe) at every vertex facing the VertexImage's viewer, R the view direction reflected
+// about the normal; other vertices are 0 in both. Knobs:
+//   glossy_order     whole matrices at each order, against the referenceOrder bake (same rays and
+//                    seed, so an order-n matrix is the top-left block of the reference's: the
+//                    curve is the SH truncation of transfer, lighting and lobe, not ray noise)
+//   glossy_clusters  K at `order`, N = clustersVectors, against the whole matrices at `order`
+//   glossy_vectors   N at `order`, K = vectorsClusters, against the same
+// bakeSeconds: bakeGlossy (+ compressCpca); frameMs: the per-frame CPU runtime work, the CPCA
+// projection plus every vertex's transferred radiance, or the whole per-vertex products (the lobe
+// and the evaluation at R, the same n² work for both, are left out, as penumbra-benchmark-glossy
+// does). `value` carries the storage (GlossyTransferView::storedBytes), "K=64 (0.62 MB)", since
+// the CSV has no column for it.
+struct GlossySweep {
+  std::vector<int> orders = {3, 4, 5, 6};
+  int referenceOrder = bake::kMaxGlossyOrder;
+  int order = 4;
+  std::vector<int> clusters = {1, 4, 16, 64, 256};
+  int clustersVectors = 8;
+  std::vector<int> vectors = {0, 1, 2, 4, 8, 16};
+  int vectorsClusters = 64;
+  // int16 is what packs hold by default (scene file "weights"); float32 keeps CPCA's guarantees
+  // exact (non-increasing in K and N, exact at full rank) for the tests.
+  bake::CpcaWeights weights = bake::CpcaWeights::kInt16;
+  int rays = 256;
+  runtime::GlossyMaterial material;  // Phong, exponent 16
+};
+core::Expected<std::vector<AccuracyRow>> sweepGlossy(const BenchMap& map,
+                                                     const BenchMeshEntry& mesh,
+                                                     const VertexImage& image,
+                                                     const GlossySweep& sweep, int runs,
+                                                     int threads);
 
 // Summary helpers: the knee of a curve (first point after which the log-log slope of error against
 // the knob's time falls below `slope` in magnitude, i.e. doubling the time buys less than

@@ -147,20 +147,25 @@ bake::MeshObject decimateMesh(const bake::MeshObject& mesh, std::size_t targetVe
   return best;
 }
 
+glm::dmat3 VertexImage::viewRotation() {
+  // A three-quarter view: turn 35° about Y and 25° about X so tops and sides both show.
+  const double ay = 0.61, ax = 0.44;
+  const glm::dmat3 ry(std::cos(ay), 0, -std::sin(ay), 0, 1, 0, std::sin(ay), 0, std::cos(ay));
+  const glm::dmat3 rx(1, 0, 0, 0, std::cos(ax), std::sin(ax), 0, -std::sin(ax), std::cos(ax));
+  return rx * ry;
+}
+
 VertexImage::VertexImage(const bake::MeshObject& mesh, int width, int height)
     : width_(width),
       height_(height),
       triangle_(std::size_t(width) * height, -1),
       bary_(std::size_t(width) * height),
       indices_(mesh.indices) {
-  // A three-quarter view: turn 35° about Y and 25° about X so tops and sides both show.
-  const double ay = 0.61, ax = 0.44;
-  const glm::dmat3 ry(std::cos(ay), 0, -std::sin(ay), 0, 1, 0, std::sin(ay), 0, std::cos(ay));
-  const glm::dmat3 rx(1, 0, 0, 0, std::cos(ax), std::sin(ax), 0, -std::sin(ax), std::cos(ax));
+  const glm::dmat3 view = viewRotation();
   std::vector<glm::dvec3> p(mesh.positions.size());
   glm::dvec3 lo(1e300), hi(-1e300);
   for (std::size_t v = 0; v < p.size(); ++v) {
-    p[v] = rx * (ry * glm::dvec3(mesh.positions[v]));
+    p[v] = view * glm::dvec3(mesh.positions[v]);
     lo = glm::min(lo, p[v]), hi = glm::max(hi, p[v]);
   }
   const double scale =

@@ -102,6 +102,15 @@ core::Expected<std::vector<KnobTable>> runAccuracy(const AccuracyConfig& c) {
   auto inv = sweepInverseLighting(c.maps.at(0), c.meshes.at(0), is, c.runs, c.threads);
   if (!inv) return inv.status();
   tables.push_back({"inverse_lighting", *inv});
+
+  // Glossy PRT on the first mesh under the first map: order, clusters, vectors (its orders 3..6
+  // bake in a few seconds at the decimated size; fewer rays in quick).
+  GlossySweep gs;
+  gs.rays = c.quick ? 128 : 256;
+  say("glossy order / clusters / vectors on " + c.maps.at(0).name + " / " + c.meshes.at(0).name);
+  auto glossy = sweepGlossy(c.maps.at(0), c.meshes.at(0), images[0], gs, c.runs, c.threads);
+  if (!glossy) return glossy.status();
+  tables.push_back({"glossy", *glossy});
   for (auto& t : tables)
     for (auto& r : t.rows) r.scene = c.scene;
   return tables;
