@@ -20,6 +20,8 @@ const char* drawnPathName(DrawnPath p) {
       return "irradiance";
     case DrawnPath::kGlossy:
       return "glossy";
+    case DrawnPath::kTriple:
+      return "triple";
     default:
       return "none";
   }
@@ -115,6 +117,7 @@ core::Status Scene::Impl::upload() {
         info.waveletFaceSize = d->transport.faceSize;
         maxFaceSize = std::max(maxFaceSize, d->transport.faceSize);
       }
+      if (core::Status st = uploadTriple(*d, info); !st) return named(st, label);
       if (o.meshOnly())
         if (core::Status st = ensurePlain(*d); !st) return named(st, label);
       d->caps.vertices = info.vertices;
@@ -344,8 +347,14 @@ core::Status Scene::setPathOverride(std::size_t i, const PathOverride& o) {
   if (o.mode == Mode::kGlossy && !d.glossy)
     return core::Status::invalid("'" + info.name +
                                  "' has no glossy transfer (bake it with the glossy effect)");
-  if (o.mode == Mode::kWavelet && o.terms == 0)
-    return core::Status::invalid("'" + info.name + "': wavelet terms must be at least 1");
+  if (o.mode == Mode::kTriple && !d.triple)
+    return core::Status::invalid("'" + info.name +
+                                 "' has no triple product data (bake it with penumbra-bake "
+                                 "wavelet --glossy)");
+  if ((o.mode == Mode::kWavelet || o.mode == Mode::kTriple) && o.terms == 0)
+    return core::Status::invalid("'" + info.name +
+                                 "': " + (o.mode == Mode::kTriple ? "triple" : "wavelet") +
+                                 " terms must be at least 1");
   d.override = o;
   impl_->infos[i].override = o;
   return core::Status::ok();
@@ -383,6 +392,7 @@ core::Status Drawable::syncColors() const {
 
 const std::vector<float>* Scene::waveletColors(std::size_t i) const {
   const Drawable& d = *impl_->drawables[i];
+  if (d.triple && (d.path == DrawnPath::kTriple || !d.relighter)) return &d.triple->rgb;
   if (!d.relighter || !d.syncColors()) return nullptr;
   return &d.rgb;
 }

@@ -46,8 +46,11 @@ core::Status Scene::Impl::prepareLighting() {
   spectra.clear();
   bool shOnly = false;
   for (const auto& d : drawables) {
-    if (d->relighter && effects.allFrequency) {
-      if (!slotFor(d->transport.faceSize)) spectra.push_back({d->transport.faceSize, std::nullopt});
+    if ((d->relighter || d->triple) && effects.allFrequency) {
+      // A part may have both: the triple visibility's face size need not be the transport's.
+      for (const int n : {d->relighter ? d->transport.faceSize : 0,
+                          d->triple ? d->triple->view->visibility.faceSize : 0})
+        if (n > 0 && !slotFor(n)) spectra.push_back({n, std::nullopt});
     } else {
       shOnly = true;
     }
@@ -70,6 +73,12 @@ core::Status Scene::Impl::prepareLighting() {
               slotFor(d->transport.faceSize)->spectrum->wavelets());
           !st)
         return st;
+  for (auto& d : drawables)
+    if (d->triple)
+      if (const SpectrumSlot* slot = slotFor(d->triple->view->visibility.faceSize))
+        if (core::Status st = d->triple->relighter->setLightingWavelets(slot->spectrum->wavelets());
+            !st)
+          return st;
   ++generation;
   dirty = false;
   return core::Status::ok();
@@ -84,15 +93,23 @@ void Scene::Impl::choosePath(Drawable& d, DrawableInfo& info) {
   caps.maxShOrder = d.sh && effects.shadows ? d.caps.maxShOrder : 0;
   caps.wavelet = d.relighter && effects.allFrequency ? &d.waveletInfo : nullptr;
   caps.glossy = d.glossy && effects.shadows ? &d.glossy->info : nullptr;
-  const SpectrumSlot* slot = slotFor(caps.wavelet ? d.transport.faceSize : 0);
+  caps.triple = d.triple && effects.allFrequency ? &d.triple->info : nullptr;
+  const int faceSize = caps.wavelet  ? d.transport.faceSize
+                       : caps.triple ? caps.triple->faceSize
+                                     : 0;
+  // The chooser reads one spectrum: triple data on another face size than the transport's is
+  // left to the override.
+  if (caps.triple && caps.triple->faceSize != faceSize) caps.triple = nullptr;
+  const SpectrumSlot* slot = slotFor(faceSize);
   const runtime::LightingSpectrum& s = *slot->spectrum;
   info.path = DrawnPath::kIrradiance;
   info.shOrder = irradianceOrder;
   info.terms = 0;
-  if (caps.maxShOrder > 0 || caps.wavelet || caps.glossy) {
+  if (caps.maxShOrder > 0 || caps.wavelet || caps.glossy || caps.triple) {
     info.decision = chooser.choose(caps, info.screenPixels, s, &d.state);
     info.path = info.decision.path == runtime::LightingPath::kWavelet  ? DrawnPath::kWavelet
                 : info.decision.path == runtime::LightingPath::kGlossy ? DrawnPath::kGlossy
+                : info.decision.path == runtime::LightingPath::kTriple ? DrawnPath::kTriple
                                                                        : DrawnPath::kSh;
     info.shOrder = info.decision.shOrder;
     info.terms = info.decision.terms;
@@ -111,6 +128,15 @@ void Scene::Impl::choosePath(Drawable& d, DrawableInfo& info) {
       if (caps.wavelet) {
         info.path = DrawnPath::kWavelet;
         info.terms = std::min(d.override.terms, d.transport.lights);
+      } else {
+        info.path = caps.maxShOrder > 0 ? DrawnPath::kSh : DrawnPath::kIrradiance;
+        info.shOrder = caps.maxShOrder;
+      }
+      break;
+    case Mode::kTriple:
+      if (d.triple && effects.allFrequency) {
+        info.path = DrawnPath::kTriple;
+        info.terms = std::min(d.override.terms, core::cubeWaveletCount(d.triple->info.faceSize));
       } else {
         info.path = caps.maxShOrder > 0 ? DrawnPath::kSh : DrawnPath::kIrradiance;
         info.shOrder = caps.maxShOrder;
@@ -140,6 +166,14 @@ void Scene::Impl::choosePath(Drawable& d, DrawableInfo& info) {
       info.estimatedError = chooser.waveletError(caps, s, info.terms, &d.state);
       info.estimatedCostMs = chooser.waveletCostMs(caps, s, info.terms, &d.state);
       break;
+    case DrawnPath::kTriple: {
+      // Its own face size's spectrum (the override may take triple data the chooser was not
+      // given, on another face size).
+      const SpectrumSlot* ts = slotFor(d.triple->info.faceSize);
+      info.estimatedError = chooser.tripleError(d.triple->info, *ts->spectrum, info.terms);
+      info.estimatedCostMs = chooser.tripleCostMs(d.triple->info, info.terms);
+      break;
+    }
     case DrawnPath::kGlossy:
       info.estimatedError = chooser.glossyError(*caps.glossy, s, info.shOrder);
       info.estimatedCostMs = chooser.glossyCostMs(*caps.glossy, info.vertices, info.shOrder);
@@ -153,6 +187,7 @@ void Scene::Impl::choosePath(Drawable& d, DrawableInfo& info) {
 }
 
 core::Status Scene::Impl::prepare(Drawable& d, DrawableInfo& info) {
+  const DrawnPath previous = d.path;
   d.path = info.path;
   switch (info.path) {
     case DrawnPath::kSh:
@@ -212,6 +247,8 @@ core::Status Scene::Impl::prepare(Drawable& d, DrawableInfo& info) {
       return core::Status::ok();
     case DrawnPath::kGlossy:
       return prepareGlossy(d, info);
+    case DrawnPath::kTriple:
+      return prepareTriple(d, info, previous != DrawnPath::kTriple);
     default:
       return ensurePlain(d);
   }
@@ -246,7 +283,7 @@ void Scene::draw() {
   for (const auto& d : m.drawables) {
     glossy = glossy || d->path == DrawnPath::kGlossy;
     sh = sh || d->path == DrawnPath::kSh;
-    wavelet = wavelet || d->path == DrawnPath::kWavelet;
+    wavelet = wavelet || d->path == DrawnPath::kWavelet || d->path == DrawnPath::kTriple;
     irradiance = irradiance || d->path == DrawnPath::kIrradiance;
   }
   if (sh) m.prt.setCamera(view, projection);
@@ -277,6 +314,9 @@ void Scene::draw() {
         break;
       case DrawnPath::kGlossy:
         m.drawGlossy(d);
+        break;
+      case DrawnPath::kTriple:
+        m.drawTriple(d);
         break;
       case DrawnPath::kNone:
         break;

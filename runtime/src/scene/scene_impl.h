@@ -20,6 +20,7 @@
 #include <penumbra/gl/surface.h>
 
 #include "scene_glossy.h"
+#include "scene_triple.h"
 
 #include <cstdint>
 #include <map>
@@ -58,6 +59,7 @@ struct Drawable {
   core::Status syncColors() const;
   std::optional<gl::MeshBuffers> plain;    // irradiance: mesh-only parts, or as a fallback
   std::unique_ptr<GlossyDrawable> glossy;  // glossy PRT (scene_glossy.cpp), or null
+  std::unique_ptr<TripleDrawable> triple;  // triple product (scene_triple.cpp), or null
 
   runtime::ObjectCapabilities caps;
   runtime::PathState state;
@@ -101,6 +103,12 @@ struct Scene::Impl {
                             std::size_t index);
   core::Status prepareGlossy(Drawable& d, const DrawableInfo& info);
   void drawGlossy(Drawable& d);
+  // scene_triple.cpp: the part's triple data (in whichever of its packs holds it) with a relighter
+  // and a colour stream; per lighting, K or eye change its relighting; its draw. restream: the
+  // stream holds another path's colours (shared with the wavelet path).
+  core::Status uploadTriple(Drawable& d, DrawableInfo& info);
+  core::Status prepareTriple(Drawable& d, DrawableInfo& info, bool restream);
+  void drawTriple(Drawable& d);
   const SpectrumSlot* slotFor(int faceSize) const;
 
   SceneOptions options;

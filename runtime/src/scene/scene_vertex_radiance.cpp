@@ -30,6 +30,13 @@ core::Status Scene::vertexRadiance(std::size_t i, std::vector<glm::vec3>* out) c
         (*out)[v] = glm::vec3(d.rgb[3 * v], d.rgb[3 * v + 1], d.rgb[3 * v + 2]);
       return core::Status::ok();
     }
+    case DrawnPath::kTriple: {
+      const std::vector<float>& rgb = d.triple->rgb;
+      out->resize(rgb.size() / 3);
+      for (std::size_t v = 0; v < out->size(); ++v)
+        (*out)[v] = glm::vec3(rgb[3 * v], rgb[3 * v + 1], rgb[3 * v + 2]);
+      return core::Status::ok();
+    }
     case DrawnPath::kIrradiance: {
       const core::EnvironmentLighting* env = m.current();
       const int order = m.irradianceOrder;

@@ -83,15 +83,20 @@ struct SceneOptions {
 // How a drawable is drawn now.
 // kGlossy: glossy PRT (Sloan, Kautz & Snyder 2002 §6, CPCA of Sloan et al. 2003) for parts whose
 // SH pack holds glossy transfer: highlights that follow the view, the diffuse PRT term added.
-enum class DrawnPath { kNone, kSh, kWavelet, kIrradiance, kGlossy };
-const char* drawnPathName(DrawnPath p);  // "none", "sh", "wavelet", "irradiance", "glossy"
+// kTriple: the all-frequency glossy triple product (runtime/triple_relight.h; Ng, Ramamoorthi &
+// Hanrahan 2004) for parts whose pack object holds triple data (format 1.6, `penumbra-bake
+// wavelet --glossy`): sharp shadows and highlights, relit on the CPU when the lighting or the
+// camera's eye changes, drawn as streamed vertex colours.
+enum class DrawnPath { kNone, kSh, kWavelet, kIrradiance, kGlossy, kTriple };
+// "none", "sh", "wavelet", "irradiance", "glossy", "triple"
+const char* drawnPathName(DrawnPath p);
 
 // A fixed path instead of the chooser's (tools, debugging, artists' overrides).
 struct PathOverride {
-  enum class Mode { kAuto, kSh, kWavelet, kIrradiance, kGlossy };
+  enum class Mode { kAuto, kSh, kWavelet, kIrradiance, kGlossy, kTriple };
   Mode mode = Mode::kAuto;
   int shOrder = 0;        // kSh: 1..baked order (0: the baked order)
-  std::size_t terms = 0;  // kWavelet: ≥ 1 (clamped to the transport's lights)
+  std::size_t terms = 0;  // kWavelet, kTriple: ≥ 1 (clamped to the lights, 6·N²)
 };
 
 // Effects an editor may switch off for the whole scene.
@@ -110,18 +115,20 @@ struct DrawableInfo {
   int waveletFaceSize = 0;                            // N, 0 when none
   int glossyOrder = 0;                                // glossy transfer order, 0 when none
   std::size_t glossyClusters = 0, glossyVectors = 0;  // CPCA K and N (0: whole matrices)
+  int tripleFaceSize = 0;                             // triple product data's N, 0 when none
   glm::dvec3 worldMin{0.0}, worldMax{0.0};
   double screenPixels = 0;     // projected diameter at the last update
   runtime::Decision decision;  // the chooser's, whatever the override
   PathOverride override;
   DrawnPath path = DrawnPath::kNone;
   int shOrder = 0;            // kSh, kIrradiance, kGlossy: order drawn
-  std::size_t terms = 0;      // kWavelet: K drawn
+  std::size_t terms = 0;      // kWavelet, kTriple: K drawn
   double estimatedError = 0;  // of the drawn path (the chooser's model)
   double estimatedCostMs = 0;
   runtime::WaveletFrameStats relight;  // the last relighting (kWavelet; on the GPU: the CPU's
                                        // share, selection and issuing the dispatch)
   bool waveletOnGpu = false;           // relit by the compute shader (SceneOptions::gpuWavelets)
+  runtime::TripleFrameStats tripleRelight;  // the last triple relighting (kTriple)
   // With setDrawTiming(true): the GPU time of its latest timed draw (gl/gpu_timer.h: a few
   // frames late), −1 until one came back.
   double gpuMs = -1;
@@ -210,12 +217,15 @@ class Scene {
   // The spectrum the chooser used for drawables of wavelet face size n at the last update (null
   // before the first one, or when no drawable has that size; n = 0: the SH-only spectrum).
   const runtime::LightingSpectrum* spectrum(int faceSize) const;
-  // The latest exit radiance of a hero drawable (rows × 3 floats) or null.
+  // The latest exit radiance of an all-frequency drawable (rows × 3 floats) or null: the triple
+  // product's while it is drawn with kTriple (or has no wavelet transport), else the wavelet
+  // relighter's.
   const std::vector<float>* waveletColors(std::size_t drawable) const;
   // The exit radiance per vertex that the last update() prepared for `drawable`, before its
   // base-colour texture, computed on the CPU (tools compare it with references): SH PRT
-  // outputScale · Σ L_i T_i at the drawn order; wavelets the relighter's rows; irradiance
-  // (ρ/π)·E(Rᵀn) at each vertex normal (per-fragment shading interpolates the normal instead).
+  // outputScale · Σ L_i T_i at the drawn order; wavelets and triple their relighter's rows;
+  // irradiance (ρ/π)·E(Rᵀn) at each vertex normal (per-fragment shading interpolates the normal
+  // instead).
   // Invalid input before the first update() or when the drawable was not drawn.
   core::Status vertexRadiance(std::size_t drawable, std::vector<glm::vec3>* out) const;
 
