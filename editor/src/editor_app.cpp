@@ -299,9 +299,10 @@ core::Status EditorApp::execute(const ScriptCommand& c, int* waitFrames, bool* q
   } else if (c.name == "override") {
     if (!scene_) return atLine(c, core::Status::usage("open a scene first"));
     int value = 0;
-    if (a[1] == "wavelet") {
+    if (a[1] == "wavelet" || a[1] == "triple") {
       parseInt(a[2], &value);
-      return atLine(c, scene_->overrideWavelet(a[0], value));
+      return atLine(c, a[1] == "wavelet" ? scene_->overrideWavelet(a[0], value)
+                                         : scene_->overrideTriple(a[0], value));
     }
     if (a[1] == "auto") return atLine(c, scene_->overrideAuto(a[0]));
     if (a[1] == "none") return atLine(c, scene_->overrideOrder(a[0], 0));

@@ -188,6 +188,15 @@ core::Status EditorScene::overrideWavelet(const std::string& name, int terms) {
   return setOverride(*i, o, "wavelet " + std::to_string(terms));
 }
 
+core::Status EditorScene::overrideTriple(const std::string& name, int terms) {
+  const auto i = findEntry(name);
+  if (!i) return unknownObject(*scene_, name, path_);
+  scene::PathOverride o;
+  o.mode = scene::PathOverride::Mode::kTriple;
+  o.terms = std::size_t(std::max(terms, 0));
+  return setOverride(*i, o, "triple " + std::to_string(terms));  // the scene refuses no data
+}
+
 core::Status EditorScene::overrideAuto(const std::string& name) {
   const auto i = findEntry(name);
   if (!i) return unknownObject(*scene_, name, path_);
@@ -203,9 +212,10 @@ core::Status EditorScene::applyOverride(const std::string& name, const std::stri
   const std::string number = space == std::string::npos ? "" : text.substr(space + 1);
   const long n = std::strtol(number.c_str(), &end, 10);
   if (number.empty() || *end != '\0' || n < 1 || n > (1L << 24) ||
-      (kind != "sh" && kind != "wavelet"))
+      (kind != "sh" && kind != "wavelet" && kind != "triple"))
     return core::Status::invalid("override '" + text + "' for '" + name +
-                                 "': use default, auto, sh N or wavelet K");
+                                 "': use default, auto, sh N, wavelet K or triple K");
+  if (kind == "triple") return overrideTriple(name, int(n));
   return kind == "sh" ? overrideOrder(name, int(n)) : overrideWavelet(name, int(n));
 }
 
@@ -277,10 +287,22 @@ std::vector<ObjectInfo> EditorScene::objects() const {
     if (updated_) {
       o.drawnOrder = d.path == scene::DrawnPath::kSh ? d.shOrder : 0;
       o.drawnTerms = d.path == scene::DrawnPath::kWavelet ? d.terms : 0;
-      o.drawnPath = d.path == scene::DrawnPath::kSh ? "SH " + std::to_string(d.shOrder)
-                    : d.path == scene::DrawnPath::kWavelet
-                        ? "wavelet " + std::to_string(d.terms)
-                        : "SH irradiance " + std::to_string(d.shOrder);
+      switch (d.path) {
+        case scene::DrawnPath::kSh:
+          o.drawnPath = "SH " + std::to_string(d.shOrder);
+          break;
+        case scene::DrawnPath::kWavelet:
+          o.drawnPath = "wavelet " + std::to_string(d.terms);
+          break;
+        case scene::DrawnPath::kTriple:
+          o.drawnPath = "triple " + std::to_string(d.terms);
+          break;
+        case scene::DrawnPath::kGlossy:
+          o.drawnPath = "glossy SH " + std::to_string(d.shOrder);
+          break;
+        default:
+          o.drawnPath = "SH irradiance " + std::to_string(d.shOrder);
+      }
       o.haveEstimate = true;
       o.drawnError = d.estimatedError;
       o.drawnCostMs = d.estimatedCostMs;

@@ -84,6 +84,8 @@ class EditorScene {
   core::Status overrideOrder(const std::string& name, int order);
   // Object `name` on the wavelet path with K terms; invalid input without wavelet transport.
   core::Status overrideWavelet(const std::string& name, int terms);
+  // K lighting terms of the triple product (a hero baked with penumbra-bake wavelet --glossy).
+  core::Status overrideTriple(const std::string& name, int terms);
   // Object `name` follows runtime::PathChooser's decision every frame (hysteresis included).
   core::Status overrideAuto(const std::string& name);
   // An override as the scene file's "lighting" writes it: "default", "auto", "sh N", "wavelet K".

@@ -42,8 +42,8 @@ std::string checkCommand(const ScriptCommand& c) {
   } else if (c.name == "albedo") {
     double g = 0, b = 0;
     return n == 4 && parseDouble(c.args[1], &d) && parseDouble(c.args[2], &g) &&
-                   parseDouble(c.args[3], &b) && d >= 0 && d <= 1 && g >= 0 && g <= 1 &&
-                   b >= 0 && b <= 1
+                   parseDouble(c.args[3], &b) && d >= 0 && d <= 1 && g >= 0 && g <= 1 && b >= 0 &&
+                   b <= 1
                ? ""
                : "takes NAME R G B, each in [0, 1]";
   } else if (c.name == "rotate-y" || c.name == "exposure") {
@@ -71,10 +71,10 @@ std::string checkCommand(const ScriptCommand& c) {
     return known && onOff(c.args[1]) ? "" : "takes shadows|interreflection|all-frequency on|off";
   } else if (c.name == "override") {
     if (n == 2 && (c.args[1] == "auto" || c.args[1] == "none")) return "";
-    if (n == 3 && (c.args[1] == "sh" || c.args[1] == "wavelet") && parseInt(c.args[2], &i) &&
-        i >= 1)
+    if (n == 3 && (c.args[1] == "sh" || c.args[1] == "wavelet" || c.args[1] == "triple") &&
+        parseInt(c.args[2], &i) && i >= 1)
       return "";
-    return "takes OBJECT sh N | OBJECT wavelet K | OBJECT auto | OBJECT none";
+    return "takes OBJECT sh N | OBJECT wavelet K | OBJECT triple K | OBJECT auto | OBJECT none";
   } else if (c.name == "budget") {
     return n == 1 && parseDouble(c.args[0], &d) && d >= 0 ? "" : "takes one error >= 0";
   } else if (c.name == "background") {

@@ -251,5 +251,29 @@ TEST(ContentHash, MatchesPublishedFnv1aVectors) {
   EXPECT_EQ(hashHex(0xaf63dc4c8601ec8cull), "af63dc4c8601ec8c");
 }
 
+// The editor's "lighting" object (docs/SCENE.md): validated with the rest of the file, never
+// baked; every override form the editor writes is accepted and anything else names its key.
+TEST(SceneFile, LightingSetupIsValidatedNamingTheKey) {
+  const std::string objects = R"({"version": 1, "environments": [{"name": "sky", "map": "m.exr"}],
+      "objects": [{"name": "pot", "mesh": "a.ply"}, {"name": "hero", "mesh": "b.ply"}])";
+  auto ok = parseScene(objects + R"(, "lighting": {"environment": "sky", "rotation_y_deg": 30,
+      "exposure_ev": -1, "tone": "reinhard", "overrides": {"pot": "sh 3", "hero": "triple 200",
+      "pot/part1": "auto"}}})",
+                       "scene.json");
+  EXPECT_TRUE(ok) << ok.status().message();
+  EXPECT_EQ(errorOf(objects + R"(, "lighting": {"overrides": {"hero": "glossy 3"}}})"),
+            "scene.json: /lighting/overrides/hero: must be \"default\", \"auto\", \"sh N\", "
+            "\"wavelet K\" or \"triple K\"");
+  EXPECT_EQ(
+      errorOf(objects + R"(, "lighting": {"overrides": {"hero": "triple 0"}}})").substr(0, 36),
+      "scene.json: /lighting/overrides/hero");
+  EXPECT_EQ(errorOf(objects + R"(, "lighting": {"overrides": {"nobody": "auto"}}})"),
+            "scene.json: /lighting/overrides/nobody: no object named 'nobody'");
+  EXPECT_EQ(errorOf(objects + R"(, "lighting": {"environment": "sky", "map": "x.exr"}})"),
+            "scene.json: /lighting: give \"environment\" or \"map\", not both");
+  EXPECT_EQ(errorOf(objects + R"(, "lighting": {"tone": "filmic"}})"),
+            "scene.json: /lighting/tone: must be aces, reinhard or clamp");
+}
+
 }  // namespace
 }  // namespace penumbra::bake

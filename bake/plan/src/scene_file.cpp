@@ -262,15 +262,17 @@ SceneEffects parseEffects(const json& e, const std::string& ptr, bool hero) {
   if (e.contains("glossy")) {
     const std::string p = child(ptr, "glossy");
     if (!out.shadowed && !out.interreflected)
-      fail(p, "needs \"shadowed\" or \"interreflected\" on the same object (it is baked with "
-              "their rays)");
+      fail(p,
+           "needs \"shadowed\" or \"interreflected\" on the same object (it is baked with "
+           "their rays)");
     const json& b = effectBody(e["glossy"], p, empty);
-    expectObject(b, p,
-                 {"brdf", "exponent", "roughness", "specular", "order", "clusters", "vectors",
-                  "weights"});
+    expectObject(
+        b, p,
+        {"brdf", "exponent", "roughness", "specular", "order", "clusters", "vectors", "weights"});
     GlossyEffect g;
     g.brdf = getString(b, p, "brdf", false, g.brdf);
-    if (g.brdf != "phong" && g.brdf != "ggx") fail(child(p, "brdf"), "must be \"phong\" or \"ggx\"");
+    if (g.brdf != "phong" && g.brdf != "ggx")
+      fail(child(p, "brdf"), "must be \"phong\" or \"ggx\"");
     if (b.contains("exponent")) {
       if (g.brdf != "phong") fail(child(p, "exponent"), "is for \"brdf\": \"phong\"");
       g.exponent = getNumber(b["exponent"], child(p, "exponent"));
@@ -298,7 +300,8 @@ SceneEffects parseEffects(const json& e, const std::string& ptr, bool hero) {
     g.clusters = getInt(b, p, "clusters", 0, 65536, g.clusters);
     g.vectors = getInt(b, p, "vectors", 0, 64, g.vectors);
     const std::string w = getString(b, p, "weights", false, "int16");
-    if (w != "int16" && w != "float32") fail(child(p, "weights"), "must be \"int16\" or \"float32\"");
+    if (w != "int16" && w != "float32")
+      fail(child(p, "weights"), "must be \"int16\" or \"float32\"");
     g.int16Weights = w == "int16";
     out.glossy = g;
   }
@@ -336,13 +339,15 @@ void checkLighting(const json& l, const SceneDesc& scene) {
     const std::string v = it->is_string() ? it->get<std::string>() : "";
     std::size_t used = 0;
     bool ok = v == "default" || v == "auto";
-    for (const char* kind : {"sh ", "wavelet "})
+    for (const char* kind : {"sh ", "wavelet ", "triple "})
       if (!ok && v.rfind(kind, 0) == 0) {
         const std::string n = v.substr(std::string(kind).size());
-        ok = !n.empty() && n.find_first_not_of("0123456789") == std::string::npos &&
-             n.size() < 9 && std::stoi(n, &used) >= 1;
+        ok = !n.empty() && n.find_first_not_of("0123456789") == std::string::npos && n.size() < 9 &&
+             std::stoi(n, &used) >= 1;
       }
-    if (!ok) fail(child(po, it.key()), "must be \"default\", \"auto\", \"sh N\" or \"wavelet K\"");
+    if (!ok)
+      fail(child(po, it.key()),
+           "must be \"default\", \"auto\", \"sh N\", \"wavelet K\" or \"triple K\"");
   }
 }
 
