@@ -356,4 +356,51 @@ TEST_F(AccuracyGlossy, ErrorFallsWithClustersVectorsAndOrder) {
     }
 }
 
+// The triple product's curves on the small teapot under the overpass sun: all lighting terms is
+// the reference itself (0 error); K lighting terms select by area-weighted magnitude, and on this
+// case the error does not grow with K (asserted exactly: it is what the run shows, not a theorem);
+// visibility and BRDF truncation reach 0 at all terms too.
+class AccuracyTriple : public AccuracySmall {};
+
+TEST_F(AccuracyTriple, ErrorFallsWithTermsAndAllTermsIsTheReference) {
+  bench::TripleSweep s;
+  s.n = 8;
+  s.maxVertices = 250;
+  s.imageSize = 48;
+  s.shRays = 128;
+  auto tables = bench::sweepTriple(map_, mesh_, s, 1, 1);
+  ASSERT_TRUE(tables.hasValue()) << tables.status().message();
+  ASSERT_EQ(tables->size(), 2u);
+  std::map<std::string, std::vector<bench::AccuracyRow>> curves;
+  for (const auto& t : *tables)
+    for (const auto& r : t.rows) {
+      std::printf("%s %s: %.4g (frame %.3g ms, bake %.3g s)\n", r.knob.c_str(), r.value.c_str(),
+                  r.errorVertex, r.frameMs, r.bakeSeconds);
+      curves[r.knob].push_back(r);
+    }
+  for (const char* knob :
+       {"triple_lighting_terms", "triple_visibility_terms", "triple_brdf_terms"}) {
+    const auto& c = curves[knob];
+    ASSERT_EQ(c.size(), 4u + (std::string(knob) == "triple_lighting_terms")) << knob;
+    EXPECT_EQ(c.back().errorVertex, 0.0) << knob << ": all terms is the reference";
+    EXPECT_GT(c.front().errorVertex, 1e-3) << knob;
+    for (const auto& r : c) EXPECT_GT(r.vertices, 50u);
+  }
+  expectNonIncreasing(curves["triple_lighting_terms"], 0.0);
+  // Equal storage on the sharp map, against one brute-force sum of the SH path's Phong lobe: the
+  // measurement (docs/ACCURACY.md) gives the triple ~0.28 (its floor is the BRDF table's normal
+  // and view slots) against SH 0.77 / 0.64 / 0.50 at orders 3 / 4 / 5, the triple storing no
+  // more bytes per vertex; a margin of 1.5x at every order is what we assert.
+  const auto& sh = curves["triple_vs_glossy_sh:sh"];
+  const auto& tri = curves["triple_vs_glossy_sh:triple"];
+  ASSERT_EQ(sh.size(), 3u);
+  ASSERT_EQ(tri.size(), 3u);
+  for (std::size_t i = 0; i < sh.size(); ++i) {
+    EXPECT_LT(1.5 * tri[i].errorVertex, sh[i].errorVertex) << sh[i].value << " / " << tri[i].value;
+    EXPECT_EQ(sh[i].reference, tri[i].reference);
+  }
+  // SH error falls with order (the Phong-16 lobe needs high bands).
+  EXPECT_LT(sh.back().errorVertex, sh.front().errorVertex);
+}
+
 }  // namespace

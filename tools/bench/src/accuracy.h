@@ -13,7 +13,9 @@
 #include <penumbra/bake/glossy_bake.h>
 #include <penumbra/bake/prt_bake.h>
 #include <penumbra/bake/scene_mesh.h>
+#include <penumbra/bake/triple_material.h>
 #include <penumbra/bake/wavelet_bake.h>
+#include <penumbra/core/brdf_table.h>
 #include <penumbra/core/environment.h>
 #include <penumbra/core/sh_irradiance.h>
 #include <penumbra/core/status.h>
@@ -152,7 +154,7 @@ struct AccuracyConfig {
 
 // Every knob, grouped by CSV file stem ("sh_order", "sh_window", "prt_rays", "prt_bounces",
 // "wavelet_terms", "wavelet_bits", "wavelet_cube", "wavelet_rays_per_texel",
-// "ng2003_sh_vs_wavelet", "inverse_lighting", "glossy").
+// "ng2003_sh_vs_wavelet", "inverse_lighting", "glossy", "triple", "triple_vs_glossy_sh").
 struct KnobTable {
   std::string file;
   std::vector<AccuracyRow> rows;
@@ -247,6 +249,36 @@ core::Expected<std::vector<AccuracyRow>> sweepGlossy(const BenchMap& map,
                                                      const VertexImage& image,
                                                      const GlossySweep& sweep, int runs,
                                                      int threads);
+
+// Triple product (bake::bakeTripleVisibility, core/brdf_table.h, runtime::TripleRelighter) on
+// `mesh` decimated to maxVertices, cube n, the material's tripleLobesFor lobes, a far eye along
+// the VertexImage's view (facing vertices only; the others are 0 in every curve). File "triple":
+//   triple_lighting_terms    K lighting terms (0 = all) per frame, kArea priority
+//   triple_visibility_terms  bake maxTermsPerRow (0 = all) per vertex, float rows
+//   triple_brdf_terms        HaarRowsOptions::maxTerms per BRDF table entry (0 = all)
+// each against the all-terms float product (the brute-force texel sum Σ L·V·ρ̃). File
+// "triple_vs_glossy_sh" (compareSh): per SH order, the shadowed glossy SH whole matrices and the
+// triple product with 8-bit visibility truncated to the same bytes per vertex, both shading the SH
+// path's Phong lobe (the triple through a table of it) under the map binned to the cube, against
+// a brute-force texel sum with the exact normal and view. bakeSeconds: the bake (+ table build);
+// frameMs: relight, or the SH per-vertex products. `value` carries the storage.
+struct TripleSweep {
+  int n = 16;
+  int raysPerTexel = 1;
+  std::size_t maxVertices = 500;
+  std::vector<std::size_t> lightingTerms = {10, 30, 100, 300, 0};
+  std::vector<std::size_t> visibilityTerms = {16, 64, 256, 0};
+  std::vector<std::size_t> brdfTerms = {8, 32, 128, 0};
+  core::BrdfTableLayout layout;  // faceSize is set to n
+  bake::TripleMaterialSettings material;
+  int imageSize = 96;
+  bool compareSh = true;
+  std::vector<int> shOrders = {3, 4, 5};
+  int shRays = 256;
+  runtime::GlossyMaterial shMaterial;  // Phong, exponent 16
+};
+core::Expected<std::vector<KnobTable>> sweepTriple(const BenchMap& map, const BenchMeshEntry& mesh,
+                                                   const TripleSweep& sweep, int runs, int threads);
 
 // Summary helpers: the knee of a curve (first point after which the log-log slope of error against
 // the knob's time falls below `slope` in magnitude, i.e. doubling the time buys less than

@@ -111,6 +111,18 @@ core::Expected<std::vector<KnobTable>> runAccuracy(const AccuracyConfig& c) {
   auto glossy = sweepGlossy(c.maps.at(0), c.meshes.at(0), images[0], gs, c.runs, c.threads);
   if (!glossy) return glossy.status();
   tables.push_back({"glossy", *glossy});
+
+  // Triple product on the first mesh under the sun map (a sharp light is where its all-frequency
+  // terms should matter): lighting, visibility and BRDF terms, then SH glossy at equal storage.
+  TripleSweep ts;
+  ts.n = c.quick ? 8 : 16;
+  ts.maxVertices = c.quick ? 300 : 500;
+  ts.shRays = c.quick ? 128 : 256;
+  ts.imageSize = c.imageSize;
+  say("triple terms / SH glossy at equal storage on " + sun.name + " / " + c.meshes.at(0).name);
+  auto triple = sweepTriple(sun, c.meshes.at(0), ts, c.runs, c.threads);
+  if (!triple) return triple.status();
+  tables.insert(tables.end(), triple->begin(), triple->end());
   for (auto& t : tables)
     for (auto& r : t.rows) r.scene = c.scene;
   return tables;
