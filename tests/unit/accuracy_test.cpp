@@ -388,7 +388,7 @@ TEST_F(AccuracyTriple, ErrorFallsWithTermsAndAllTermsIsTheReference) {
   }
   expectNonIncreasing(curves["triple_lighting_terms"], 0.0);
   // Equal storage on the sharp map, against one brute-force sum of the SH path's Phong lobe: the
-  // measurement (docs/ACCURACY.md) gives the triple ~0.28 (its floor is the BRDF table's normal
+  // teapot at N = 8 gives the triple ~0.28 (its floor is the BRDF table's normal
   // and view slots) against SH 0.77 / 0.64 / 0.50 at orders 3 / 4 / 5, the triple storing no
   // more bytes per vertex; a margin of 1.5x at every order is what we assert. (At N = 16, the
   // full run, SH order 5 edges past the triple's slot floor: this holds for N = 8 only.)
