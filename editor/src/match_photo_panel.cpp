@@ -1,4 +1,5 @@
-// The editor's "Match photo" panel: bake/inverse's solver behind a few widgets (match_photo_panel.h).
+// The editor's "Match photo" panel: bake/inverse's solver behind a few widgets
+// (match_photo_panel.h).
 #include "match_photo_panel.h"
 
 #include <penumbra/bake/import.h>
@@ -32,7 +33,8 @@ core::Status MatchPhotoPanel::solve(const std::string& model, const std::string&
                                     int order, bool shadowed, const scene::Camera& view,
                                     const std::string& scenePath) {
   const std::string meshPath = model.empty() ? scenePath : model;
-  if (meshPath.empty()) return core::Status::usage("match photo: no model (open a mesh or name one)");
+  if (meshPath.empty())
+    return core::Status::usage("match photo: no model (open a mesh or name one)");
   auto basis = bake::LightingBasis::sh(order);
   if (!basis) return basis.status();
   auto photo = bake::loadPhoto(photoPath);

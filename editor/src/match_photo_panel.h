@@ -1,7 +1,7 @@
-// penumbra-editor's "Match photo" panel: inverse lighting (Marschner & Greenberg 1997; bake/inverse)
-// from a linear photo of the open model, seen by a camera in penumbra-render's syntax (or the
-// editor's own view), solved in SH; it shows the recovered map and the residual image and applies
-// the recovered lighting to the scene (as environment "matched", lit through
+// penumbra-editor's "Match photo" panel: inverse lighting (Marschner & Greenberg 1997;
+// bake/inverse) from a linear photo of the open model, seen by a camera in penumbra-render's syntax
+// (or the editor's own view), solved in SH; it shows the recovered map and the residual image and
+// applies the recovered lighting to the scene (as environment "matched", lit through
 // core::environmentLightingFromSh, as penumbra-render --ratio-lighting lights it).
 #pragma once
 
@@ -31,8 +31,8 @@ class MatchPhotoPanel {
   // What the widgets run. `model`: a mesh file (empty: the open scene's file); `camera`: "view"
   // for `view`, else penumbra-render's camera syntax.
   core::Status solve(const std::string& model, const std::string& photo, const std::string& mask,
-                     const std::string& camera, int order, bool shadowed,
-                     const scene::Camera& view, const std::string& scenePath);
+                     const std::string& camera, int order, bool shadowed, const scene::Camera& view,
+                     const std::string& scenePath);
   // Lights the scene with the last recovered lighting.
   core::Status apply(EditorScene& scene) const;
   const std::optional<bake::InverseLightingResult>& result() const { return result_; }

@@ -4,10 +4,10 @@
 //
 // Data: synthetic visibility of a sphere of vertices (normal = position, so normals and view
 // directions vary as on a mesh): 1 above the vertex's horizon and 0 below, with 0–4 random texel
-// rectangles blocked, Haar per face and 8-bit per (vertex, face); a material of a Lambert lobe and a
-// GGX lobe (roughness 0.3) tabulated over 6×8² normals and 6×2² views, 128 terms per entry, 8-bit;
-// lighting pedestrian_overpass_1k.hdr resampled to the cube, area-weighted term selection. The
-// eye is 3 radii from the centre.
+// rectangles blocked, Haar per face and 8-bit per (vertex, face); a material of a Lambert lobe and
+// a GGX lobe (roughness 0.3) tabulated over 6×8² normals and 6×2² views, 128 terms per entry,
+// 8-bit; lighting pedestrian_overpass_1k.hdr resampled to the cube, area-weighted term selection.
+// The eye is 3 radii from the centre.
 #include <penumbra/core/brdf_table.h>
 #include <penumbra/core/environment.h>
 #include <penumbra/core/haar_rows.h>

@@ -105,7 +105,8 @@ TEST_F(InverseLightingCli, CameraLooksAway) {
   auto r = runCommand(shellQuote(PENUMBRA_BAKE) + " inverse-lighting " + shellQuote(mesh_) +
                       " --photo " + shellQuote(photo_) +
                       " --camera 'eye=0,0,9;target=0,0,20;fov=30' --transfer unshadowed --quiet "
-                      "-o " + shellQuote(dir_.file("sh.json")));
+                      "-o " +
+                      shellQuote(dir_.file("sh.json")));
   EXPECT_EQ(r.exitCode, 3) << r.err;
   EXPECT_NE(r.err.find("shows the model"), std::string::npos) << r.err;
 }
@@ -113,9 +114,9 @@ TEST_F(InverseLightingCli, CameraLooksAway) {
 #ifdef PENUMBRA_RENDER
 TEST_F(InverseLightingCli, RatioPhotoSizeAndMissingLighting) {
   PENUMBRA_REQUIRE_DATA(map, "envmaps/royal_esplanade_1k.hdr");
-  const std::string base = shellQuote(PENUMBRA_RENDER) + " --mesh " + shellQuote(mesh_) +
-                           " --env " + shellQuote(map) + " --exr " +
-                           shellQuote(dir_.file("out.exr")) + " --ratio-photo " + shellQuote(photo_);
+  const std::string base =
+      shellQuote(PENUMBRA_RENDER) + " --mesh " + shellQuote(mesh_) + " --env " + shellQuote(map) +
+      " --exr " + shellQuote(dir_.file("out.exr")) + " --ratio-photo " + shellQuote(photo_);
   auto r = runCommand(base);
   EXPECT_EQ(r.exitCode, 1) << r.err;
   EXPECT_NE(r.err.find("--ratio-lighting"), std::string::npos) << r.err;

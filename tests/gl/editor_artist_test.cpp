@@ -63,29 +63,31 @@ class EditorArtistTest : public ::testing::Test {
     // The mesh is a copy the test may age (stale packs).
     std::error_code ec;
     fs::copy_file(dataPath("meshes/teapot.obj"), d.file("teapot.obj"), ec);
-    sceneText_ = json{{"version", 1},
-                      {"name", "artist"},
-                      {"environments",
-                       {{{"name", "esplanade"}, {"map", dataPath("envmaps/royal_esplanade_1k.hdr")}},
-                        {{"name", "court"}, {"map", dataPath("envmaps/blender_courtyard.exr")}}}},
-                      {"objects",
-                       {{{"name", "pot"},
-                         {"mesh", "teapot.obj"},
-                         {"albedo", {0.7, 0.5, 0.3}},
-                         {"effects", {{"shadowed", {{"order", 4}, {"rays", 128}}}}}},
-                        {{"name", "floor"},
-                         {"mesh", "/usr/share/assimp/models/OFF/Cube.off"},
-                         {"transform", {{"translation", {0, -0.1, 0}}, {"scale", {12, 0.2, 10}}}},
-                         {"albedo", {0.6, 0.6, 0.6}},
-                         {"effects",
-                          {{"shadowed",
-                            {{"order", 4},
-                             {"rays", 128},
-                             {"refine", {{"max_vertices", 600}, {"min_edge", 0.05}}}}}}}}}}}
-                     .dump(2);
+    sceneText_ =
+        json{{"version", 1},
+             {"name", "artist"},
+             {"environments",
+              {{{"name", "esplanade"}, {"map", dataPath("envmaps/royal_esplanade_1k.hdr")}},
+               {{"name", "court"}, {"map", dataPath("envmaps/blender_courtyard.exr")}}}},
+             {"objects",
+              {{{"name", "pot"},
+                {"mesh", "teapot.obj"},
+                {"albedo", {0.7, 0.5, 0.3}},
+                {"effects", {{"shadowed", {{"order", 4}, {"rays", 128}}}}}},
+               {{"name", "floor"},
+                {"mesh", "/usr/share/assimp/models/OFF/Cube.off"},
+                {"transform", {{"translation", {0, -0.1, 0}}, {"scale", {12, 0.2, 10}}}},
+                {"albedo", {0.6, 0.6, 0.6}},
+                {"effects",
+                 {{"shadowed",
+                   {{"order", 4},
+                    {"rays", 128},
+                    {"refine", {{"max_vertices", 600}, {"min_edge", 0.05}}}}}}}}}}}
+            .dump(2);
     writeText(d.file("scene.json"), sceneText_);
-    bake_ = runCommand(shellQuote(PENUMBRA_BAKE_EXE) + " scene " + shellQuote(d.file("scene.json")) +
-                       " -o " + shellQuote(d.file("out")) + " --quiet");
+    bake_ =
+        runCommand(shellQuote(PENUMBRA_BAKE_EXE) + " scene " + shellQuote(d.file("scene.json")) +
+                   " -o " + shellQuote(d.file("out")) + " --quiet");
   }
   static void TearDownTestSuite() {
     delete dir_;
@@ -168,12 +170,12 @@ TEST_F(EditorArtistTest, TheViewIsItsOwnRegionAndFramesTheScene) {
 // the error budget.
 TEST_F(EditorArtistTest, NumbersAreEachObjectsOwnAndTrackTheReference) {
   const TempDir& d = *dir_;
-  const ProcessResult r = edit("size 240 180\nbudget 0.0001\nframes 2\nreference on 16\n"
-                               "reference-wait\nreport " +
-                               d.file("order4.json") +
-                               "\noverride pot sh 2\noverride floor sh 2\nframes 2\nreport " +
-                               d.file("order2.json") + "\nview difference\nframes 2\nscreenshot " +
-                               d.file("difference.png") + "\nquit\n");
+  const ProcessResult r = edit(
+      "size 240 180\nbudget 0.0001\nframes 2\nreference on 16\n"
+      "reference-wait\nreport " +
+      d.file("order4.json") + "\noverride pot sh 2\noverride floor sh 2\nframes 2\nreport " +
+      d.file("order2.json") + "\nview difference\nframes 2\nscreenshot " +
+      d.file("difference.png") + "\nquit\n");
   if (r.exitCode == 77) GTEST_SKIP() << r.err;
   ASSERT_EQ(r.exitCode, 0) << r.out << r.err;
   const json o4 = readJson(d.file("order4.json")), o2 = readJson(d.file("order2.json"));
@@ -213,9 +215,10 @@ TEST_F(EditorArtistTest, NumbersAreEachObjectsOwnAndTrackTheReference) {
 TEST_F(EditorArtistTest, LightingSetupsRoundTripThroughTheSceneFile) {
   const TempDir& d = *dir_;
   const std::string scene = d.file("scene.json");
-  ProcessResult r = edit("rotate-y 30\nexposure 0.5\ntone reinhard\nenvironment court\n"
-                         "override pot sh 3\nframes 1\nsave-lighting " +
-                         scene + "\nquit\n");
+  ProcessResult r = edit(
+      "rotate-y 30\nexposure 0.5\ntone reinhard\nenvironment court\n"
+      "override pot sh 3\nframes 1\nsave-lighting " +
+      scene + "\nquit\n");
   if (r.exitCode == 77) GTEST_SKIP() << r.err;
   ASSERT_EQ(r.exitCode, 0) << r.out << r.err;
   json saved = readJson(scene);
@@ -257,7 +260,8 @@ TEST_F(EditorArtistTest, LightingSetupsRoundTripThroughTheSceneFile) {
       << r.err;
 
   // Stale: the mesh changed after the bake. Bad texels: a map with NaN and negative values.
-  fs::last_write_time(d.file("teapot.obj"), fs::file_time_type::clock::now() + std::chrono::hours(1));
+  fs::last_write_time(d.file("teapot.obj"),
+                      fs::file_time_type::clock::now() + std::chrono::hours(1));
   std::vector<float> rgba(64 * 32 * 4, 1.0f);
   rgba[0] = NAN;
   rgba[4 * 7 + 1] = -2.0f;

@@ -30,10 +30,10 @@ const std::string kTeapotCamera = "eye=0.2,3.5,9;target=0.2,1.5,0;fov=45";
 std::string bake() { return shellQuote(PENUMBRA_BAKE); }
 std::string render() { return shellQuote(PENUMBRA_RENDER_EXE); }
 
-#define PENUMBRA_REQUIRE_GL()                                           \
-  if (!gl::HeadlessContext::create()) {                                 \
+#define PENUMBRA_REQUIRE_GL()                                            \
+  if (!gl::HeadlessContext::create()) {                                  \
     if (test::ciRequiresGl()) FAIL() << "CI=true but no OpenGL context"; \
-    GTEST_SKIP() << "no OpenGL context";                                \
+    GTEST_SKIP() << "no OpenGL context";                                 \
   }
 
 // Order-3 SH of a three.js-mapped equirect map: Σ L(texel)·Y_i(ω)·ΔΩ with the closed-form basis
@@ -49,15 +49,21 @@ std::array<std::array<long double, 3>, 9> quadratureSh(const core::EnvironmentMa
     const long double dOmega = (2 * pi / w) * (std::sin(eTop) - std::sin(eBot));
     for (int i = 0; i < w; ++i) {
       const long double a = 2 * pi * ((i + 0.5L) / w - 0.5L);
-      const long double x = std::cos(e) * std::cos(a), y = std::sin(e), z = std::cos(e) * std::sin(a);
-      const long double basis[9] = {0.28209479177387814L,         -0.48860251190291992L * y,
-                                    0.48860251190291992L * z,     -0.48860251190291992L * x,
-                                    1.0925484305920792L * x * y,  -1.0925484305920792L * y * z,
+      const long double x = std::cos(e) * std::cos(a), y = std::sin(e),
+                        z = std::cos(e) * std::sin(a);
+      const long double basis[9] = {0.28209479177387814L,
+                                    -0.48860251190291992L * y,
+                                    0.48860251190291992L * z,
+                                    -0.48860251190291992L * x,
+                                    1.0925484305920792L * x * y,
+                                    -1.0925484305920792L * y * z,
                                     0.31539156525252005L * (3 * z * z - 1),
-                                    -1.0925484305920792L * x * z, 0.54627421529603959L * (x * x - y * y)};
+                                    -1.0925484305920792L * x * z,
+                                    0.54627421529603959L * (x * x - y * y)};
       const glm::vec3 l = m.equirect.at(i, j);
       for (int k = 0; k < 9; ++k)
-        for (int ch = 0; ch < 3; ++ch) c[std::size_t(k)][std::size_t(ch)] += l[ch] * basis[k] * dOmega;
+        for (int ch = 0; ch < 3; ++ch)
+          c[std::size_t(k)][std::size_t(ch)] += l[ch] * basis[k] * dOmega;
     }
   }
   return c;
@@ -119,8 +125,8 @@ TEST(InverseLighting, RatioRelightingReproducesTheDirectRender) {
                     sh = dir.file("recovered.json"), relit = dir.file("relit.exr"),
                     png = dir.file("relit.png"), direct = dir.file("direct.exr");
   const std::string view = " --camera " + shellQuote(kTeapotCamera) + " --width 128 --height 96";
-  auto r = runCommand(bake() + " prt " + shellQuote(mesh) + " --order 3 --quiet -o " +
-                      shellQuote(pack));
+  auto r =
+      runCommand(bake() + " prt " + shellQuote(mesh) + " --order 3 --quiet -o " + shellQuote(pack));
   ASSERT_EQ(r.exitCode, 0) << r.err;
   r = runCommand(render() + " --pack " + shellQuote(pack) + " --env " + shellQuote(oldMap) +
                  " --window none --background grey" + view + " --exr " + shellQuote(photo));

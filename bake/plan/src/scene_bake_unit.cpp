@@ -31,10 +31,11 @@ json objectCanonical(const SceneObject& o) {
   j["albedo"] = o.albedo ? json{o.albedo->x, o.albedo->y, o.albedo->z} : json(nullptr);
   if (o.effects.glossy) {
     const GlossyEffect& g = *o.effects.glossy;
-    j["glossy"] = {{"brdf", g.brdf},       {"exponent", g.exponent}, {"roughness", g.roughness},
-                   {"specular", {g.specular.x, g.specular.y, g.specular.z}},
-                   {"order", g.order},     {"clusters", g.clusters}, {"vectors", g.vectors},
-                   {"int16", g.int16Weights}};
+    j["glossy"] = {
+        {"brdf", g.brdf},           {"exponent", g.exponent},
+        {"roughness", g.roughness}, {"specular", {g.specular.x, g.specular.y, g.specular.z}},
+        {"order", g.order},         {"clusters", g.clusters},
+        {"vectors", g.vectors},     {"int16", g.int16Weights}};
   }
   return j;
 }
@@ -481,8 +482,8 @@ core::Status bakeUnitPack(BakeContext* c, const PlannedUnit& u, const UnitKey& k
   }
   GlossyStepResult glossy;
   if (sh) {
-    auto g = runGlossyStep(c->scene, c->loaded, u, sceneParts, targetPartIdx, prt,
-                           c->options.threads);
+    auto g =
+        runGlossyStep(c->scene, c->loaded, u, sceneParts, targetPartIdx, prt, c->options.threads);
     if (!g) return g.status();
     glossy = std::move(*g);
     run.raysCast += glossy.raysCast;

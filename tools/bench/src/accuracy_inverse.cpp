@@ -28,8 +28,7 @@ core::Expected<std::vector<AccuracyRow>> sweepInverseLighting(const BenchMap& ma
   if (!lighting) return lighting.status();
   std::vector<bake::MeshObject> objects{mesh.mesh};
   objects.insert(objects.end(), mesh.occluders.begin(), mesh.occluders.end());
-  const scene::Camera camera =
-      scene::autoCamera(bake::worldBoundsOf({mesh.mesh}), 1.0, 40.0);
+  const scene::Camera camera = scene::autoCamera(bake::worldBoundsOf({mesh.mesh}), 1.0, 40.0);
   std::vector<AccuracyRow> rows;
   for (bake::PrtMode mode : sweep.modes)
     for (int order : sweep.orders) {
@@ -41,8 +40,8 @@ core::Expected<std::vector<AccuracyRow>> sweepInverseLighting(const BenchMap& ma
       ps.threads = threads;
       core::Expected<bake::PhotoOperator> op = core::Status::internal("not built");
       const double bakeSeconds = medianSeconds(1, [&] {
-        op = bake::buildPhotoOperator(objects, camera, sweep.imageSize, sweep.imageSize, {},
-                                      *basis, ps);
+        op = bake::buildPhotoOperator(objects, camera, sweep.imageSize, sweep.imageSize, {}, *basis,
+                                      ps);
       });
       if (!op) return op.status();
       const std::vector<glm::dvec3> truth = basis->coefficientsOf(*lighting);
@@ -53,9 +52,8 @@ core::Expected<std::vector<AccuracyRow>> sweepInverseLighting(const BenchMap& ma
         core::ImageRgb photo = clean;
         bake::addRelativeNoise(*op, noise, 1, &photo);
         core::Expected<bake::InverseLightingResult> result = core::Status::internal("not run");
-        const double solve = medianSeconds(runs, [&] {
-          result = bake::solveInverseLighting(*op, photo, *basis, {});
-        });
+        const double solve = medianSeconds(
+            runs, [&] { result = bake::solveInverseLighting(*op, photo, *basis, {}); });
         if (!result) return result.status();
         std::vector<double> got, fit, cleanPixels;
         for (const glm::dvec3& v : result->coefficients) got.insert(got.end(), {v.x, v.y, v.z});
@@ -67,10 +65,10 @@ core::Expected<std::vector<AccuracyRow>> sweepInverseLighting(const BenchMap& ma
         AccuracyRow r;
         char noiseText[32];
         std::snprintf(noiseText, sizeof noiseText, "%g", noise * 100);
-        r.knob = std::string("inverse_lighting:") + bake::prtModeName(mode) + ":noise" +
-                 noiseText + "%";
+        r.knob =
+            std::string("inverse_lighting:") + bake::prtModeName(mode) + ":noise" + noiseText + "%";
         r.value = std::to_string(order);
-        r.errorVertex = relativeL2(got, ref);  // the coefficients
+        r.errorVertex = relativeL2(got, ref);         // the coefficients
         r.errorImage = relativeL2(fit, cleanPixels);  // the fit against the noise-free photo
         r.bakeSeconds = bakeSeconds;
         r.frameMs = solve * 1e3;

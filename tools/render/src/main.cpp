@@ -197,10 +197,10 @@ int run(Args a) {
     if (!photo) return fail(photo.status());
     if ((a.given(a.widthOption) && a.width != photo->width) ||
         (a.given(a.heightOption) && a.height != photo->height))
-      return fail(core::Status::invalid(
-          a.ratioPhoto + " is " + std::to_string(photo->width) + "x" +
-          std::to_string(photo->height) + " but --width/--height ask for " +
-          std::to_string(a.width) + "x" + std::to_string(a.height)));
+      return fail(core::Status::invalid(a.ratioPhoto + " is " + std::to_string(photo->width) + "x" +
+                                        std::to_string(photo->height) +
+                                        " but --width/--height ask for " + std::to_string(a.width) +
+                                        "x" + std::to_string(a.height)));
     a.width = photo->width;
     a.height = photo->height;
     ratioPhoto.emplace(std::move(*photo));
@@ -355,8 +355,8 @@ int run(Args a) {
   if (core::Status st = s.update(); !st) return fail(st);
   if (ratioPhoto) {
     bake::RatioRelightStats stats;
-    auto relit = renderRatio(s, s.currentEnvironment(), a.ratioLighting, *ratioPhoto, a.ratioGuard,
-                             &stats);
+    auto relit =
+        renderRatio(s, s.currentEnvironment(), a.ratioLighting, *ratioPhoto, a.ratioGuard, &stats);
     if (!relit) return fail(relit.status());
     if (core::Status st = writeImages(a, *relit, tone); !st) return fail(st);
     std::printf(

@@ -19,9 +19,10 @@
 // with W = Σ_j w_j the bases' overlap, so that B_p = Σ_t L_t·T_p(t) = Σ_k I_k(p)·c_k: for boxes
 // (W = 1) c_k is the mean radiance of the new lighting over patch k; for overlapping Gaussians c_k
 // is its w_k-weighted mean divided by the overlap, so Σ_k c_k·w_k reproduces a constant light
-// exactly where W is constant (a smooth quasi-interpolant of L). Each row is Haar-transformed, thresholded
-// and quantized by core::WaveletTransportBuilder, one transport per channel (the images are RGB),
-// each with row albedo 1: channel c of pixel p is relit by transport c alone (relightReflectance).
+// exactly where W is constant (a smooth quasi-interpolant of L). Each row is Haar-transformed,
+// thresholded and quantized by core::WaveletTransportBuilder, one transport per channel (the images
+// are RGB), each with row albedo 1: channel c of pixel p is relit by transport c alone
+// (relightReflectance).
 //
 // Row/column acquisition (the paper's O(M) speed-up, ReflectanceImportOptions::rowColumn): instead
 // of the M×M patches of a face, the manifest lists its M rows and M columns (boxes spanning the
