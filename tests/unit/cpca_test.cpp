@@ -47,14 +47,17 @@ TEST(Cpca, FullRankReproducesTheInput) {
   s.clusters = 16;
   s.vectors = 64;  // below 81, but every cluster's centred rank is at most its size − 1
   s.weights = CpcaWeights::kFloat32;
-  // Few points per cluster: rank below 64 everywhere, so the fit is exact.
-  std::vector<float> small(x.begin(), x.begin() + 400 * 81);
-  auto r = compressCpca(small.data(), 400, 81, s);
+  // Few points per cluster: rank below 64 everywhere, so the fit is exact. The bake gives 331
+  // points (the ball's 162 vertices and the ground's 169); all of them are used.
+  ASSERT_GE(n, 300u);
+  const std::size_t m = n;
+  std::vector<float> small(x.begin(), x.begin() + std::ptrdiff_t(m * 81));
+  auto r = compressCpca(small.data(), m, 81, s);
   ASSERT_TRUE(r) << r.status().message();
   // The claim needs N >= every cluster's centred rank: checked by an SVD of each cluster.
   for (int c = 0; c < r->clusters; ++c) {
     std::vector<std::size_t> members;
-    for (std::size_t p = 0; p < 400; ++p)
+    for (std::size_t p = 0; p < m; ++p)
       if (r->clusterOf[p] == std::uint32_t(c)) members.push_back(p);
     Eigen::MatrixXd m(Eigen::Index(members.size()), 81);
     for (std::size_t i = 0; i < members.size(); ++i)
@@ -67,7 +70,7 @@ TEST(Cpca, FullRankReproducesTheInput) {
   EXPECT_LT(r->relativeError, 2e-6);
   std::vector<float> back(81);
   double worst = 0;
-  for (std::size_t p = 0; p < 400; ++p) {
+  for (std::size_t p = 0; p < m; ++p) {
     reconstructCpcaPoint(*r, p, back.data());
     for (int k = 0; k < 81; ++k)
       worst = std::max(worst, double(std::fabs(back[k] - small[p * 81 + k])));

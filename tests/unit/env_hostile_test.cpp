@@ -32,6 +32,14 @@ void put(const std::string& path, const std::string& bytes) {
 }
 std::string slurp(const std::string& path) { return test::readWholeFile(path); }
 
+// "Fast": 2 s in an optimised build (measured: a few ms); AddressSanitizer builds on a loaded
+// machine took 4–8 s for the same few-hundred-byte files, so they get a hang's bound instead.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr double kFastSeconds = 30.0;
+#else
+constexpr double kFastSeconds = 2.0;
+#endif
+
 // Fails with `cls`, `words` and the file's name in the message, fast.
 void expectFailure(const std::string& path, ErrorClass cls, const std::string& words) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -44,7 +52,7 @@ void expectFailure(const std::string& path, ErrorClass cls, const std::string& w
     EXPECT_NE(env.status().message().find(fs::path(path).filename().string()), std::string::npos)
         << env.status().message();
   }
-  EXPECT_LT(took, 2.0) << path;
+  EXPECT_LT(took, kFastSeconds) << path;
 }
 
 TEST(EnvHostile, ExrDeclaringHugeDataWindowWithoutPixels) {
