@@ -10,6 +10,7 @@
 #include <penumbra/runtime/glossy_transfer.h>
 #include <penumbra/runtime/pack.h>
 
+#include "pack_bytes.h"
 #include "test_meshes.h"
 
 #include <gtest/gtest.h>
@@ -33,53 +34,8 @@ using runtime::GlossyTransferView;
 using runtime::GlossyWeightType;
 using runtime::PackView;
 
-std::uint32_t zlibCrc(const void* p, std::size_t n) {
-  return static_cast<std::uint32_t>(
-      ::crc32(::crc32(0L, Z_NULL, 0), static_cast<const Bytef*>(p), static_cast<uInt>(n)));
-}
-
-std::uint32_t tag(const char (&s)[5]) {
-  std::uint32_t v;
-  std::memcpy(&v, s, 4);
-  return v;
-}
-
-// Editable pack bytes at the documented offsets (docs/PACK_FORMAT.md): header chunk count at 16,
-// table offset at 24; table entries of 32 bytes (type 0, flags 4, offset 8, size 16, CRC 24,
-// count 28).
-struct Bytes {
-  std::string s;
-  std::uint32_t u32(std::size_t off) const {
-    std::uint32_t v;
-    std::memcpy(&v, s.data() + off, 4);
-    return v;
-  }
-  std::uint64_t u64(std::size_t off) const {
-    std::uint64_t v;
-    std::memcpy(&v, s.data() + off, 8);
-    return v;
-  }
-  void set32(std::size_t off, std::uint32_t v) { std::memcpy(&s[off], &v, 4); }
-  void setF32(std::size_t off, float v) { std::memcpy(&s[off], &v, 4); }
-  std::uint32_t count() const { return u32(16); }
-  std::size_t entry(std::uint32_t i) const { return std::size_t(u64(24)) + 32 * i; }
-  std::size_t payload(std::uint32_t i) const { return std::size_t(u64(entry(i) + 8)); }
-  std::uint32_t find(std::uint32_t type) const {
-    for (std::uint32_t i = 0; i < count(); ++i)
-      if (u32(entry(i)) == type) return i;
-    return 0xFFFFFFFFu;
-  }
-  void fixCrcs() {
-    const std::uint64_t table = u64(24), n = count();
-    for (std::uint32_t i = 0; i < n; ++i) {
-      const std::uint64_t off = u64(entry(i) + 8), sz = u64(entry(i) + 16);
-      if (off <= s.size() && sz <= s.size() - off)
-        set32(entry(i) + 24, zlibCrc(s.data() + off, sz));
-    }
-    set32(40, zlibCrc(s.data() + table, n * 32));
-    set32(60, zlibCrc(s.data(), 60));
-  }
-};
+using test::tag;
+using Bytes = test::PackBytes;
 
 struct Aligned {
   explicit Aligned(const std::string& s) : storage(s.size() / 8 + 9) {

@@ -21,58 +21,14 @@
 #include <string>
 #include <vector>
 
+#include "pack_bytes.h"
 #include "quad_scenes.h"
 
 namespace penumbra {
 namespace {
 
-std::uint32_t zlibCrc(const void* p, std::size_t n) {
-  return static_cast<std::uint32_t>(
-      ::crc32(::crc32(0L, Z_NULL, 0), static_cast<const Bytef*>(p), static_cast<uInt>(n)));
-}
-
-std::uint32_t tag(const char (&s)[5]) {
-  std::uint32_t v;
-  std::memcpy(&v, s, 4);
-  return v;
-}
-
-// Pack bytes edited at the documented offsets (docs/PACK_FORMAT.md): chunk count at 16, table
-// offset at 24, 32-byte entries (type 0, offset 8, size 16, CRC 24, count 28).
-struct Bytes {
-  std::string s;
-  std::uint32_t u32(std::size_t off) const {
-    std::uint32_t v;
-    std::memcpy(&v, s.data() + off, 4);
-    return v;
-  }
-  std::uint64_t u64(std::size_t off) const {
-    std::uint64_t v;
-    std::memcpy(&v, s.data() + off, 8);
-    return v;
-  }
-  void set32(std::size_t off, std::uint32_t v) { std::memcpy(&s[off], &v, 4); }
-  void setF32(std::size_t off, float v) { std::memcpy(&s[off], &v, 4); }
-  std::uint32_t count() const { return u32(16); }
-  std::size_t entry(std::uint32_t i) const { return std::size_t(u64(24)) + 32 * i; }
-  std::size_t payload(std::uint32_t i) const { return std::size_t(u64(entry(i) + 8)); }
-  std::vector<std::uint32_t> find(std::uint32_t type) const {
-    std::vector<std::uint32_t> out;
-    for (std::uint32_t i = 0; i < count(); ++i)
-      if (u32(entry(i)) == type) out.push_back(i);
-    return out;
-  }
-  void fixCrcs() {
-    const std::uint64_t table = u64(24), n = count();
-    for (std::uint32_t i = 0; i < n; ++i) {
-      const std::uint64_t off = u64(entry(i) + 8), sz = u64(entry(i) + 16);
-      if (off <= s.size() && sz <= s.size() - off)
-        set32(entry(i) + 24, zlibCrc(s.data() + off, sz));
-    }
-    set32(40, zlibCrc(s.data() + table, n * 32));
-    set32(60, zlibCrc(s.data(), 60));
-  }
-};
+using test::tag;
+using Bytes = test::PackBytes;
 
 bake::MeshObject plate(const std::string& name, float y, int cells) {
   bake::MeshObject m;
@@ -149,9 +105,9 @@ TEST(PackTriple, RoundTripRelightsByteForByte) {
     EXPECT_EQ(t.material.lobes[0].tint, glm::vec3(0.7f, 0.5f, 0.3f));
     // One TMAT and two TLOBs for the two objects.
     Bytes b{bytes};
-    EXPECT_EQ(b.find(tag("TMAT")).size(), 1u);
-    EXPECT_EQ(b.find(tag("TLOB")).size(), 2u);
-    EXPECT_EQ(b.find(tag("TVIS")).size(), 2u);
+    EXPECT_EQ(b.findAll(tag("TMAT")).size(), 1u);
+    EXPECT_EQ(b.findAll(tag("TLOB")).size(), 2u);
+    EXPECT_EQ(b.findAll(tag("TVIS")).size(), 2u);
     // The same bake in memory, relit with the pack's arrays and with the originals.
     const std::vector<bake::MeshObject> scene = {plate("low", 0, 4), plate("high", 0.5f, 2)};
     bake::WaveletBakeSettings s;
@@ -213,7 +169,8 @@ TEST(PackTriple, WriterRefusesWhatTheReaderWould) {
   EXPECT_NE(withVisibility(rows(8, n), m).message().find("has 8 rows, expected 9"),
             std::string::npos);
   EXPECT_NE(withVisibility(rows(9, 4), m).message().find("4-texel cube"), std::string::npos);
-  EXPECT_NE(withVisibility(rows(9, n), nullptr).message().find("no material"), std::string::npos);
+  EXPECT_NE(withVisibility(rows(9, n), nullptr).message().find("no material"),
+            std::string::npos);
   auto badLobe = std::make_shared<bake::PackTripleMaterial>(*m);
   badLobe->lobes[1].lobe.roughness = 2.0f;
   EXPECT_NE(withVisibility(rows(9, n), badLobe).message().find("roughness"), std::string::npos);
@@ -235,9 +192,9 @@ TEST(PackTriple, CorruptChunksAreRejected) {
   const std::string good = triplePack(8, true);
   ASSERT_TRUE(parse(good));
   Bytes g{good};
-  const std::size_t tvis = g.payload(g.find(tag("TVIS"))[0]);
-  const std::size_t tmat = g.payload(g.find(tag("TMAT"))[0]);
-  const std::size_t tlob = g.payload(g.find(tag("TLOB"))[1]);
+  const std::size_t tvis = g.payload(g.findAll(tag("TVIS"))[0]);
+  const std::size_t tmat = g.payload(g.findAll(tag("TMAT"))[0]);
+  const std::size_t tlob = g.payload(g.findAll(tag("TLOB"))[1]);
   const std::uint32_t thix = g.u32(tvis + 40 + 8), thvl = g.u32(tvis + 40 + 12),
                       thsc = g.u32(tvis + 40 + 4);
   const std::vector<Corruption> cases = {
@@ -278,7 +235,7 @@ TEST(PackTriple, CorruptChunksAreRejected) {
       {"TLOB tint", "tint", [&](Bytes& b) { b.setF32(tlob + 16, 1.5f); }},
       {"TLOB entries", "entries, its layout", [&](Bytes& b) { b.set32(tlob + 36, 3); }},
       {"TVIS twice", "given twice",
-       [&](Bytes& b) { b.set32(b.payload(b.find(tag("TVIS"))[1]) + 4, 0); }},
+       [&](Bytes& b) { b.set32(b.payload(b.findAll(tag("TVIS"))[1]) + 4, 0); }},
   };
   for (const Corruption& c : cases) {
     Bytes b{good};
@@ -299,7 +256,7 @@ TEST(PackTriple, CorruptChunksAreRejected) {
 TEST(PackTriple, RandomMutationsNeverCrash) {
   const std::string good = triplePack(8, true);
   Bytes g{good};
-  const std::size_t tvis = g.payload(g.find(tag("TVIS"))[0]);
+  const std::size_t tvis = g.payload(g.findAll(tag("TVIS"))[0]);
   std::mt19937 rng(5);
   int rejected = 0;
   for (int k = 0; k < 400; ++k) {
