@@ -66,9 +66,11 @@ install_node_oracles() {
 
 jobs=$(nproc 2>/dev/null || echo 2)
 
-configure_and_build() {  # $1 = build type, $2 = build dir
-  cmake -S . -B "$2" -G Ninja -DCMAKE_BUILD_TYPE="$1" -DPENUMBRA_DATA_DIR="$root/../shared/data" >/dev/null
-  cmake --build "$2" -j "$jobs"
+configure_and_build() {  # $1 = build type, $2 = build dir, then extra cmake arguments
+  local type=$1 dir=$2
+  shift 2
+  cmake -S . -B "$dir" -G Ninja -DCMAKE_BUILD_TYPE="$type" -DPENUMBRA_DATA_DIR="$root/../shared/data" "$@" >/dev/null
+  cmake --build "$dir" -j "$jobs"
 }
 
 run_tests() {  # $1 = build dir, then extra ctest arguments
@@ -105,7 +107,8 @@ case "$cmd" in
   asan)
     install_deps
     install_node_oracles
-    configure_and_build Asan build/asan
+    # The Google Benchmark programs are never run as tests: not built under the sanitizers.
+    configure_and_build Asan build/asan -DPENUMBRA_BUILD_BENCHMARKS=OFF
     export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
     # Everything but GL with leak checks; the GL tests with address and UB checks only: in a process
     # holding Mesa llvmpipe's worker threads LeakSanitizer's stop-the-world tracer can itself crash

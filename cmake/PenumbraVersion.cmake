@@ -22,5 +22,14 @@ foreach(program penumbra-bake penumbra-render penumbra-bench penumbra-editor pen
   if(NOT definitions MATCHES "PENUMBRA_VERSION=")
     target_compile_definitions(${program} PRIVATE PENUMBRA_VERSION="${PROJECT_VERSION}")
   endif()
-  target_compile_definitions(${program} PRIVATE PENUMBRA_REVISION="${PENUMBRA_REVISION}")
+  # A program naming its one --version source gets the revision there only (outside its
+  # precompiled header, which must not change with every commit); the others on the whole target.
+  get_target_property(version_source ${program} PENUMBRA_VERSION_SOURCE)
+  if(version_source)
+    set_source_files_properties("${version_source}" TARGET_DIRECTORY ${program} PROPERTIES
+      COMPILE_DEFINITIONS "PENUMBRA_REVISION=\"${PENUMBRA_REVISION}\""
+      SKIP_PRECOMPILE_HEADERS ON)
+  else()
+    target_compile_definitions(${program} PRIVATE PENUMBRA_REVISION="${PENUMBRA_REVISION}")
+  endif()
 endforeach()

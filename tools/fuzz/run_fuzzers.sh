@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Builds Penumbra's libFuzzer targets with clang (libraries instrumented with
+# Builds Penumbra's libFuzzer targets with clang at -O2 with line tables (enough for a crash's
+# file:line, half the compile time of -g; libraries instrumented with
 # -fsanitize=fuzzer-no-link,address,undefined, targets with -fsanitize=fuzzer,address,undefined) in
 # build/fuzz, then runs each for SECONDS seconds on a corpus seeded from shared/data.
 #
@@ -26,6 +27,8 @@ targets=("${@:-${all_targets[@]}}")
 
 cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ -DPENUMBRA_FUZZ=ON \
+  -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O2 -gline-tables-only -DNDEBUG" \
+  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -gline-tables-only -DNDEBUG" \
   -DCMAKE_C_FLAGS="-fsanitize=fuzzer-no-link,address,undefined" \
   -DCMAKE_CXX_FLAGS="-fsanitize=fuzzer-no-link,address,undefined" \
   -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" \
