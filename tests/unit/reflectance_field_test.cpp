@@ -75,17 +75,17 @@ double relativeL2(const core::ImageRgb& a, const core::ImageRgb& ref) {
   return std::sqrt(num / den);
 }
 
-std::array<core::WaveletTransport, 3> transport(const ReflectanceField& f) {
+ReflectanceTransport transport(const ReflectanceField& f) {
   core::WaveletBuildOptions o;
   o.quantize = false;
   auto t = buildReflectanceTransport(f, o);
   EXPECT_TRUE(t) << t.status().message();
-  return t ? std::move(*t) : std::array<core::WaveletTransport, 3>{};
+  return t ? std::move(*t) : ReflectanceTransport{};
 }
 
-core::ImageRgb relit(const std::array<core::WaveletTransport, 3>& t, const ReflectanceField& f,
+core::ImageRgb relit(const ReflectanceTransport& t, const ReflectanceField&,
                      const core::EnvironmentMap& light) {
-  auto img = relightReflectance(t, f.width, f.height, light);
+  auto img = relightReflectance(t, light);
   EXPECT_TRUE(img) << img.status().message();
   return img ? std::move(*img) : core::ImageRgb{};
 }

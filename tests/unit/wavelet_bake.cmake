@@ -13,4 +13,9 @@ if(TARGET penumbra_wavelet_bake AND TARGET penumbra_env)
   penumbra_add_gtest(reflectance_field_test SOURCES ${PENUMBRA_TEST_DIR}/reflectance_field_test.cpp
     LIBS penumbra_wavelet_bake penumbra_env penumbra_runtime penumbra_core
          nlohmann_json::nlohmann_json LABELS unit)
+  # light_field_test: 4D incident light fields (position cells × direction patches) captured,
+  # imported and relit through the separable Haar, against a direct render.
+  penumbra_add_gtest(light_field_test SOURCES ${PENUMBRA_TEST_DIR}/light_field_test.cpp
+    LIBS penumbra_wavelet_bake penumbra_env penumbra_runtime penumbra_core
+         nlohmann_json::nlohmann_json LABELS unit)
 endif()

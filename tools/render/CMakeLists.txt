@@ -5,7 +5,7 @@ if(NOT (TARGET penumbra_scene AND TARGET penumbra_gl_headless AND TARGET penumbr
   message(STATUS "penumbra-render: a library it needs is missing; not built")
   return()
 endif()
-add_executable(penumbra-render src/main.cpp src/builtin_sphere.cpp src/ratio_render.cpp)
+add_executable(penumbra-render src/main.cpp src/builtin_sphere.cpp src/ratio_render.cpp src/field_render.cpp)
 target_link_libraries(penumbra-render PRIVATE penumbra_scene penumbra_gl_headless penumbra_env
                                               penumbra_import penumbra_pack_writer penumbra_core
                                               penumbra_inverse CLI11::CLI11)

@@ -13,6 +13,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <map>
 #include <string>
@@ -108,29 +109,41 @@ core::Status checkCoverage(const std::string& manifest, const ReflectanceField& 
   const int n = f.cubeSize;
   const std::size_t faceTexels = std::size_t(n) * std::size_t(n);
   if (f.bases.front().kind == LightBasisKind::kBox) {
-    std::vector<long> owner(6 * faceTexels, -1);
+    // Owner of every (cell, texel): a partition covers each exactly once.
+    const std::size_t lights = 6 * faceTexels;
+    std::vector<std::int32_t> owner(std::size_t(f.cells) * std::size_t(f.cells) * lights, -1);
     for (std::size_t k = 0; k < f.bases.size(); ++k) {
       const LightBasis& b = f.bases[k];
-      for (int y = b.y0; y < b.y1; ++y)
-        for (int x = b.x0; x < b.x1; ++x) {
-          long& o = owner[std::size_t(b.face) * faceTexels + std::size_t(y) * n + x];
-          if (o >= 0)
-            return bad(manifest, "'" + f.bases[std::size_t(o)].file + "' and '" + b.file +
-                                     "' overlap at texel (" + std::to_string(x) + ", " +
-                                     std::to_string(y) + ") of face " + std::to_string(b.face));
-          o = long(k);
-        }
+      for (int cy = b.cy0; cy < b.cy1; ++cy)
+        for (int cx = b.cx0; cx < b.cx1; ++cx)
+          for (int y = b.y0; y < b.y1; ++y)
+            for (int x = b.x0; x < b.x1; ++x) {
+              const std::size_t cell = std::size_t(cy) * std::size_t(f.cells) + std::size_t(cx);
+              std::int32_t& o =
+                  owner[cell * lights + std::size_t(b.face) * faceTexels + std::size_t(y) * n + x];
+              if (o >= 0)
+                return bad(manifest, "'" + f.bases[std::size_t(o)].file + "' and '" + b.file +
+                                         "' overlap at texel (" + std::to_string(x) + ", " +
+                                         std::to_string(y) + ") of face " + std::to_string(b.face) +
+                                         (f.cells > 1 ? " in cell (" + std::to_string(cx) + ", " +
+                                                            std::to_string(cy) + ")"
+                                                      : std::string()));
+              o = std::int32_t(k);
+            }
     }
     std::size_t holes = 0;
     double sr = 0;
-    for (std::size_t t = 0; t < owner.size(); ++t)
-      if (owner[t] < 0) {
+    for (std::size_t e = 0; e < owner.size(); ++e)
+      if (owner[e] < 0) {
+        const std::size_t t = e % lights;
         ++holes;
         sr += core::cubeTexelSolidAngle(n, int(t % faceTexels % n), int(t % faceTexels / n));
       }
     if (holes)
-      return bad(manifest, std::to_string(holes) + " texels (" + std::to_string(sr) +
-                               " sr) are lit by no patch: the partition must cover the sphere");
+      return bad(manifest, std::to_string(holes) + " texels (" + std::to_string(sr) + " sr" +
+                               (f.cells > 1 ? " summed over the cells" : "") +
+                               ") are lit by no patch: the partition must cover the sphere" +
+                               (f.cells > 1 ? " in every cell of the light plane" : ""));
     return core::Status::ok();
   }
   std::size_t holes = 0;
@@ -171,11 +184,28 @@ core::Expected<ReflectanceField> importReflectanceField(const std::string& direc
                                std::to_string(f.height) + " is outside 1..16384");
     if (n < 1 || n > 64 || (n & (n - 1)) != 0)
       return bad(manifest, "cube_size " + std::to_string(n) + " is not a power of two in 1..64");
+    f.cells = doc.value("cells", 1);
+    const int cells = f.cells;
+    if (cells < 1 || cells > 16 || (cells & (cells - 1)) != 0)
+      return bad(manifest, "cells " + std::to_string(cells) + " is not a power of two in 1..16");
+    if (doc.contains("plane")) {
+      const json& pl = doc.at("plane");
+      const auto vec = [&](const char* key, glm::dvec3* out) {
+        const auto v = pl.at(key).get<std::vector<double>>();
+        if (v.size() != 3 || !std::isfinite(v[0] + v[1] + v[2])) return false;
+        *out = glm::dvec3(v[0], v[1], v[2]);
+        return true;
+      };
+      if (!vec("origin", &f.plane.origin) || !vec("u", &f.plane.edgeU) ||
+          !vec("v", &f.plane.edgeV) ||
+          !(glm::length(glm::cross(f.plane.edgeU, f.plane.edgeV)) > 0.0))
+        return bad(manifest, "plane needs finite origin, u and v with u x v != 0");
+    }
     const json& images = doc.at("images");
     if (!images.is_array() || images.empty()) return bad(manifest, "lists no images");
-    if (images.size() > 6u * std::size_t(n) * std::size_t(n) * 4)
+    if (images.size() > 6u * std::size_t(n) * std::size_t(n) * 4 * std::size_t(cells * cells))
       return bad(manifest, "lists " + std::to_string(images.size()) + " images, more than " +
-                               "four per cube texel");
+                               "four per cube texel and cell");
     for (std::size_t k = 0; k < images.size(); ++k) {
       const json& e = images[k];
       LightBasis b;
@@ -198,7 +228,24 @@ core::Expected<ReflectanceField> importReflectanceField(const std::string& direc
             b.x0 >= b.x1 || b.y0 >= b.y1)
           return bad(manifest, who + ": box is not a non-empty texel rectangle of a face of the " +
                                    std::to_string(n) + "x" + std::to_string(n) + " cube");
+        b.cx1 = b.cy1 = cells;
+        if (basis.contains("cells")) {
+          const auto c = basis.at("cells").get<std::vector<int>>();
+          if (c.size() != 4) return bad(manifest, who + ": cells takes [x0, y0, x1, y1]");
+          b.cx0 = c[0];
+          b.cy0 = c[1];
+          b.cx1 = c[2];
+          b.cy1 = c[3];
+          if (b.cx0 < 0 || b.cy0 < 0 || b.cx1 > cells || b.cy1 > cells || b.cx0 >= b.cx1 ||
+              b.cy0 >= b.cy1)
+            return bad(manifest, who + ": cells is not a non-empty rectangle of the " +
+                                     std::to_string(cells) + "x" + std::to_string(cells) +
+                                     " light-plane grid");
+        }
       } else if (kind == "gaussian") {
+        if (cells > 1)
+          return bad(manifest, who + ": gaussian bases are directional only; a 4D field (cells " +
+                                   std::to_string(cells) + ") takes boxes");
         b.kind = LightBasisKind::kGaussian;
         const auto d = basis.at("direction").get<std::vector<double>>();
         b.sigma = basis.at("sigma").get<double>();
@@ -239,8 +286,8 @@ core::Expected<ReflectanceField> importReflectanceField(const std::string& direc
   }
   f.measuredImages = f.images.size();
   if (options.rowColumn) {
-    if (f.bases.front().kind != LightBasisKind::kBox)
-      return bad(manifest, "row/column acquisition needs box bases");
+    if (f.bases.front().kind != LightBasisKind::kBox || f.cells > 1)
+      return bad(manifest, "row/column acquisition needs box bases of a 2D field (cells 1)");
     if (core::Status s = reconstructRowsColumns(manifest, f); !s) return s;
   }
   if (core::Status s = checkCoverage(manifest, f); !s) return s;
@@ -257,18 +304,26 @@ core::Status writeReflectanceField(const ReflectanceField& f, const std::string&
                      : json{{"kind", "gaussian"},
                             {"direction", {b.centre.x, b.centre.y, b.centre.z}},
                             {"sigma", b.sigma}};
+    if (f.cells > 1) basis["cells"] = {b.cx0, b.cy0, b.cx1, b.cy1};
     images.push_back(
         {{"file", file}, {"basis", basis}, {"measure", b.measure}, {"exposure", b.exposure}});
     core::ImageRgb img = f.images[k];
     for (float& v : img.rgb) v = float(v * b.exposure);
     if (core::Status s = writeExrRgb((fs::path(directory) / file).string(), img); !s) return s;
   }
-  const json doc = {{"format", "penumbra-reflectance-field"},
-                    {"version", 1},
-                    {"width", f.width},
-                    {"height", f.height},
-                    {"cube_size", f.cubeSize},
-                    {"images", images}};
+  json doc = {{"format", "penumbra-reflectance-field"},
+              {"version", 1},
+              {"width", f.width},
+              {"height", f.height},
+              {"cube_size", f.cubeSize},
+              {"images", images}};
+  if (f.cells > 1) {
+    const LightPlane& p = f.plane;
+    doc["cells"] = f.cells;
+    doc["plane"] = {{"origin", {p.origin.x, p.origin.y, p.origin.z}},
+                    {"u", {p.edgeU.x, p.edgeU.y, p.edgeU.z}},
+                    {"v", {p.edgeV.x, p.edgeV.y, p.edgeV.z}}};
+  }
   const std::string textOut = doc.dump(1) + "\n";
   return writeFileAtomic((fs::path(directory) / "manifest.json").string(), textOut);
 }

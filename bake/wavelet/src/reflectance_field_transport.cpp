@@ -3,7 +3,8 @@
 // relit through runtime::WaveletRelighter; and the synthetic capture of a known scene.
 #include <penumbra/bake/reflectance_field.h>
 #include <penumbra/core/environment_lighting.h>
-#include <penumbra/runtime/wavelet_relight.h>
+#include <penumbra/core/haar2d.h>
+#include <penumbra/runtime/reflectance_relight.h>
 
 #include <algorithm>
 #include <cmath>
@@ -64,61 +65,91 @@ std::vector<std::vector<Weight>> basisWeights(const std::vector<LightBasis>& bas
 
 }  // namespace
 
-std::array<std::vector<float>, 3> reflectanceTexelRows(const ReflectanceField& f) {
-  const int n = f.cubeSize;
-  const std::size_t lights = 6 * std::size_t(n) * std::size_t(n);
+core::Expected<ReflectanceTransport> buildReflectanceTransport(
+    const ReflectanceField& f, const core::WaveletBuildOptions& options) {
+  const int n = f.cubeSize, cells = f.cells;
+  const std::size_t lights = core::cubeWaveletCount(n);
+  const std::size_t cellCount = std::size_t(cells) * std::size_t(cells);
   const std::size_t rows = std::size_t(f.width) * std::size_t(f.height);
   const auto weights = basisWeights(f.bases, n);
-  std::array<std::vector<float>, 3> out;
-  for (auto& a : out) a.assign(rows * lights, 0.0f);
-  for (std::size_t k = 0; k < f.bases.size(); ++k) {
-    const std::vector<float>& img = f.images[k].rgb;
-    for (std::size_t p = 0; p < rows; ++p)
-      for (int c = 0; c < 3; ++c) {
-        const float i = img[3 * p + std::size_t(c)];
+  std::vector<std::array<core::WaveletTransportBuilder, 3>> slices;
+  slices.reserve(cellCount);
+  for (std::size_t s = 0; s < cellCount; ++s)
+    slices.push_back({core::WaveletTransportBuilder(n, options),
+                      core::WaveletTransportBuilder(n, options),
+                      core::WaveletTransportBuilder(n, options)});
+  // One pixel's row at a time: T_p(i, t) = Σ_k I_k(p)·g_k(t)/cells_k over patch k's cells, then
+  // the 2D Haar over the cells of each texel, then slice s's cube row to its builder.
+  std::vector<float> row(cellCount * lights);
+  std::vector<double> plane(cellCount);
+  for (std::size_t p = 0; p < rows; ++p)
+    for (int c = 0; c < 3; ++c) {
+      std::fill(row.begin(), row.end(), 0.0f);
+      for (std::size_t k = 0; k < f.bases.size(); ++k) {
+        const LightBasis& b = f.bases[k];
+        const float i = f.images[k].rgb[3 * p + std::size_t(c)];
         if (i == 0.0f) continue;
-        float* row = out[std::size_t(c)].data() + p * lights;
-        for (const Weight& w : weights[k]) row[w.texel] += i * w.g;
+        const int cx0 = cells == 1 ? 0 : b.cx0, cy0 = cells == 1 ? 0 : b.cy0;
+        const int cx1 = cells == 1 ? 1 : b.cx1, cy1 = cells == 1 ? 1 : b.cy1;
+        const float v = i / float((cx1 - cx0) * (cy1 - cy0));
+        for (int cy = cy0; cy < cy1; ++cy)
+          for (int cx = cx0; cx < cx1; ++cx) {
+            float* r =
+                row.data() + (std::size_t(cy) * std::size_t(cells) + std::size_t(cx)) * lights;
+            for (const Weight& w : weights[k]) r[w.texel] += v * w.g;
+          }
       }
+      if (cells > 1)
+        for (std::size_t t = 0; t < lights; ++t) {
+          for (std::size_t i = 0; i < cellCount; ++i) plane[i] = row[i * lights + t];
+          core::haarForward2d(plane.data(), cells);
+          for (std::size_t i = 0; i < cellCount; ++i) row[i * lights + t] = float(plane[i]);
+        }
+      for (std::size_t s = 0; s < cellCount; ++s)
+        slices[s][std::size_t(c)].addTexelRow(row.data() + s * lights);
+    }
+  ReflectanceTransport out;
+  out.cells = cells;
+  out.width = f.width;
+  out.height = f.height;
+  for (auto& slice : slices) {
+    std::array<core::WaveletTransport, 3> t;
+    for (int c = 0; c < 3; ++c) {
+      auto built = slice[std::size_t(c)].build();
+      if (!built) return built.status();
+      t[std::size_t(c)] = std::move(*built);
+    }
+    out.slices.push_back(std::move(t));
   }
   return out;
 }
 
-core::Expected<std::array<core::WaveletTransport, 3>> buildReflectanceTransport(
-    const ReflectanceField& f, const core::WaveletBuildOptions& options) {
-  const std::array<std::vector<float>, 3> texels = reflectanceTexelRows(f);
-  const std::size_t lights = 6 * std::size_t(f.cubeSize) * std::size_t(f.cubeSize);
-  const std::size_t rows = std::size_t(f.width) * std::size_t(f.height);
-  std::array<core::WaveletTransport, 3> out;
-  for (int c = 0; c < 3; ++c) {
-    core::WaveletTransportBuilder builder(f.cubeSize, options);
-    for (std::size_t p = 0; p < rows; ++p) builder.addTexelRow(texels[c].data() + p * lights);
-    auto t = builder.build();
-    if (!t) return t.status();
-    out[std::size_t(c)] = std::move(*t);
-  }
-  return out;
+core::Expected<core::ImageRgb> relightLightField(const ReflectanceTransport& t,
+                                                 const std::vector<core::EnvironmentMap>& cells) {
+  if (t.slices.empty()) return core::Status::invalid("reflectance relighting: an empty transport");
+  const int n = t.slices[0][0].faceSize;
+  if (cells.size() != t.slices.size())
+    return core::Status::invalid("the field has " + std::to_string(t.slices.size()) +
+                                 " cells, the light " + std::to_string(cells.size()));
+  auto lighting = runtime::lightFieldWavelets(cells, n);
+  if (!lighting) return lighting.status();
+  std::vector<std::array<core::WaveletTransportView, 3>> views;
+  for (const auto& s : t.slices)
+    views.push_back({core::viewOf(s[0]), core::viewOf(s[1]), core::viewOf(s[2])});
+  core::ImageRgb image(t.width, t.height);
+  if (core::Status s = runtime::relightReflectanceField(views, *lighting, image.rgb.data()); !s)
+    return s;
+  return image;
 }
 
-core::Expected<core::ImageRgb> relightReflectance(const std::array<core::WaveletTransport, 3>& t,
-                                                  int width, int height,
+core::Expected<core::ImageRgb> relightReflectance(const ReflectanceTransport& t,
                                                   const core::EnvironmentMap& cube) {
   if (cube.kind != core::EnvironmentMap::Kind::kCube)
     return core::Status::invalid("reflectance relighting needs a cube lighting");
-  const int n = t[0].faceSize;
+  if (t.slices.empty()) return core::Status::invalid("reflectance relighting: an empty transport");
+  const int n = t.slices[0][0].faceSize;
   const core::EnvironmentMap lighting = core::lightingCube(cube, n, glm::dmat3(1.0));
-  core::ImageRgb image(width, height);
-  std::vector<std::uint32_t> all(t[0].lights());
-  std::iota(all.begin(), all.end(), 0u);
-  std::vector<float> rgb(std::size_t(t[0].rows) * 3);
-  for (int c = 0; c < 3; ++c) {
-    runtime::WaveletRelighter relighter(t[std::size_t(c)]);
-    if (core::Status s = relighter.setLighting(lighting); !s) return s;
-    relighter.relightTerms(all, rgb.data());
-    for (std::size_t p = 0; p < image.texels(); ++p)
-      image.rgb[3 * p + std::size_t(c)] = rgb[3 * p + std::size_t(c)];
-  }
-  return image;
+  return relightLightField(t, std::vector<core::EnvironmentMap>(t.slices.size(), lighting));
 }
 
 core::Expected<SyntheticCapture> captureReflectanceField(const std::vector<MeshObject>& objects,

@@ -1,5 +1,7 @@
 // Per-vertex and per-pixel all-frequency transport over cube texels, traced with Embree and stored
 // as quantized light-major Haar coefficients (Ng, Ramamoorthi & Hanrahan, SIGGRAPH 2003).
+#include "view_surface.h"
+
 #include <penumbra/bake/sample_directions.h>
 #include <penumbra/bake/wavelet_bake.h>
 #include <penumbra/core/environment.h>
@@ -66,11 +68,7 @@ struct RowShading {
   double weight(const glm::dvec3& n, const glm::dvec3& w, double cosine, double dOmega) const {
     if (visibility) return 1.0;
     if (!specular) return cosine * dOmega / kPi;
-    const glm::dvec3 h = glm::normalize(w + toEye);
-    const double nh = std::max(0.0, glm::dot(n, h));
-    const double e = material.exponent;
-    const double f = material.kd / kPi + material.ks * (e + 8.0) / (8.0 * kPi) * std::pow(nh, e);
-    return f * cosine * dOmega;
+    return blinnPhongBrdf(material, n, w, toEye) * cosine * dOmega;
   }
 };
 
@@ -482,32 +480,15 @@ core::Expected<WaveletObjectTransport> runImageBake(
   WaveletObjectTransport out;
   out.name = "view";
   out.objectIndex = kPixelObjectKey;
-  const glm::vec3 eye(cam.eye);
   auto rowFn = [&](std::size_t p, float* texels, Scratch& sc, RowCounts& c) {
     const int x = int(p % std::size_t(cam.width)), y = int(p / std::size_t(cam.width));
-    const glm::dvec3 dir = cameraRayDirection(cam, x, y);
-    const RayHit hit = scene->intersect(eye, glm::vec3(dir));
-    if (!hit.hit()) return false;
-    const WorldMesh& m = world[hit.object];
-    const std::uint32_t* tri = m.indices.data() + 3 * std::size_t(hit.primitive);
-    const double w1 = hit.u, w2 = hit.v, w0 = 1.0 - w1 - w2;
-    const glm::dvec3 p0(m.positions[tri[0]]), p1(m.positions[tri[1]]), p2(m.positions[tri[2]]);
-    const glm::dvec3 pos = w0 * p0 + w1 * p1 + w2 * p2;
-    glm::dvec3 ng = glm::cross(p1 - p0, p2 - p0);
-    if (!(glm::length(ng) > 0.0)) return false;
-    ng = glm::normalize(ng);
-    if (glm::dot(ng, dir) > 0.0) ng = -ng;  // the side the eye sees
-    glm::dvec3 n = w0 * glm::dvec3(m.normals[tri[0]]) + w1 * glm::dvec3(m.normals[tri[1]]) +
-                   w2 * glm::dvec3(m.normals[tri[2]]);
-    const double len = glm::length(n);
-    n = len > 0.0 && std::isfinite(len) ? n / len : ng;
-    if (glm::dot(n, ng) < 0.0) n = -n;  // back of a one-sided shading normal: shade as seen
+    ViewSurface v;
+    if (!viewSurface(*scene, world, cam, x, y, &v)) return false;
     RowShading shading;
     shading.specular = true;
     shading.material = mat;
-    shading.toEye = -dir;
-    const glm::vec3 origin = offsetRayOrigin(glm::vec3(pos), glm::vec3(ng));
-    traceRow(*scene, cube, s, shading, origin, n, kPixelObjectKey, p, texels, sc, c);
+    shading.toEye = v.toEye;
+    traceRow(*scene, cube, s, shading, v.origin, v.normal, kPixelObjectKey, p, texels, sc, c);
     return true;
   };
   if (core::Status b = buildRows(
@@ -526,6 +507,41 @@ core::Expected<WaveletObjectTransport> runImageBake(
 }
 
 }  // namespace
+
+double blinnPhongBrdf(const WaveletMaterial& material, const glm::dvec3& n, const glm::dvec3& w,
+                      const glm::dvec3& toEye) {
+  const glm::dvec3 h = glm::normalize(w + toEye);
+  const double nh = std::max(0.0, glm::dot(n, h));
+  const double e = material.exponent;
+  return material.kd / kPi + material.ks * (e + 8.0) / (8.0 * kPi) * std::pow(nh, e);
+}
+
+bool viewSurface(const RayScene& scene, const std::vector<WorldMesh>& world,
+                 const WaveletCamera& cam, int x, int y, ViewSurface* out) {
+  const glm::dvec3 dir = cameraRayDirection(cam, x, y);
+  const RayHit hit = scene.intersect(glm::vec3(cam.eye), glm::vec3(dir));
+  if (!hit.hit()) return false;
+  const WorldMesh& m = world[hit.object];
+  const std::uint32_t* tri = m.indices.data() + 3 * std::size_t(hit.primitive);
+  const double w1 = hit.u, w2 = hit.v, w0 = 1.0 - w1 - w2;
+  const glm::dvec3 p0(m.positions[tri[0]]), p1(m.positions[tri[1]]), p2(m.positions[tri[2]]);
+  const glm::dvec3 pos = w0 * p0 + w1 * p1 + w2 * p2;
+  glm::dvec3 ng = glm::cross(p1 - p0, p2 - p0);
+  if (!(glm::length(ng) > 0.0)) return false;
+  ng = glm::normalize(ng);
+  if (glm::dot(ng, dir) > 0.0) ng = -ng;  // the side the eye sees
+  glm::dvec3 n = w0 * glm::dvec3(m.normals[tri[0]]) + w1 * glm::dvec3(m.normals[tri[1]]) +
+                 w2 * glm::dvec3(m.normals[tri[2]]);
+  const double len = glm::length(n);
+  n = len > 0.0 && std::isfinite(len) ? n / len : ng;
+  if (glm::dot(n, ng) < 0.0) n = -n;  // back of a one-sided shading normal: shade as seen
+  out->position = pos;
+  out->geometricNormal = ng;
+  out->normal = n;
+  out->toEye = -dir;
+  out->origin = offsetRayOrigin(glm::vec3(pos), glm::vec3(ng));
+  return true;
+}
 
 core::Expected<std::vector<WaveletObjectTransport>> bakeWaveletTransport(
     const std::vector<MeshObject>& objects, const WaveletBakeSettings& settings,

@@ -2,8 +2,10 @@
 // to a tone-mapped PNG and/or a linear EXR, in a headless EGL context: a baked scene directory,
 // a .pnb pack (SH PRT objects, Sloan, Kautz & Snyder 2002; wavelet heroes relit on the CPU, Ng,
 // Ramamoorthi & Hanrahan 2003), or an imported mesh lit by SH irradiance (Ramamoorthi & Hanrahan
-// 2001). A per-pixel (--view) wavelet pack is written as its relit image without GL.
+// 2001). A per-pixel (--view) wavelet pack is written as its relit image without GL, and so is a
+// reflectance field, 2D or 4D (field_render.h; --gpu relights it with compute shaders).
 #include "builtin_sphere.h"
+#include "field_render.h"
 #include "ratio_render.h"
 
 #include <penumbra/bake/env_loader.h>
@@ -22,6 +24,7 @@
 #include <penumbra/gl/tone_map.h>
 #include <penumbra/gl_headless/headless_context.h>
 #include <penumbra/runtime/pack.h>
+#include <penumbra/runtime/reflectance_relight.h>
 #include <penumbra/runtime/wavelet_relight.h>
 #include <penumbra/scene/scene.h>
 
@@ -46,6 +49,8 @@ struct Args {
   std::string shading = "fragment", camera = "auto", out, exr, albedo, tone = "aces";
   std::string background = "env", path = "baked", select = "area";
   std::string ratioPhoto, ratioLighting;  // ratio-image relighting (ratio_render.h)
+  std::string pattern;                    // 4D reflectance fields (field_render.h)
+  bool gpu = false;
   double ratioGuard = bake::kDefaultRatioGuard;
   int order = 3, width = 1024, height = 768, terms = 200, threads = 0;
   double rotateYDeg = 0, exposure = 0, fov = 40, budget = 0.01;
@@ -255,6 +260,32 @@ int run(Args a) {
       return fail(core::Status::usage(a.pack +
                                       " is an SH PRT pack: --terms and --select apply to packs "
                                       "with wavelet objects only"));
+    if (pixelObjects > 1 && others == 0 &&
+        a.given(a.cameraOption) + a.given(a.widthOption) + a.given(a.heightOption) +
+                a.given(a.fovOption) ==
+            0) {
+      // Several per-pixel objects: a reflectance field (penumbra-bake reflectance-field import).
+      auto field = runtime::findReflectanceField(view);
+      if (!field) return fail(core::Status::usage(a.pack + ": " + field.status().message()));
+      render::FieldRenderOptions fo;
+      fo.pattern = a.pattern;
+      fo.gpu = a.gpu;
+      fo.threads = a.threads;
+      fo.rotateYDeg = a.rotateYDeg;
+      auto r = render::renderReflectanceField(view, *field, *map, fo);
+      if (!r) return fail(r.status());
+      gl::RgbaImage image;
+      image.width = r->image.width;
+      image.height = r->image.height;
+      image.rgba.assign(r->image.texels() * 4, 1.0f);
+      for (std::size_t p = 0; p < r->image.texels(); ++p)
+        for (int c = 0; c < 3; ++c) image.rgba[p * 4 + std::size_t(c)] = r->image.rgb[p * 3 + c];
+      if (core::Status s = writeImages(a, image, tone); !s) return fail(s);
+      std::printf("%s\n", r->summary.c_str());
+      return 0;
+    }
+    if (!a.pattern.empty() || a.gpu)
+      return fail(core::Status::usage("--pattern and --gpu apply to reflectance-field packs only"));
     if (pixelObjects > 0) {
       if (pixelObjects > 1 || others > 0)
         return fail(core::Status::usage(
@@ -500,6 +531,12 @@ int main(int argc, char** argv) {
   app.add_option("-o,--output", a.out, "tone-mapped sRGB PNG");
   app.add_option("--exr", a.exr, "linear exit radiance as float RGB OpenEXR");
   app.add_option("--albedo", a.albedo, "linear albedo r,g,b in [0,1] for every object (--mesh)");
+  app.add_option("--pattern", a.pattern,
+                 "4D reflectance field: an image over the light plane multiplying --env "
+                 "(a window's shadow, a projector slide)");
+  app.add_flag("--gpu", a.gpu,
+               "reflectance field: relight with the compute-shader product (GL 4.3) instead of "
+               "the CPU");
   app.add_option("--ratio-photo", a.ratioPhoto,
                  "ratio relighting: a linear photo (EXR/HDR) of the model in this view, relit "
                  "from --ratio-lighting to --env as photo x render(new) / render(recovered)");
