@@ -22,16 +22,17 @@ target_precompile_headers(penumbra_test_pch PRIVATE
   <algorithm> <array> <cmath> <cstdint> <cstdio> <cstring> <filesystem> <fstream> <functional>
   <limits> <map> <memory> <random> <set> <sstream> <string> <vector>)
 
-# penumbra_add_gtest(NAME SOURCES a.cpp... LIBS lib... [LABELS l...])
+# penumbra_add_gtest(NAME SOURCES a.cpp... LIBS lib... [LABELS l...] [PROPERTIES p v...])
+# PROPERTIES: more ctest properties for every discovered case (fixtures, environment).
 function(penumbra_add_gtest name)
-  cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS;PROPERTIES" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE ${PENUMBRA_TEST_DEFINITIONS})
   target_link_libraries(${name} PRIVATE nlohmann_json::nlohmann_json)
   target_precompile_headers(${name} REUSE_FROM penumbra_test_pch)
   target_include_directories(${name} PRIVATE "${CMAKE_CURRENT_FUNCTION_LIST_DIR}/support")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${T_LABELS}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${T_LABELS}" ${T_PROPERTIES})
 endfunction()
 
 foreach(part unit numeric gl cli fuzz bench)

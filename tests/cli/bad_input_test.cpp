@@ -156,11 +156,48 @@ void writeFloatExr(const std::string& path, int w, int h, const std::vector<floa
 // Fixture files, made once.
 class BadInput : public ::testing::TestWithParam<Case> {
  public:
+  // Under ctest the fixtures are made once per run, by the cli_bad_input_fixtures test
+  // (FIXTURES_SETUP, PENUMBRA_BAD_INPUT_MAKE=1) in PENUMBRA_BAD_INPUT_DIR, and every case's
+  // process reads their index there: making them (a bake among them) in each case's process was
+  // 5 s a case under ASan, 800 s of CI. Without the variable (the binary run by hand) they are
+  // made in a temporary directory, as before.
   static void SetUpTestSuite() {
-    dir_ = new TempDir;
+    const char* shared = std::getenv("PENUMBRA_BAD_INPUT_DIR");
+    const char* make = std::getenv("PENUMBRA_BAD_INPUT_MAKE");
+    if (shared && !(make && std::string(make) == "1")) {
+      root_ = shared;
+      std::ifstream index(root_ / "index.txt");
+      ASSERT_TRUE(index) << root_ << "/index.txt is missing: run the cli_bad_input_fixtures test";
+      for (std::string line; std::getline(index, line);) {
+        const std::size_t tab = line.find('\t');
+        ASSERT_NE(tab, std::string::npos) << line;
+        (*files_)[line.substr(0, tab)] = line.substr(tab + 1);
+      }
+      return;
+    }
+    if (shared) {
+      root_ = shared;
+      fs::remove_all(root_);
+      fs::create_directories(root_);
+    } else {
+      tmp_ = new TempDir;
+      root_ = tmp_->path();
+    }
+    makeFixtures();
+    if (shared && !HasFatalFailure()) {
+      std::ofstream index(root_ / "index.txt.tmp");
+      for (const auto& [key, path] : *files_) index << key << '\t' << path << '\n';
+      index.close();
+      ASSERT_TRUE(index) << "cannot write " << root_ << "/index.txt";
+      fs::rename(root_ / "index.txt.tmp", root_ / "index.txt");
+    }
+  }
+  static std::string at(const std::string& name) { return (root_ / name).string(); }
+
+  static void makeFixtures() {
     auto& f = *files_;
     auto put = [&](const std::string& key, const std::string& name, const std::string& bytes) {
-      f[key] = dir_->file(name);
+      f[key] = at(name);
       spit(f[key], bytes);
     };
     const std::string data = std::string(PENUMBRA_DATA_DIR) + "/";
@@ -195,9 +232,9 @@ class BadInput : public ::testing::TestWithParam<Case> {
       std::vector<float> rgb(64 * 32 * 3, 0.5f);
       rgb[7] = std::numeric_limits<float>::quiet_NaN();
       rgb[300] = std::numeric_limits<float>::infinity();
-      f["exr_nan"] = dir_->file("nan.exr");
+      f["exr_nan"] = at("nan.exr");
       writeFloatExr(f["exr_nan"], 64, 32, rgb);
-      f["exr_square"] = dir_->file("square.exr");
+      f["exr_square"] = at("square.exr");
       writeFloatExr(f["exr_square"], 8, 8, std::vector<float>(8 * 8 * 3, 1.0f));
     }
     put("glb_third", "suzi_third.glb", glb.substr(0, glb.size() / 3));
@@ -222,12 +259,12 @@ class BadInput : public ::testing::TestWithParam<Case> {
     put("scene_cut", "cut_scene.json", "{\"name\": \"x\",");
     put("scene_typo", "typo_scene.json", "{\"name\": \"x\", \"objectz\": []}");
     put("scene_not_object", "array_scene.json", "[1, 2, 3]");
-    fs::create_directories(dir_->file("empty_dir"));
-    f["empty_dir"] = dir_->file("empty_dir");
-    f["dir_as_mesh"] = dir_->file("empty_dir");
+    fs::create_directories(at("empty_dir"));
+    f["empty_dir"] = at("empty_dir");
+    f["dir_as_mesh"] = at("empty_dir");
     makeHostileFixtures(put, data);
     // A real pack, and truncated copies of it.
-    f["pack"] = dir_->file("teapot.pnb");
+    f["pack"] = at("teapot.pnb");
     const ProcessResult baked =
         runCommand(std::string(PENUMBRA_BAKE) + " prt " + shellQuote(f["teapot"]) +
                    " --mode unshadowed --quiet -o " + shellQuote(f["pack"]));
@@ -240,8 +277,8 @@ class BadInput : public ::testing::TestWithParam<Case> {
     put("pnb_flipped", "flipped.pnb", flipped);
   }
   static void TearDownTestSuite() {
-    delete dir_;
-    dir_ = nullptr;
+    delete tmp_;  // a shared directory is the cleanup test's (FIXTURES_CLEANUP)
+    tmp_ = nullptr;
   }
 
   // The hostile-input fixtures (docs/RELIABILITY.md §3), each named after what it does.
@@ -249,7 +286,7 @@ class BadInput : public ::testing::TestWithParam<Case> {
   static void makeHostileFixtures(const Put& put, const std::string& data) {
     auto& f = *files_;
     const auto path = [&](const std::string& key, const std::string& name) {
-      return f[key] = dir_->file(name);
+      return f[key] = at(name);
     };
     // ---- headers that claim more than the file holds ----
     const std::string plyHead =
@@ -322,7 +359,7 @@ class BadInput : public ::testing::TestWithParam<Case> {
     fs::create_symlink("/dev/zero", path("zero_hdr", "link_to_dev_zero.hdr"));
     fs::create_symlink("/dev/zero", path("zero_bin", "zero.bin"));
     fs::create_directories(path("faces_fifo", "faces_fifo"));
-    ASSERT_EQ(mkfifo(dir_->file("faces_fifo/px.hdr").c_str(), 0600), 0);
+    ASSERT_EQ(mkfifo(at("faces_fifo/px.hdr").c_str(), 0600), 0);
     put("gltf_buffer_zero", "buffer_zero.gltf",
         triangleGltf(R"({"mesh":0})", "[0]", "", R"("uri":"zero.bin")"));
     put("gltf_buffer_fifo", "buffer_fifo.gltf",
@@ -339,7 +376,7 @@ class BadInput : public ::testing::TestWithParam<Case> {
             R"([1e-300,1e-300,1e-300]},"effects":{"shadowed":{"rays":16}}}]})");
     {
       std::vector<float> rgb(64 * 32 * 3, 3.0e38f);
-      f["exr_flt_max"] = dir_->file("flt_max.exr");
+      f["exr_flt_max"] = at("flt_max.exr");
       writeFloatExr(f["exr_flt_max"], 64, 32, rgb);
     }
     put("hdr_rgbe_max", "rgbe_max.hdr",
@@ -411,9 +448,9 @@ class BadInput : public ::testing::TestWithParam<Case> {
       else if (key == "nodir")
         value = caseDir + "/no/such/dir/out";
       else if (key == "under_file")
-        value = dir_->file("plain_file/out");
+        value = at("plain_file/out");
       else if (key == "missing")
-        value = dir_->file("missing-file");
+        value = at("missing-file");
       else {
         EXPECT_TRUE(files_->count(key)) << "no fixture " << key;
         value = (*files_)[key];
@@ -423,10 +460,12 @@ class BadInput : public ::testing::TestWithParam<Case> {
     return args;
   }
 
-  static TempDir* dir_;
+  static TempDir* tmp_;
+  static fs::path root_;
   static std::map<std::string, std::string>* files_;
 };
-TempDir* BadInput::dir_ = nullptr;
+TempDir* BadInput::tmp_ = nullptr;
+fs::path BadInput::root_;
 std::map<std::string, std::string>* BadInput::files_ = new std::map<std::string, std::string>;
 
 TEST_P(BadInput, ExitCodeAndOneLineMessage) {
@@ -437,10 +476,14 @@ TEST_P(BadInput, ExitCodeAndOneLineMessage) {
 #else
   const char* program = c.render ? PENUMBRA_RENDER : PENUMBRA_BAKE;
 #endif
-  const std::string caseDir = dir_->file(std::string("cases/") + c.name);
+  const std::string caseDir = at(std::string("cases/") + c.name);
+  fs::remove_all(caseDir);  // a shared fixture directory may hold an earlier run's
   fs::create_directories(caseDir);
   const std::string cmd = shellQuote(program) + " " + expand(c.args, caseDir);
-  const Limited r = runLimited(cmd, dir_->path().string());
+  // The captured stdout/stderr of this case only (cases run in parallel on shared fixtures).
+  const std::string runDir = at(std::string("runs/") + c.name);
+  fs::create_directories(runDir);
+  const Limited r = runLimited(cmd, runDir);
   EXPECT_FALSE(r.timedOut) << cmd << ": killed after " << kSeconds << " s";
   EXPECT_EQ(r.exitCode, c.exitCode) << cmd << "\nstderr: " << r.err;
   if (std::string(c.message).empty()) {

@@ -39,7 +39,8 @@ TEST(BenchCli, QuickRunWritesCsvPlotsAndSummary) {
                          "wavelet_bits",
                          "wavelet_cube",
                          "wavelet_rays_per_texel",
-                         "ng2003_sh_vs_wavelet"};
+                         "ng2003_sh_vs_wavelet",
+                         "light_field"};
   for (const char* f : files) {
     const std::string csv = readWholeFile((out / (std::string(f) + ".csv")).string());
     std::stringstream ss(csv);

@@ -17,24 +17,11 @@
 #include <cstdio>
 #include <fstream>
 
-#include "quad_scenes.h"
+#include "field_scene.h"
 #include "run_process.h"
 
 namespace penumbra::bake {
 namespace {
-
-std::vector<MeshObject> scene() {
-  std::vector<MeshObject> o;
-  o.push_back(test::quadObject("floor", {-2, 0, 2}, {4, 0, 0}, {0, 0, -4}, 4, glm::vec3(0.8f)));
-  o.push_back(test::boxObject("box", {-0.5f, 0.0f, -0.5f}, {0.5f, 1.0f, 0.5f}, 2, glm::vec3(0.8f)));
-  return o;
-}
-
-WaveletCamera camera() {
-  auto c = parseWaveletCamera("eye=0,3,4;target=0,0.3,0;fov=50;size=24x18");
-  EXPECT_TRUE(c) << c.status().message();
-  return *c;
-}
 
 // A ceiling 3.5 above the floor, 6×6: every upward ray from the floor near the box crosses it.
 LightPlane ceiling() {
@@ -54,19 +41,10 @@ LightFieldCapture capture(int cells, int cube, int grid, int threads = 0) {
   s.threads = threads;
   WaveletMaterial m;
   m.ks = 0.0f;
-  auto c = captureLightField(scene(), camera(), m, s, ceiling(), kFineCells, cells, cube,
-                             lightFieldBases(cells, 1, cube, grid));
+  auto c = captureLightField(test::fieldScene(), test::fieldCamera(), m, s, ceiling(), kFineCells,
+                             cells, cube, lightFieldBases(cells, 1, cube, grid));
   EXPECT_TRUE(c) << c.status().message();
   return c ? std::move(*c) : LightFieldCapture{};
-}
-
-double relativeL2(const core::ImageRgb& a, const core::ImageRgb& ref) {
-  double num = 0, den = 0;
-  for (std::size_t k = 0; k < ref.rgb.size(); ++k) {
-    num += (double(a.rgb[k]) - ref.rgb[k]) * (double(a.rgb[k]) - ref.rgb[k]);
-    den += double(ref.rgb[k]) * ref.rgb[k];
-  }
-  return std::sqrt(num / den);
 }
 
 core::ImageRgb relit(const ReflectanceField& f, const std::vector<core::EnvironmentMap>& cells,
@@ -153,8 +131,8 @@ TEST(LightField, PatchConstantLightRelitThroughTheFilesEqualsTheDirectRender) {
   ASSERT_GT(total, 0.0);
   std::size_t nnzFloat = 0, nnz8 = 0;
   const auto coarse = sampleLightField(light, cells, n, 1, 1);
-  const double err = relativeL2(relit(*field, coarse, 0, &nnzFloat), direct);
-  const double err8 = relativeL2(relit(*field, coarse, 8, &nnz8), direct);
+  const double err = test::imageRelativeL2(relit(*field, coarse, 0, &nnzFloat), direct);
+  const double err8 = test::imageRelativeL2(relit(*field, coarse, 8, &nnz8), direct);
   std::printf(
       "4D patches (%d² cells x 6x%d²): relit vs direct relative L2 %.3g (float), %.3g "
       "(8-bit); %zu non-zeros of %zu\n",
@@ -191,7 +169,7 @@ TEST(LightField, ALocalLightNeedsPositionCellsThatADistantFieldLacks) {
     // Coarse cells averaged on the same sub-sample lattice as the fine ones.
     const auto coarse =
         sampleLightField(light, cells, 4, ss * kFineCells / cells, ss * kFineCube / 4);
-    errs.push_back(relativeL2(relit(cap.field, coarse), direct));
+    errs.push_back(test::imageRelativeL2(relit(cap.field, coarse), direct));
     std::printf("projector: %d cell(s) per side, relit vs direct relative L2 %.4f\n", cells,
                 errs.back());
   }

@@ -4,6 +4,7 @@
 // under the same light; box against smooth (Gaussian) bases for a small moving light (the aliasing
 // the paper reports); the row/column acquisition; the importer's validation.
 #include <penumbra/bake/exr_writer.h>
+#include <penumbra/bake/image_writer.h>
 #include <penumbra/bake/reflectance_field.h>
 #include <penumbra/core/environment.h>
 
@@ -12,12 +13,14 @@
 
 #include <glm/geometric.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 
-#include "quad_scenes.h"
+#include "field_scene.h"
 #include "run_process.h"
 
 namespace penumbra::bake {
@@ -25,26 +28,13 @@ namespace {
 
 constexpr int kN = 16;  // direction cube of the bases and of the fine capture
 
-std::vector<MeshObject> scene() {
-  std::vector<MeshObject> o;
-  o.push_back(test::quadObject("floor", {-2, 0, 2}, {4, 0, 0}, {0, 0, -4}, 4, glm::vec3(0.8f)));
-  o.push_back(test::boxObject("box", {-0.5f, 0.0f, -0.5f}, {0.5f, 1.0f, 0.5f}, 2, glm::vec3(0.8f)));
-  return o;
-}
-
-WaveletCamera camera() {
-  auto c = parseWaveletCamera("eye=0,3,4;target=0,0.3,0;fov=50;size=24x18");
-  EXPECT_TRUE(c) << c.status().message();
-  return *c;
-}
-
 SyntheticCapture capture(const std::vector<LightBasis>& bases) {
   WaveletBakeSettings s;
   s.cubeSize = kN;
   s.raysPerTexel = 4;
   WaveletMaterial m;
   m.ks = 0.0f;
-  auto c = captureReflectanceField(scene(), camera(), m, s, kN, bases);
+  auto c = captureReflectanceField(test::fieldScene(), test::fieldCamera(), m, s, kN, bases);
   EXPECT_TRUE(c) << c.status().message();
   return c ? std::move(*c) : SyntheticCapture{};
 }
@@ -64,15 +54,6 @@ core::EnvironmentMap cubeOf(int n, F f) {
       }
   }
   return m;
-}
-
-double relativeL2(const core::ImageRgb& a, const core::ImageRgb& ref) {
-  double num = 0, den = 0;
-  for (std::size_t k = 0; k < ref.rgb.size(); ++k) {
-    num += (double(a.rgb[k]) - ref.rgb[k]) * (double(a.rgb[k]) - ref.rgb[k]);
-    den += double(ref.rgb[k]) * ref.rgb[k];
-  }
-  return std::sqrt(num / den);
 }
 
 ReflectanceTransport transport(const ReflectanceField& f) {
@@ -111,7 +92,7 @@ TEST(ReflectanceField, TexelPatchesRelitThroughTheFilesEqualTheDirectRender) {
   EXPECT_EQ(field->bases.size(), 6u * kN * kN);
   const core::EnvironmentMap light = cubeOf(kN, sky);
   const core::ImageRgb direct = directRender(cap, light);
-  const double err = relativeL2(relit(*field, light), direct);
+  const double err = test::imageRelativeL2(relit(*field, light), direct);
   std::printf("texel patches: relit vs direct relative L2 %.3g\n", err);
   EXPECT_LT(err, 2e-6);
   // Exposure is divided out: a field captured at exposure 4 relights the same.
@@ -120,7 +101,7 @@ TEST(ReflectanceField, TexelPatchesRelitThroughTheFilesEqualTheDirectRender) {
   ASSERT_TRUE(writeReflectanceField(cap.field, dir4.path().string()));
   auto field4 = importReflectanceField(dir4.path().string(), {});
   ASSERT_TRUE(field4);
-  EXPECT_LT(relativeL2(relit(*field4, light), direct), 2e-6);
+  EXPECT_LT(test::imageRelativeL2(relit(*field4, light), direct), 2e-6);
 }
 
 // A small bright light (σ = 0.06 rad) swept in azimuth across patches of 4×4 texels.
@@ -132,6 +113,21 @@ core::EnvironmentMap spot(double azimuth) {
   });
 }
 
+// A figure's image: clamped to [0, 1] after a fixed exposure, sRGB-encoded, 4× nearest upscale.
+core::Status writeFigurePng(const std::string& path, const core::ImageRgb& img) {
+  const int k = 4;
+  std::vector<std::uint8_t> px(std::size_t(img.width) * k * img.height * k * 3);
+  for (int y = 0; y < img.height * k; ++y)
+    for (int x = 0; x < img.width * k; ++x)
+      for (int c = 0; c < 3; ++c) {
+        const double v = std::clamp(
+            2.5 * img.rgb[3 * (std::size_t(y / k) * img.width + std::size_t(x / k)) + c], 0.0, 1.0);
+        const double s = v <= 0.0031308 ? 12.92 * v : 1.055 * std::pow(v, 1 / 2.4) - 0.055;
+        px[3 * (std::size_t(y) * img.width * k + std::size_t(x)) + c] = std::uint8_t(s * 255 + 0.5);
+      }
+  return writePngRgb8(path, img.width * k, img.height * k, px);
+}
+
 TEST(ReflectanceField, BoxBasesAliasASmallMovingLightAndGaussiansFollowIt) {
   const int grid = 4;  // 4×4 patches per face (16 texels each)
   SyntheticCapture boxes = capture(patchBases(kN, grid));
@@ -140,13 +136,27 @@ TEST(ReflectanceField, BoxBasesAliasASmallMovingLightAndGaussiansFollowIt) {
   const int frames = 24;
   std::vector<double> mDirect, mBox, mSmooth;
   double errBox = 0, errSmooth = 0;
+  // PENUMBRA_FIGURE_DIR (docs/REFLECTANCE_FIELDS.md's figure, tools/demo/reflectance_figures.sh):
+  // the per-frame numbers as CSV and the middle frame's three images as PNG.
+  const char* figures = std::getenv("PENUMBRA_FIGURE_DIR");
+  std::ofstream csv;
+  if (figures) {
+    csv.open(std::string(figures) + "/reflectance_aliasing.csv");
+    csv << "frame,azimuth_rad,direct_total,box_total,gaussian_total,box_rel_l2,gaussian_rel_l2\n";
+  }
   for (int f = 0; f < frames; ++f) {
-    const core::EnvironmentMap light = spot(0.3 + 0.6 * f / frames);
+    const double azimuth = 0.3 + 0.6 * f / frames;
+    const core::EnvironmentMap light = spot(azimuth);
     const core::ImageRgb d = directRender(boxes, light);
     const core::ImageRgb b = relit(tBox, boxes.field, light),
                          g = relit(tSmooth, smooth.field, light);
-    errBox += relativeL2(b, d) / frames;
-    errSmooth += relativeL2(g, d) / frames;
+    const double eb = test::imageRelativeL2(b, d), eg = test::imageRelativeL2(g, d);
+    errBox += eb / frames;
+    errSmooth += eg / frames;
+    if (figures && f == frames / 2) {
+      for (const auto& [name, img] : {std::pair{"direct", &d}, {"box", &b}, {"gaussian", &g}})
+        ASSERT_TRUE(writeFigurePng(std::string(figures) + "/reflectance_" + name + ".png", *img));
+    }
     double sd = 0, sb = 0, sg = 0;
     for (std::size_t k = 0; k < d.rgb.size(); ++k) {
       sd += d.rgb[k];
@@ -156,6 +166,9 @@ TEST(ReflectanceField, BoxBasesAliasASmallMovingLightAndGaussiansFollowIt) {
     mDirect.push_back(sd);
     mBox.push_back(sb);
     mSmooth.push_back(sg);
+    if (csv.is_open())
+      csv << f << ',' << azimuth << ',' << sd << ',' << sb << ',' << sg << ',' << eb << ',' << eg
+          << '\n';
   }
   // Flicker: the largest frame-to-frame change of the image's total, over the direct render's.
   const auto jump = [](const std::vector<double>& m) {
@@ -210,7 +223,7 @@ TEST(ReflectanceField, RowColumnAcquisitionReconstructsThePatches) {
     rowRef = std::max(rowRef, double(std::abs(rc.field.images[0].rgb[j])));
   }
   const core::EnvironmentMap light = cubeOf(kN, sky);
-  const double relitErr = relativeL2(relit(*field, light), relit(full.field, light));
+  const double relitErr = test::imageRelativeL2(relit(*field, light), relit(full.field, light));
   std::printf("row/column: %zu images for %zu patches, patch images relative L2 %.3g, relit %.3g\n",
               field->measuredImages, field->reconstructedPatches, std::sqrt(num / den), relitErr);
   EXPECT_GT(rowRef, 0.0);

@@ -10,7 +10,7 @@ set(dir "${CMAKE_CURRENT_SOURCE_DIR}/src")
 add_library(penumbra_accuracy STATIC "${dir}/accuracy_measure.cpp" "${dir}/accuracy_reference.cpp"
                                      "${dir}/accuracy_sweep.cpp" "${dir}/accuracy_run.cpp"
                                      "${dir}/accuracy_inverse.cpp" "${dir}/accuracy_glossy.cpp"
-                                     "${dir}/accuracy_triple.cpp")
+                                     "${dir}/accuracy_triple.cpp" "${dir}/accuracy_light_field.cpp")
 target_include_directories(penumbra_accuracy PUBLIC "${dir}")
 target_link_libraries(penumbra_accuracy PUBLIC penumbra_wavelet_bake penumbra_transfer
                                                penumbra_import penumbra_runtime penumbra_core

@@ -87,6 +87,9 @@ core::Expected<LightFieldCapture> captureLightField(
   LightFieldCapture cap;
   cap.fineCells = fineCells;
   cap.fineCubeSize = nf;
+  cap.width = camera.width;
+  cap.height = camera.height;
+  cap.field.plane = plane;
   const std::size_t pixels = std::size_t(camera.width) * std::size_t(camera.height);
   const std::size_t faceTexels = std::size_t(nf) * std::size_t(nf), lights = 6 * faceTexels;
   cap.fineRows.resize(pixels);
@@ -136,11 +139,27 @@ core::Expected<LightFieldCapture> captureLightField(
     run();
   }
 
+  auto field = lightFieldFromCapture(cap, basisCells, basisCubeSize, bases);
+  if (!field) return field.status();
+  cap.field = std::move(*field);
+  return cap;
+}
+
+core::Expected<ReflectanceField> lightFieldFromCapture(const LightFieldCapture& cap, int basisCells,
+                                                       int basisCubeSize,
+                                                       const std::vector<LightBasis>& bases) {
+  const int nf = cap.fineCubeSize, n = basisCubeSize, fineCells = cap.fineCells;
+  if (!isPow2(n, 64) || nf % n || !isPow2(basisCells, 16) || fineCells % basisCells)
+    return core::Status::usage(
+        "light field bases: cube size and cells must be powers of two dividing the capture's");
+  const std::size_t pixels = cap.fineRows.size();
+  const std::size_t faceTexels = std::size_t(nf) * std::size_t(nf), lights = 6 * faceTexels;
+  const LightPlane& plane = cap.field.plane;
   // Basis images: each fine (cell, texel) belongs to one coarse (cell, texel), which one basis
   // of the partition owns.
-  ReflectanceField& fld = cap.field;
-  fld.width = camera.width;
-  fld.height = camera.height;
+  ReflectanceField fld;
+  fld.width = cap.width;
+  fld.height = cap.height;
   fld.cubeSize = n;
   fld.cells = basisCells;
   fld.plane = plane;
@@ -149,8 +168,9 @@ core::Expected<LightFieldCapture> captureLightField(
   std::vector<std::int32_t> owner(std::size_t(basisCells) * basisCells * coarseLights, -1);
   for (std::size_t k = 0; k < bases.size(); ++k) {
     const LightBasis& b = bases[k];
-    if (b.kind != LightBasisKind::kBox)
-      return core::Status::usage("light field capture takes box bases");
+    if (b.kind != LightBasisKind::kBox || b.face < 0 || b.face > 5 || b.x0 < 0 || b.y0 < 0 ||
+        b.x1 > n || b.y1 > n || b.cx0 < 0 || b.cy0 < 0 || b.cx1 > basisCells || b.cy1 > basisCells)
+      return core::Status::usage("light field bases must be boxes inside the cube and the cells");
     for (int cy = b.cy0; cy < b.cy1; ++cy)
       for (int cx = b.cx0; cx < b.cx1; ++cx)
         for (int y = b.y0; y < b.y1; ++y)
@@ -176,7 +196,7 @@ core::Expected<LightFieldCapture> captureLightField(
             float(w * bases[std::size_t(k)].exposure);
     }
   fld.measuredImages = bases.size();
-  return cap;
+  return fld;
 }
 
 std::vector<core::EnvironmentMap> sampleLightField(const LightFieldFunction& light, int cells,

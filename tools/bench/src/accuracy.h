@@ -154,7 +154,8 @@ struct AccuracyConfig {
 
 // Every knob, grouped by CSV file stem ("sh_order", "sh_window", "prt_rays", "prt_bounces",
 // "wavelet_terms", "wavelet_bits", "wavelet_cube", "wavelet_rays_per_texel",
-// "ng2003_sh_vs_wavelet", "inverse_lighting", "glossy", "triple", "triple_vs_glossy_sh").
+// "ng2003_sh_vs_wavelet", "inverse_lighting", "glossy", "triple", "triple_vs_glossy_sh",
+// "light_field").
 struct KnobTable {
   std::string file;
   std::vector<AccuracyRow> rows;
@@ -279,6 +280,27 @@ struct TripleSweep {
 };
 core::Expected<std::vector<KnobTable>> sweepTriple(const BenchMap& map, const BenchMeshEntry& mesh,
                                                    const TripleSweep& sweep, int runs, int threads);
+
+// 4D incident light fields (accuracy_light_field.cpp): the mesh on a floor under a plane, relit
+// by a projector above the plane (a light whose direction depends on where a ray crosses it), a
+// width×height view captured once at fineCells² cells × the fineCube cube. Knobs:
+// light_field_cells (P, with grid² direction patches per face of `cube`; P = 1 is a 2D field)
+// and light_field_bits (at bitsCells). Error: relative L2 over the pixels against the direct
+// render of the capture's bins; bake_s: building the transport (the import), frame_ms: relighting
+// with every term.
+struct LightFieldSweep {
+  int width = 48, height = 36;
+  int fineCells = 16, fineCube = 16, raysPerTexel = 1;
+  int cube = 8, grid = 4;
+  // 16 cells measured once: 0.0717 against 8's 0.0696 at 5× the build time — the 96 direction
+  // patches limit it by then (docs/ACCURACY.md), so the run stops at 8.
+  std::vector<int> cells = {1, 2, 4, 8};
+  std::vector<int> bits = {6, 7, 8, 0};
+  int bitsCells = 4;
+};
+core::Expected<std::vector<AccuracyRow>> sweepLightField(const BenchMeshEntry& mesh,
+                                                         const LightFieldSweep& sweep, int runs,
+                                                         int threads);
 
 // Summary helpers: the knee of a curve (first point after which the log-log slope of error against
 // the knob's time falls below `slope` in magnitude, i.e. doubling the time buys less than

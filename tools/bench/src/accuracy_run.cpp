@@ -123,6 +123,21 @@ core::Expected<std::vector<KnobTable>> runAccuracy(const AccuracyConfig& c) {
   auto triple = sweepTriple(sun, c.meshes.at(0), ts, c.runs, c.threads);
   if (!triple) return triple.status();
   tables.insert(tables.end(), triple->begin(), triple->end());
+
+  // 4D incident light fields on the first mesh: light-plane cells and bits under a projector.
+  LightFieldSweep ls;
+  if (c.quick) {
+    ls.width = 32;
+    ls.height = 24;
+    ls.fineCells = 8;
+    ls.fineCube = 8;
+    ls.cube = 4;
+    ls.grid = 2;
+  }
+  say("light field cells / bits on " + c.meshes.at(0).name);
+  auto lf = sweepLightField(c.meshes.at(0), ls, c.runs, c.threads);
+  if (!lf) return lf.status();
+  tables.push_back({"light_field", *lf});
   for (auto& t : tables)
     for (auto& r : t.rows) r.scene = c.scene;
   return tables;

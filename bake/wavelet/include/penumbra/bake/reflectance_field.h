@@ -180,6 +180,7 @@ core::ImageRgb directRender(const SyntheticCapture& capture, const core::Environ
 // field of bases at (basisCells, basisCubeSize) needs fineCells and Nf to be multiples of them.
 struct LightFieldCapture {
   ReflectanceField field;
+  int width = 0, height = 0;
   int fineCells = 0, fineCubeSize = 0;
   std::vector<std::vector<std::pair<std::uint32_t, float>>> fineRows;
 };
@@ -187,6 +188,12 @@ core::Expected<LightFieldCapture> captureLightField(
     const std::vector<MeshObject>& objects, const WaveletCamera& camera,
     const WaveletMaterial& material, const WaveletBakeSettings& settings, const LightPlane& plane,
     int fineCells, int basisCells, int basisCubeSize, const std::vector<LightBasis>& bases);
+
+// The field of other bases from the same capture's bins (no new rays): the basis images of box
+// `bases` at (basisCells, basisCubeSize), which must divide the capture's fine ones.
+core::Expected<ReflectanceField> lightFieldFromCapture(const LightFieldCapture& capture,
+                                                       int basisCells, int basisCubeSize,
+                                                       const std::vector<LightBasis>& bases);
 
 // Box bases of a 4D field: cells in blocks of cellBlock×cellBlock (of the P×P grid) times the
 // grid×grid patches of each face at face size n; measures evaluated.
