@@ -23,7 +23,10 @@ trap 'rm -rf "$work"' EXIT
 
 PENUMBRA_FIGURE_DIR="$out" "$build/tests/reflectance_field_test" \
   --gtest_filter='ReflectanceField.BoxBasesAlias*'
-python3 "$root/tools/demo/plot_reflectance_aliasing.py" "$out/reflectance_aliasing.csv" \
+# Debian's python3-matplotlib lives under /usr/bin/python3 whatever python3 the PATH finds.
+python=python3
+[ -x /usr/bin/python3 ] && python=/usr/bin/python3
+"$python" "$root/tools/demo/plot_reflectance_aliasing.py" "$out/reflectance_aliasing.csv" \
   "$out/reflectance_aliasing.png"
 
 # The teapot and a 14×14 floor of 8×8 quads (normal +Y), as one OBJ.
