@@ -169,8 +169,7 @@ TEST(PackTriple, WriterRefusesWhatTheReaderWould) {
   EXPECT_NE(withVisibility(rows(8, n), m).message().find("has 8 rows, expected 9"),
             std::string::npos);
   EXPECT_NE(withVisibility(rows(9, 4), m).message().find("4-texel cube"), std::string::npos);
-  EXPECT_NE(withVisibility(rows(9, n), nullptr).message().find("no material"),
-            std::string::npos);
+  EXPECT_NE(withVisibility(rows(9, n), nullptr).message().find("no material"), std::string::npos);
   auto badLobe = std::make_shared<bake::PackTripleMaterial>(*m);
   badLobe->lobes[1].lobe.roughness = 2.0f;
   EXPECT_NE(withVisibility(rows(9, n), badLobe).message().find("roughness"), std::string::npos);
