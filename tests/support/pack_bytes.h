@@ -36,12 +36,27 @@ struct PackBytes {
     std::memcpy(&v, s.data() + off, 8);
     return v;
   }
+  float f32(std::size_t off) const {
+    float v;
+    std::memcpy(&v, s.data() + off, 4);
+    return v;
+  }
+  double f64(std::size_t off) const {
+    double v;
+    std::memcpy(&v, s.data() + off, 8);
+    return v;
+  }
   void set32(std::size_t off, std::uint32_t v) { std::memcpy(&s[off], &v, 4); }
+  void set64(std::size_t off, std::uint64_t v) { std::memcpy(&s[off], &v, 8); }
   void setF32(std::size_t off, float v) { std::memcpy(&s[off], &v, 4); }
+  void setF64(std::size_t off, double v) { std::memcpy(&s[off], &v, 8); }
   std::uint32_t count() const { return u32(16); }
   std::size_t entry(std::uint32_t i) const { return std::size_t(u64(24)) + 32 * i; }
   std::size_t payload(std::uint32_t i) const { return std::size_t(u64(entry(i) + 8)); }
-  // The first chunk of `type`, or 0xFFFFFFFF; every chunk of it, in table order.
+  std::uint64_t size(std::uint32_t i) const { return u64(entry(i) + 16); }
+  // Object `object`'s 256-byte record in OBJS (chunk 2 of every pack the writer makes).
+  std::size_t record(std::uint32_t object) const { return payload(2) + 256 * object; }
+  // The first chunk of `type`, or 0xFFFFFFFF; every chunk of it, in table order; how many.
   std::uint32_t find(std::uint32_t type) const {
     for (std::uint32_t i = 0; i < count(); ++i)
       if (u32(entry(i)) == type) return i;
@@ -53,14 +68,22 @@ struct PackBytes {
       if (u32(entry(i)) == type) out.push_back(i);
     return out;
   }
+  std::uint32_t chunksOf(std::uint32_t type) const {
+    return static_cast<std::uint32_t>(findAll(type).size());
+  }
+  // Recomputes every checksum that can be computed: the chunks that lie inside the bytes, the
+  // table if it does, the header if there is one (truncated packs keep what they have).
   void fixCrcs() {
+    if (s.size() < 64) return;
     const std::uint64_t table = u64(24), n = count();
-    for (std::uint32_t i = 0; i < n; ++i) {
-      const std::uint64_t off = u64(entry(i) + 8), sz = u64(entry(i) + 16);
-      if (off <= s.size() && sz <= s.size() - off)
-        set32(entry(i) + 24, zlibCrc(s.data() + off, sz));
+    if (table <= s.size() && n * 32 <= s.size() - table) {
+      for (std::uint32_t i = 0; i < n; ++i) {
+        const std::uint64_t off = u64(entry(i) + 8), sz = u64(entry(i) + 16);
+        if (off <= s.size() && sz <= s.size() - off)
+          set32(entry(i) + 24, zlibCrc(s.data() + off, sz));
+      }
+      set32(40, zlibCrc(s.data() + table, n * 32));
     }
-    set32(40, zlibCrc(s.data() + table, n * 32));
     set32(60, zlibCrc(s.data(), 60));
   }
 };

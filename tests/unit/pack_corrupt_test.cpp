@@ -14,6 +14,7 @@
 #include <random>
 #include <sstream>
 
+#include "pack_bytes.h"
 #include "runtime/pack_layout.h"
 #include "test_data.h"
 
@@ -26,48 +27,10 @@ using penumbra::runtime::PackView;
 using penumbra::runtime::TransferStorage;
 namespace pk = penumbra::runtime::pack;
 
-std::uint32_t zlibCrc(const void* p, std::size_t n) {
-  return static_cast<std::uint32_t>(
-      ::crc32(::crc32(0L, Z_NULL, 0), static_cast<const Bytef*>(p), static_cast<uInt>(n)));
-}
+using penumbra::test::zlibCrc;
+using Bytes = penumbra::test::PackBytes;
 
 // A pack as editable bytes plus the documented field offsets.
-struct Bytes {
-  std::string s;
-  std::uint32_t u32(std::size_t off) const {
-    std::uint32_t v;
-    std::memcpy(&v, s.data() + off, 4);
-    return v;
-  }
-  std::uint64_t u64(std::size_t off) const {
-    std::uint64_t v;
-    std::memcpy(&v, s.data() + off, 8);
-    return v;
-  }
-  void set32(std::size_t off, std::uint32_t v) { std::memcpy(&s[off], &v, 4); }
-  void set64(std::size_t off, std::uint64_t v) { std::memcpy(&s[off], &v, 8); }
-  std::uint32_t count() const { return u32(16); }
-  std::size_t entry(std::uint32_t i) const { return static_cast<std::size_t>(u64(24)) + 32 * i; }
-  std::uint64_t chunkOffset(std::uint32_t i) const { return u64(entry(i) + 8); }
-  std::uint64_t chunkSize(std::uint32_t i) const { return u64(entry(i) + 16); }
-  std::size_t record(std::uint32_t object) const {
-    return static_cast<std::size_t>(chunkOffset(2)) + 256 * object;  // OBJS is chunk 2
-  }
-  // Recomputes every checksum that can be computed (chunks inside the file, table, header).
-  void fixCrcs() {
-    if (s.size() < 64) return;
-    const std::uint64_t table = u64(24), n = count();
-    if (table <= s.size() && n * 32 <= s.size() - table) {
-      for (std::uint32_t i = 0; i < n; ++i) {
-        const std::uint64_t off = chunkOffset(i), size = chunkSize(i);
-        if (off <= s.size() && size <= s.size() - off)
-          set32(entry(i) + 24, zlibCrc(s.data() + off, size));
-      }
-      set32(40, zlibCrc(s.data() + table, n * 32));
-    }
-    set32(60, zlibCrc(s.data(), 60));
-  }
-};
 
 PackObject makeObject(const std::string& name, std::size_t nv, std::size_t nt, std::uint32_t order,
                       std::uint32_t channels, TransferStorage storage, unsigned seed) {
@@ -135,7 +98,7 @@ TEST(PackCorrupt, TruncatedAtSeveralPoints) {
     EXPECT_REJECTED(b.s.substr(0, n), "shorter than the 64-byte header");
   }
   const std::size_t table = b.u64(24);
-  for (std::size_t n : {std::size_t{64}, table + 40, static_cast<std::size_t>(b.chunkOffset(5)) + 3,
+  for (std::size_t n : {std::size_t{64}, table + 40, static_cast<std::size_t>(b.payload(5)) + 3,
                         b.s.size() / 2, b.s.size() - 1}) {
     EXPECT_REJECTED(b.s.substr(0, n), "truncated");
   }
@@ -171,7 +134,7 @@ TEST(PackCorrupt, HeaderChecksum) {
 
 TEST(PackCorrupt, FlippedPayloadByteNamesChunkAndObject) {
   Bytes b = smallPack();
-  b.s[b.chunkOffset(10) + 5] ^= 0x01;
+  b.s[b.payload(10) + 5] ^= 0x01;
   EXPECT_REJECTED(b.s, "chunk 10 (TRSF of object 'y') has checksum 0x");
   EXPECT_REJECTED(b.s, " expected 0x");
   EXPECT_REJECTED(b.s, "; file corrupt");
@@ -183,13 +146,13 @@ TEST(PackCorrupt, FlippedPayloadByteNamesChunkAndObject) {
   EXPECT_REJECTED(o.s, "chunk 2 (OBJS) has checksum");
   // Without payload checksums the same flip in TRSF is accepted (a finite value changed)...
   Bytes q = smallPack();
-  q.s[q.chunkOffset(10)] ^= 0x01;
+  q.s[q.payload(10)] ^= 0x01;
   PackOptions noCrc;
   noCrc.verifyPayloadChecksums = false;
   EXPECT_TRUE(parse(q.s, noCrc).isOk());
   // ...but never a padding byte.
   Bytes p = smallPack();
-  p.s[p.chunkOffset(3) + p.chunkSize(3)] = 1;
+  p.s[p.payload(3) + p.size(3)] = 1;
   EXPECT_REJECTED(p.s, "non-zero padding byte");
 }
 
@@ -203,14 +166,14 @@ TEST(PackCorrupt, ChunkOutsideFileOrMisaligned) {
   Bytes b = smallPack();
   b.set64(b.entry(5) + 8, (b.s.size() / 64 + 10) * 64);
   b.fixCrcs();
-  EXPECT_REJECTED(b.s, "chunk 5 (INDX) (offset " + std::to_string(b.chunkOffset(5)) +
+  EXPECT_REJECTED(b.s, "chunk 5 (INDX) (offset " + std::to_string(b.payload(5)) +
                            ", 360 bytes) lies outside the " + std::to_string(b.s.size()) +
                            "-byte file");
 }
 
 TEST(PackCorrupt, OverlappingChunks) {
   Bytes b = smallPack();
-  b.set64(b.entry(4) + 8, b.chunkOffset(3));  // VNRM of x onto VPOS of x
+  b.set64(b.entry(4) + 8, b.payload(3));  // VNRM of x onto VPOS of x
   b.fixCrcs();
   EXPECT_REJECTED(b.s, "overlap");
   Bytes t = smallPack();
@@ -221,7 +184,7 @@ TEST(PackCorrupt, OverlappingChunks) {
 
 TEST(PackCorrupt, IndexOutOfRange) {
   Bytes b = smallPack();
-  b.set32(b.chunkOffset(5) + 4 * 7, 40);  // object x has 40 vertices
+  b.set32(b.payload(5) + 4 * 7, 40);  // object x has 40 vertices
   b.fixCrcs();
   EXPECT_REJECTED(b.s,
                   "object 'x': index 40 (triangle 2) is out of range, the object has 40 vertices");
@@ -347,13 +310,13 @@ TEST(PackCorrupt, ObjectTableReferences) {
   {
     Bytes b = smallPack();
     const float nan = std::nanf("");
-    std::memcpy(&b.s[b.chunkOffset(3) + 4 * 13], &nan, 4);  // vertex 4, y
+    std::memcpy(&b.s[b.payload(3) + 4 * 13], &nan, 4);  // vertex 4, y
     b.fixCrcs();
     EXPECT_REJECTED(b.s, "object 'x': position of vertex 4 is not finite");
   }
   {
     Bytes b = smallPack();
-    b.set32(b.chunkOffset(10) + 2, 0x7C00);  // float16 +inf in y's transfer (value 1)
+    b.set32(b.payload(10) + 2, 0x7C00);  // float16 +inf in y's transfer (value 1)
     b.fixCrcs();
     EXPECT_REJECTED(b.s, "object 'y': transfer value 1 (vertex 0) is not finite");
   }
@@ -365,7 +328,7 @@ TEST(PackCorrupt, ObjectTableReferences) {
   }
   {
     Bytes b = smallPack();
-    b.set64(b.entry(5) + 8, b.chunkOffset(5) + 4);
+    b.set64(b.entry(5) + 8, b.payload(5) + 4);
     b.fixCrcs();
     EXPECT_REJECTED(b.s, "not a multiple of 64");
   }
@@ -473,9 +436,9 @@ TEST(PackCorrupt, RandomMutationSweepNeverCrashes) {
   std::memcpy(buf, real.data(), real.size());
   const std::size_t n = real.size();
   const Bytes ref{real};
-  const std::size_t objs = ref.chunkOffset(2);
-  const std::size_t prefix = objs + ref.chunkSize(2);  // header, table, META, STRS, OBJS
-  const std::size_t headerAndTable = ref.chunkOffset(0);
+  const std::size_t objs = ref.payload(2);
+  const std::size_t prefix = objs + ref.size(2);  // header, table, META, STRS, OBJS
+  const std::size_t headerAndTable = ref.payload(0);
 
   std::mt19937_64 rng(20261212);
   PackOptions noCrc;
@@ -529,7 +492,7 @@ TEST(PackCorrupt, RandomMutationSweepNeverCrashes) {
       const std::uint64_t table = full.u64(24), count = full.count();
       if (table <= prefix && count * 32 <= prefix - table) {
         for (std::uint32_t i = 0; i < count; ++i) {
-          const std::uint64_t off = full.chunkOffset(i), size = full.chunkSize(i);
+          const std::uint64_t off = full.payload(i), size = full.size(i);
           if (full.u32(full.entry(i)) == pk::fourcc("OBJS") && off <= n && size <= n - off) {
             full.set32(full.entry(i) + 24, zlibCrc(buf + off, size));
           }

@@ -21,6 +21,8 @@
 #include <string>
 #include <vector>
 
+#include "pack_bytes.h"
+
 namespace {
 
 namespace core = penumbra::core;
@@ -41,63 +43,9 @@ constexpr std::uint32_t kNone = 0xFFFFFFFFu;
 const float kNaN = std::numeric_limits<float>::quiet_NaN();
 const float kInf = std::numeric_limits<float>::infinity();
 
-std::uint32_t zlibCrc(const void* p, std::size_t n) {
-  return static_cast<std::uint32_t>(
-      ::crc32(::crc32(0L, Z_NULL, 0), static_cast<const Bytef*>(p), static_cast<uInt>(n)));
-}
-
-std::uint32_t tag(const char (&s)[5]) {
-  std::uint32_t v;
-  std::memcpy(&v, s, 4);
-  return v;
-}
-
-// A pack as editable bytes, addressed by the documented offsets: header (chunk count at 16, table
-// offset at 24), 32-byte table entries (type 0, flags 4, offset 8, size 16, CRC 24, count 28),
-// 256-byte object records in OBJS (chunk 2).
-struct Bytes {
-  std::string s;
-  std::uint32_t u32(std::size_t off) const {
-    std::uint32_t v;
-    std::memcpy(&v, s.data() + off, 4);
-    return v;
-  }
-  std::uint64_t u64(std::size_t off) const {
-    std::uint64_t v;
-    std::memcpy(&v, s.data() + off, 8);
-    return v;
-  }
-  float f32(std::size_t off) const {
-    float v;
-    std::memcpy(&v, s.data() + off, 4);
-    return v;
-  }
-  void set32(std::size_t off, std::uint32_t v) { std::memcpy(&s[off], &v, 4); }
-  void set64(std::size_t off, std::uint64_t v) { std::memcpy(&s[off], &v, 8); }
-  void setF32(std::size_t off, float v) { std::memcpy(&s[off], &v, 4); }
-  std::uint32_t count() const { return u32(16); }
-  std::size_t entry(std::uint32_t i) const { return static_cast<std::size_t>(u64(24)) + 32 * i; }
-  std::size_t payload(std::uint32_t i) const { return static_cast<std::size_t>(u64(entry(i) + 8)); }
-  std::uint64_t size(std::uint32_t i) const { return u64(entry(i) + 16); }
-  std::size_t record(std::uint32_t object) const { return payload(2) + 256 * object; }
-  std::uint32_t chunksOf(std::uint32_t t) const {
-    std::uint32_t n = 0;
-    for (std::uint32_t i = 0; i < count(); ++i) n += u32(entry(i)) == t;
-    return n;
-  }
-  void fixCrcs() {
-    const std::uint64_t table = u64(24), n = count();
-    if (table <= s.size() && n * 32 <= s.size() - table) {
-      for (std::uint32_t i = 0; i < n; ++i) {
-        const std::uint64_t off = u64(entry(i) + 8), sz = u64(entry(i) + 16);
-        if (off <= s.size() && sz <= s.size() - off)
-          set32(entry(i) + 24, zlibCrc(s.data() + off, sz));
-      }
-      set32(40, zlibCrc(s.data() + table, n * 32));
-    }
-    set32(60, zlibCrc(s.data(), 60));
-  }
-};
+using penumbra::test::tag;
+using penumbra::test::zlibCrc;
+using Bytes = penumbra::test::PackBytes;
 
 // 64-byte aligned bytes that outlive the views parsed from them.
 struct Aligned {

@@ -17,6 +17,8 @@
 #include <string>
 #include <vector>
 
+#include "pack_bytes.h"
+
 namespace {
 
 namespace core = penumbra::core;
@@ -29,53 +31,15 @@ using penumbra::runtime::PackView;
 using penumbra::runtime::SceneManifestView;
 using penumbra::runtime::SceneUnitKind;
 
-std::uint32_t zlibCrc(const void* p, std::size_t n) {
-  return static_cast<std::uint32_t>(
-      ::crc32(::crc32(0L, Z_NULL, 0), static_cast<const Bytef*>(p), static_cast<uInt>(n)));
-}
+using penumbra::test::tag;
+using penumbra::test::zlibCrc;
 
-std::uint32_t tag(const char (&s)[5]) {
-  std::uint32_t v;
-  std::memcpy(&v, s, 4);
-  return v;
-}
-
-// A pack as editable bytes, addressed by the documented offsets: header (table offset at 24, chunk
-// count at 16), 32-byte table entries (type 0, flags 4, offset 8, size 16, CRC 24, count 28).
-struct Bytes {
-  std::string s;
-  std::uint32_t u32(std::size_t off) const {
-    std::uint32_t v;
-    std::memcpy(&v, s.data() + off, 4);
-    return v;
-  }
-  std::uint64_t u64(std::size_t off) const {
-    std::uint64_t v;
-    std::memcpy(&v, s.data() + off, 8);
-    return v;
-  }
-  double f64(std::size_t off) const {
-    double v;
-    std::memcpy(&v, s.data() + off, 8);
-    return v;
-  }
-  float f32(std::size_t off) const {
-    float v;
-    std::memcpy(&v, s.data() + off, 4);
-    return v;
-  }
-  void set32(std::size_t off, std::uint32_t v) { std::memcpy(&s[off], &v, 4); }
-  void set64(std::size_t off, std::uint64_t v) { std::memcpy(&s[off], &v, 8); }
-  void setF64(std::size_t off, double v) { std::memcpy(&s[off], &v, 8); }
-  void setF32(std::size_t off, float v) { std::memcpy(&s[off], &v, 4); }
-  std::uint32_t count() const { return u32(16); }
-  std::size_t entry(std::uint32_t i) const { return static_cast<std::size_t>(u64(24)) + 32 * i; }
-  std::size_t payload(std::uint32_t i) const { return static_cast<std::size_t>(u64(entry(i) + 8)); }
-  // The first chunk of type `t`.
+// The shared byte editor (pack_bytes.h) and what these tests read besides: a chunk by type (a
+// failure when there is none) and STRS text.
+struct Bytes : penumbra::test::PackBytes {
   std::uint32_t chunk(std::uint32_t t) const {
-    for (std::uint32_t i = 0; i < count(); ++i) {
-      if (u32(entry(i)) == t) return i;
-    }
+    const std::uint32_t i = find(t);
+    if (i != 0xFFFFFFFFu) return i;
     ADD_FAILURE() << "no chunk of that type";
     return 0;
   }
@@ -83,18 +47,6 @@ struct Bytes {
   // STRS text of the (offset, length) string field at `off`.
   std::string text(std::size_t off) const {
     return s.substr(payloadOf(tag("STRS")) + u32(off), u32(off + 4));
-  }
-  void fixCrcs() {
-    const std::uint64_t table = u64(24), n = count();
-    if (table <= s.size() && n * 32 <= s.size() - table) {
-      for (std::uint32_t i = 0; i < n; ++i) {
-        const std::uint64_t off = u64(entry(i) + 8), size = u64(entry(i) + 16);
-        if (off <= s.size() && size <= s.size() - off)
-          set32(entry(i) + 24, zlibCrc(s.data() + off, size));
-      }
-      set32(40, zlibCrc(s.data() + table, n * 32));
-    }
-    set32(60, zlibCrc(s.data(), 60));
   }
 };
 

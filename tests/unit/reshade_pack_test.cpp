@@ -14,6 +14,7 @@
 #include <cstring>
 #include <string>
 
+#include "pack_bytes.h"
 #include "quad_scenes.h"
 #include "runtime/pack_layout.h"
 
@@ -22,39 +23,8 @@ namespace {
 
 namespace pk = runtime::pack;
 
-std::uint32_t zlibCrc(const void* p, std::size_t n) {
-  return static_cast<std::uint32_t>(
-      ::crc32(::crc32(0L, Z_NULL, 0), static_cast<const Bytef*>(p), static_cast<uInt>(n)));
-}
-
-struct Bytes {
-  std::string s;
-  std::uint32_t u32(std::size_t off) const {
-    std::uint32_t v;
-    std::memcpy(&v, s.data() + off, 4);
-    return v;
-  }
-  std::uint64_t u64(std::size_t off) const {
-    std::uint64_t v;
-    std::memcpy(&v, s.data() + off, 8);
-    return v;
-  }
-  void set32(std::size_t off, std::uint32_t v) { std::memcpy(&s[off], &v, 4); }
-  std::size_t entry(std::uint32_t i) const { return std::size_t(u64(24)) + 32 * i; }
-  std::uint64_t offset(std::uint32_t i) const { return u64(entry(i) + 8); }
-  std::uint32_t find(std::uint32_t type) const {
-    for (std::uint32_t i = 0; i < u32(16); ++i)
-      if (u32(entry(i)) == type) return i;
-    return ~0u;
-  }
-  void fixCrcs() {
-    const std::uint64_t table = u64(24), n = u32(16);
-    for (std::uint32_t i = 0; i < n; ++i)
-      set32(entry(i) + 24, zlibCrc(s.data() + offset(i), u64(entry(i) + 16)));
-    set32(40, zlibCrc(s.data() + table, n * 32));
-    set32(60, zlibCrc(s.data(), 60));
-  }
-};
+using penumbra::test::zlibCrc;
+using Bytes = penumbra::test::PackBytes;
 
 struct Fixture {
   std::vector<MeshObject> objects = test::boxRoom(2, 3, true);
@@ -116,7 +86,7 @@ TEST(ReshadePack, RoundTripAndInPlaceEvaluation) {
   Bytes b{*bytes};
   const std::uint32_t h = b.find(pk::kChunkReshade);
   ASSERT_NE(h, ~0u);
-  const std::size_t o = std::size_t(b.offset(h));
+  const std::size_t o = std::size_t(b.payload(h));
   EXPECT_EQ(b.u32(o + 0), 1u);
   EXPECT_EQ(b.u32(o + 4), 3u);
   EXPECT_EQ(b.u32(o + 16), 2u);  // variables
@@ -154,8 +124,8 @@ TEST(ReshadePack, CorruptFieldsAreRefusedNamingTheExpression) {
   auto bytes = f.builder.serialize();
   ASSERT_TRUE(bytes);
   const Bytes good{*bytes};
-  const std::size_t h = std::size_t(good.offset(good.find(pk::kChunkReshade)));
-  const auto at = [&](std::uint32_t type) { return std::size_t(good.offset(good.find(type))); };
+  const std::size_t h = std::size_t(good.payload(good.find(pk::kChunkReshade)));
+  const auto at = [&](std::uint32_t type) { return std::size_t(good.payload(good.find(type))); };
   struct Mutation {
     const char* what;
     std::size_t offset;
