@@ -26,6 +26,13 @@ std::pair<std::string, long> splitSlice(std::string_view base) {
   return {std::string(base.substr(0, dot)), k};
 }
 
+// P when count = P² for a power of two P in 1..16 (the cell grids a field may have), else 0.
+int cellsPerSide(std::size_t count) {
+  for (int p = 1; p <= 16; p *= 2)
+    if (std::size_t(p) * std::size_t(p) == count) return p;
+  return 0;
+}
+
 }  // namespace
 
 core::Expected<ReflectanceFieldObjects> findReflectanceField(const PackView& pack) {
@@ -66,9 +73,8 @@ core::Expected<ReflectanceFieldObjects> findReflectanceField(const PackView& pac
   if (flat && slices.size() > 1)
     return core::Status::invalid("field '" + out.name + "' mixes 2D (NAME.c) and 4D (NAME.s<k>.c)");
   const std::size_t count = slices.size();
-  int p = 1;
-  while (std::size_t(p) * std::size_t(p) < count) p *= 2;
-  if (!flat && (std::size_t(p) * std::size_t(p) != count || p > 16))
+  const int p = cellsPerSide(count);
+  if (!flat && p == 0)
     return core::Status::invalid("field '" + out.name + "' has " + std::to_string(count) +
                                  " slices; a 4D field has P² for P a power of two in 1..16");
   out.cells = flat ? 1 : p;
@@ -98,9 +104,8 @@ std::vector<std::array<core::WaveletTransportView, 3>> reflectanceFieldViews(
 
 core::Expected<std::vector<core::CubeWaveletsRgb>> lightFieldWavelets(
     const std::vector<core::EnvironmentMap>& cells, int faceSize) {
-  int p = 1;
-  while (std::size_t(p) * std::size_t(p) < cells.size()) p *= 2;
-  if (cells.empty() || std::size_t(p) * std::size_t(p) != cells.size() || p > 16)
+  const int p = cellsPerSide(cells.size());
+  if (p == 0)
     return core::Status::invalid(
         "a light field needs P² cell maps, P a power of two in 1..16; got " +
         std::to_string(cells.size()));

@@ -96,6 +96,18 @@ core::Status writeImages(const Args& a, const gl::RgbaImage& image,
   return core::Status::ok();
 }
 
+// Writes RGB rows (row 0 at the top, rgb width·height·3) as the PNG and/or EXR asked for.
+core::Status writeRgbRows(const Args& a, int width, int height, const float* rgb,
+                          const gl::ToneMapSettings& tone) {
+  gl::RgbaImage image;
+  image.width = width;
+  image.height = height;
+  image.rgba.assign(std::size_t(width) * std::size_t(height) * 4, 1.0f);
+  for (std::size_t p = 0; p < std::size_t(width) * std::size_t(height); ++p)
+    for (int c = 0; c < 3; ++c) image.rgba[p * 4 + std::size_t(c)] = rgb[p * 3 + std::size_t(c)];
+  return writeImages(a, image, tone);
+}
+
 // A per-pixel wavelet pack (penumbra-bake wavelet --view): its rows are the pixels of the baked
 // view (row y·width + x, row 0 at the top), so the relit rows are the image; no GL is involved.
 // The lighting is the one routine's (core::computeEnvironmentLighting + core::lightingCube).
@@ -119,13 +131,8 @@ int renderPixelPack(const Args& a, const runtime::PackView& view, const core::En
     options.terms = std::min(std::size_t(a.terms), std::size_t(w->lights));
     std::vector<float> rgb(std::size_t(w->rows) * 3);
     const runtime::WaveletFrameStats stats = relighter.relight(options, rgb.data());
-    gl::RgbaImage image;
-    image.width = int(w->width);
-    image.height = int(w->height);
-    image.rgba.assign(std::size_t(w->rows) * 4, 1.0f);
-    for (std::size_t r = 0; r < w->rows; ++r)
-      for (int c = 0; c < 3; ++c) image.rgba[r * 4 + std::size_t(c)] = rgb[r * 3 + std::size_t(c)];
-    if (core::Status s = writeImages(a, image, tone); !s) return fail(s);
+    if (core::Status s = writeRgbRows(a, int(w->width), int(w->height), rgb.data(), tone); !s)
+      return fail(s);
     std::printf(
         "penumbra-render: per-pixel wavelet view '%s' %ux%u; %s %s (%zu texels); %zu terms (%s) "
         "of %llu, %.2f ms; CPU image, no GL\n",
@@ -274,13 +281,10 @@ int run(Args a) {
       fo.rotateYDeg = a.rotateYDeg;
       auto r = render::renderReflectanceField(view, *field, *map, fo);
       if (!r) return fail(r.status());
-      gl::RgbaImage image;
-      image.width = r->image.width;
-      image.height = r->image.height;
-      image.rgba.assign(r->image.texels() * 4, 1.0f);
-      for (std::size_t p = 0; p < r->image.texels(); ++p)
-        for (int c = 0; c < 3; ++c) image.rgba[p * 4 + std::size_t(c)] = r->image.rgb[p * 3 + c];
-      if (core::Status s = writeImages(a, image, tone); !s) return fail(s);
+      if (core::Status s =
+              writeRgbRows(a, r->image.width, r->image.height, r->image.rgb.data(), tone);
+          !s)
+        return fail(s);
       std::printf("%s\n", r->summary.c_str());
       return 0;
     }
